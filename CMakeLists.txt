@@ -1,0 +1,71 @@
+cmake_minimum_required(VERSION 3.22)
+project(shakebox VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(SHAKEBOX_WERROR "Treat compiler warnings as errors (CI switches this on)" OFF)
+option(SHAKEBOX_SANITIZE "Build every target with -fsanitize=address,undefined" OFF)
+option(SHAKEBOX_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(SHAKEBOX_BUILD_BENCH "Build the Google Benchmark micro-benchmarks" ON)
+
+# Warnings are set per target through this function, never globally, so that
+# third-party headers pulled in as SYSTEM stay quiet.
+function(shakebox_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+                                           -Wno-sign-conversion)
+  if(SHAKEBOX_WERROR)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
+endfunction()
+
+# Fused multiply-add contraction would make results depend on the CPU flags the
+# compiler chose; keep arithmetic exactly as written (Box2D does the same).
+add_compile_options(-ffp-contract=off)
+if(SHAKEBOX_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(PkgConfig REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(PNG REQUIRED)
+find_package(Freetype REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+
+# The git version is baked into trajectories (/h5md/creator) and reports.
+execute_process(COMMAND git describe --always --dirty --tags
+                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE SHAKEBOX_GIT_VERSION OUTPUT_STRIP_TRAILING_WHITESPACE
+                ERROR_QUIET)
+if(NOT SHAKEBOX_GIT_VERSION)
+  set(SHAKEBOX_GIT_VERSION "unknown")
+endif()
+set(SHAKEBOX_BUILD_FLAGS "${CMAKE_BUILD_TYPE} ${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION} sanitize=${SHAKEBOX_SANITIZE}")
+configure_file(cmake/version.h.in ${CMAKE_BINARY_DIR}/generated/shakebox/version.h @ONLY)
+add_library(shakebox_version INTERFACE)
+target_include_directories(shakebox_version INTERFACE ${CMAKE_BINARY_DIR}/generated)
+add_library(shakebox::version ALIAS shakebox_version)
+
+add_subdirectory(traj)
+add_subdirectory(core)
+add_subdirectory(analysis)
+add_subdirectory(render)
+add_subdirectory(figures)
+add_subdirectory(app)
+
+if(SHAKEBOX_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(SHAKEBOX_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

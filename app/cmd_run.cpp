@@ -1,0 +1,99 @@
+// shakebox run CONFIG.toml -o traj.h5 [--set section.key=value]... [--from state.h5]
+//              [--threads N] [--quiet]
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "app/commands.h"
+#include "app/progress.h"
+#include "core/config.h"
+#include "core/run.h"
+
+namespace shakebox::app {
+
+namespace {
+
+struct RunArgs {
+  std::string config_path;
+  std::string output_path;
+  std::vector<std::string> overrides;
+  std::string from_path;
+  int threads = 1;
+  bool quiet = false;
+};
+
+void execute(const RunArgs& args) {
+  RunRequest request;
+  try {
+    request.config = loadConfig(args.config_path, args.overrides);
+  } catch (const ConfigError& e) {
+    std::fprintf(stderr, "shakebox run: error: %s\n", e.what());
+    throw CommandExit{2};
+  }
+  request.output_path = args.output_path;
+  request.from_path = args.from_path;
+  request.threads = args.threads;
+  ProgressLine line("shakebox run", !args.quiet && isatty(STDERR_FILENO));
+  const auto start = std::chrono::steady_clock::now();
+  request.progress = [&](const RunProgress& p) {
+    line.update(p.stage, p.time_s, p.total_s, p.steps,
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  };
+  RunSummary s;
+  try {
+    s = runSimulation(request);
+  } catch (const ConfigError& e) {
+    line.finish();
+    std::fprintf(stderr, "shakebox run: error: %s\n", e.what());
+    throw CommandExit{2};
+  }
+  line.finish();
+  const double steps = static_cast<double>(s.settle_steps + s.shake_steps);
+  const double rate = s.wall_seconds > 0 ? steps * static_cast<double>(s.particles) / s.wall_seconds : 0;
+  std::string settle = "no settling";
+  if (!args.from_path.empty()) {
+    settle = "started from " + args.from_path;
+  } else if (s.settle_steps > 0) {
+    char text[160];
+    std::snprintf(text, sizeof text, "%s after %.2f s (KE/grain %.2g erg)",
+                  s.settled ? "settled" : "NOT settled", s.settle_s, s.settle_ke_per_grain_erg);
+    settle = text;
+  }
+  std::fprintf(stderr,
+               "shakebox run: %zu particles (%zu grains, %s, %zu wall); %s; shook %.3g s in %lld "
+               "steps; %zu frames -> %s; %.1f s wall, %.3g particle-steps/s on %d thread%s\n",
+               s.particles, s.grains, s.intruder ? "1 intruder" : "no intruder", s.walls,
+               settle.c_str(), static_cast<double>(s.shake_steps) * request.config.run.dt_s,
+               static_cast<long long>(s.shake_steps), s.frames, args.output_path.c_str(),
+               s.wall_seconds, rate, args.threads, args.threads == 1 ? "" : "s");
+  if (!s.failure.empty()) {
+    std::fprintf(stderr,
+                 "shakebox run: stopped: %s\nshakebox run: the trajectory holds the %zu frames "
+                 "written before the failure\n",
+                 s.failure.c_str(), s.frames);
+    throw CommandExit{3};
+  }
+}
+
+}  // namespace
+
+void addRunCommand(CLI::App& app) {
+  auto args = std::make_shared<RunArgs>();
+  auto* cmd = app.add_subcommand("run", "Simulate one scenario and write an H5MD trajectory");
+  cmd->add_option("config", args->config_path, "Config file (TOML); see README for every key")
+      ->required();
+  cmd->add_option("-o,--output", args->output_path, "Trajectory file to write (.h5)")->required();
+  cmd->add_option("--set", args->overrides, "Override a key: section.key=value (repeatable)");
+  cmd->add_option("--from", args->from_path,
+                  "Start from the last frame of this trajectory (e.g. a settled packing); "
+                  "skips placement and settling");
+  cmd->add_option("--threads", args->threads, "Threads for the force loop (results do not depend on it)")
+      ->check(CLI::Range(1, 1024));
+  cmd->add_flag("-q,--quiet", args->quiet, "No progress line (the final summary is always printed)");
+  cmd->callback([args] { execute(*args); });
+}
+
+}  // namespace shakebox::app

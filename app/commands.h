@@ -1,0 +1,21 @@
+#pragma once
+// One function per subcommand: each adds its subcommand to `app` with a
+// callback that does the work. A callback reports failure by throwing
+// (std::exception); main prints "shakebox: error: <what>" and exits with 1.
+// A callback that wants another exit code throws CommandExit.
+#include <CLI/CLI.hpp>
+
+namespace shakebox::app {
+
+struct CommandExit {
+  int code;
+};
+
+void addRunCommand(CLI::App& app);
+void addBenchCommand(CLI::App& app);
+void addAnalyzeCommand(CLI::App& app);
+void addInspectCommand(CLI::App& app);
+void addRenderCommand(CLI::App& app);
+void addFiguresCommand(CLI::App& app);
+
+}  // namespace shakebox::app

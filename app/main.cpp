@@ -1,0 +1,30 @@
+// shakebox: one executable, one subcommand per job (app/commands.h).
+#include <cstdio>
+#include <exception>
+
+#include "app/commands.h"
+#include "shakebox/version.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"shakebox: granular dynamics in a vibrated box (Poeschel & Herrmann 1995)"};
+  app.set_version_flag("--version", std::string(shakebox::kVersion) + " (" +
+                                        shakebox::kGitVersion + ")");
+  app.require_subcommand(1);
+  shakebox::app::addRunCommand(app);
+  shakebox::app::addBenchCommand(app);
+  shakebox::app::addAnalyzeCommand(app);
+  shakebox::app::addInspectCommand(app);
+  shakebox::app::addRenderCommand(app);
+  shakebox::app::addFiguresCommand(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const shakebox::app::CommandExit& e) {
+    return e.code;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "shakebox: error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,2 @@
+# Google Benchmark micro-benchmarks arrive with the speed work; `shakebox bench`
+# measures whole steps.

@@ -1,0 +1,16 @@
+add_library(shakebox_core STATIC
+  config.cpp
+  drive.cpp
+  gear.cpp
+  initial_csv.cpp
+  neighbor.cpp
+  packing.cpp
+  rng.cpp
+  run.cpp
+  simulation.cpp
+)
+add_library(shakebox::core ALIAS shakebox_core)
+target_include_directories(shakebox_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(shakebox_core PUBLIC shakebox::traj OpenMP::OpenMP_CXX
+                      PRIVATE tomlplusplus::tomlplusplus shakebox::version)
+shakebox_warnings(shakebox_core)

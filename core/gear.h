@@ -1,0 +1,38 @@
+#pragma once
+// Gear's predictor–corrector with six scaled values per degree of freedom,
+// r_k = (Δt^k / k!) d^k r/dt^k, k = 0..5 (Allen & Tildesley, Computer
+// Simulation of Liquids, §3.2 and appendix E). The corrector coefficients
+// default to Gear's set for second-order equations whose forces depend on
+// velocity, c0 = 3/16 (SPEC §3); c0 = 3/20 is the position-only set.
+#include <array>
+#include <cstddef>
+#include <vector>
+
+namespace shakebox {
+
+struct GearCoefficients {
+  std::array<double, 6> c;
+  static GearCoefficients velocityDependent() {
+    return {{3.0 / 16.0, 251.0 / 360.0, 1.0, 11.0 / 18.0, 1.0 / 6.0, 1.0 / 60.0}};
+  }
+  static GearCoefficients positionOnly() {
+    return {{3.0 / 20.0, 251.0 / 360.0, 1.0, 11.0 / 18.0, 1.0 / 6.0, 1.0 / 60.0}};
+  }
+};
+
+// The six scaled values of one coordinate for n bodies, one array per order.
+struct GearState {
+  std::array<std::vector<double>, 6> r;
+  void resize(std::size_t n) {
+    for (auto& a : r) a.assign(n, 0.0);
+  }
+  std::size_t size() const { return r[0].size(); }
+};
+
+// Taylor step of all six values (the Pascal-triangle matrix).
+void gearPredict(GearState& s);
+// r_k += c_k Δ with Δ = (Δt²/2) a − r_2 (predicted).
+void gearCorrect(GearState& s, const double* acceleration, double dt_s,
+                 const GearCoefficients& coefficients);
+
+}  // namespace shakebox

@@ -1,0 +1,25 @@
+#pragma once
+// Explicit initial particles ([initial] csv): one particle per row,
+//   x_cm,y_cm,vx_cm_per_s,vy_cm_per_s,omega_rad_per_s,radius_cm,kind
+// kind is grain, intruder or wall. A header line (starting with "x_cm") and
+// lines starting with '#' are skipped. Positions are in the box frame (y from
+// the floor line at rest).
+#include <string>
+#include <vector>
+
+#include "core/config.h"
+#include "traj/layout.h"
+
+namespace shakebox {
+
+struct InitialParticles {
+  std::vector<double> x_cm, y_cm, vx_cm_per_s, vy_cm_per_s, omega_rad_per_s, radius_cm;
+  std::vector<traj::Species> kind;
+  std::size_t size() const { return x_cm.size(); }
+};
+
+// Throws ConfigError naming the file, the line, the column and the bad value
+// (non-numeric, NaN/inf, radius <= 0, unknown kind, wrong column count).
+InitialParticles loadInitialCsv(const std::string& path);
+
+}  // namespace shakebox

@@ -1,0 +1,51 @@
+#pragma once
+// Verlet pair list with a skin, built on a cell grid. A pair (i, j) is listed
+// while |r_i − r_j| < R_i + R_j + skin, and the list is rebuilt as soon as any
+// particle has moved more than skin/2 since the last build, so no contact is
+// ever missed. Cells are sized for the ordinary particles; the few much
+// larger ones (an intruder of up to 12 cm among 1 cm grains) search the cells
+// within their own reach instead of inflating every cell.
+//
+// Pairs come out in a fixed order that depends only on the positions, never
+// on thread count: i ascending, then cell scan order, then j ascending.
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace shakebox {
+
+class NeighborList {
+ public:
+  // radius: all particles; fixed: particles that never interact with each
+  // other (the walls, which move rigidly together).
+  void configure(const std::vector<double>& radius_cm, const std::vector<std::uint8_t>& fixed,
+                 double skin_cm);
+  bool needsRebuild(const double* x_cm, const double* y_cm) const;
+  void build(const double* x_cm, const double* y_cm);
+
+  std::size_t pairCount() const { return first_.size(); }
+  const std::vector<std::uint32_t>& first() const { return first_; }
+  const std::vector<std::uint32_t>& second() const { return second_; }
+  // For particle p, incidence_[offset_[p] .. offset_[p+1]) lists 2·pair + side
+  // (side 0: p is first, 1: p is second) in ascending pair order, so that
+  // gathering per-pair forces sums them in the same order on any thread count.
+  const std::vector<std::uint32_t>& incidenceOffset() const { return incidence_offset_; }
+  const std::vector<std::uint32_t>& incidence() const { return incidence_; }
+  std::size_t builds() const { return builds_; }
+  double skin_cm() const { return skin_cm_; }
+  double cellSize_cm() const { return cell_cm_; }
+
+ private:
+  void addPair(std::uint32_t i, std::uint32_t j, const double* x, const double* y);
+  std::vector<double> radius_;
+  std::vector<std::uint8_t> fixed_;
+  std::vector<std::uint32_t> ordinary_, large_;
+  double skin_cm_ = 0.0, cell_cm_ = 0.0, ordinary_max_radius_ = 0.0;
+  std::vector<double> x_at_build_, y_at_build_;
+  std::vector<std::uint32_t> cell_start_, cell_items_, cell_of_;
+  std::vector<std::uint32_t> first_, second_;
+  std::vector<std::uint32_t> incidence_offset_, incidence_;
+  std::size_t builds_ = 0;
+};
+
+}  // namespace shakebox

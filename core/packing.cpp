@@ -1,0 +1,292 @@
+#include "core/packing.h"
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <sstream>
+
+#include "core/contact.h"
+#include "core/initial_csv.h"
+#include "core/rng.h"
+#include "traj/reader.h"
+
+namespace shakebox {
+
+long System::intruder() const {
+  for (std::size_t p = 0; p < dynamic; ++p)
+    if (species[p] == static_cast<std::int32_t>(traj::Species::Intruder)) return static_cast<long>(p);
+  return -1;
+}
+
+namespace {
+
+constexpr std::int32_t kGrain = static_cast<std::int32_t>(traj::Species::Grain);
+constexpr std::int32_t kIntruder = static_cast<std::int32_t>(traj::Species::Intruder);
+constexpr std::int32_t kWall = static_cast<std::int32_t>(traj::Species::Wall);
+
+std::string fmt(double v) {
+  std::ostringstream s;
+  s.precision(6);
+  s << v;
+  return s.str();
+}
+
+void addParticle(System& s, double x, double y, double vx, double vy, double w, double r,
+                 std::int32_t species) {
+  s.x_cm.push_back(x);
+  s.y_cm.push_back(y);
+  s.vx_cm_per_s.push_back(vx);
+  s.vy_cm_per_s.push_back(vy);
+  s.angle_rad.push_back(0.0);
+  s.omega_rad_per_s.push_back(w);
+  s.radius_cm.push_back(r);
+  s.species.push_back(species);
+}
+
+// Masses and inertias from the radii, by the config's rule; walls by
+// box.wall_mass.
+void assignMasses(System& s, const Config& c) {
+  const std::size_t n = s.size();
+  s.mass_g.resize(n);
+  s.inv_mass_per_g.resize(n);
+  s.inv_inertia_per_g_cm2.resize(n);
+  for (std::size_t p = 0; p < n; ++p) {
+    const double m = grainMass_g(s.radius_cm[p], c.grains);
+    s.mass_g[p] = m;
+    const bool wall = s.species[p] == kWall;
+    const bool infinite = wall && c.box.wall_mass == WallMass::Infinite;
+    s.inv_mass_per_g[p] = infinite ? 0.0 : 1.0 / m;
+    // Walls do not turn; their inertia is never used.
+    s.inv_inertia_per_g_cm2[p] = wall ? 0.0 : 2.0 / (m * s.radius_cm[p] * s.radius_cm[p]);
+  }
+}
+
+// Dynamic particles first, walls after, each group in its original order.
+void partition(System& s) {
+  std::vector<std::size_t> order(s.size());
+  for (std::size_t p = 0; p < order.size(); ++p) order[p] = p;
+  std::stable_partition(order.begin(), order.end(),
+                        [&](std::size_t p) { return s.species[p] != kWall; });
+  auto apply = [&](auto& v) {
+    auto copy = v;
+    for (std::size_t k = 0; k < order.size(); ++k) v[k] = copy[order[k]];
+  };
+  apply(s.x_cm);
+  apply(s.y_cm);
+  apply(s.vx_cm_per_s);
+  apply(s.vy_cm_per_s);
+  apply(s.angle_rad);
+  apply(s.omega_rad_per_s);
+  apply(s.radius_cm);
+  apply(s.species);
+  s.dynamic = static_cast<std::size_t>(
+      std::count_if(s.species.begin(), s.species.end(), [](std::int32_t k) { return k != kWall; }));
+}
+
+void addWalls(System& s, double width, double height, double r) {
+  const double spacing = 2.0 * r;
+  // Floor from corner to corner; the spacing is at most 2r so that no grain
+  // slips between wall particles.
+  const double span = width + 2.0 * r;
+  const auto floor_gaps = static_cast<std::size_t>(std::ceil(span / spacing - 1e-9));
+  for (std::size_t k = 0; k <= floor_gaps; ++k)
+    addParticle(s, -r + span * static_cast<double>(k) / static_cast<double>(floor_gaps), -r, 0, 0,
+                0, r, kWall);
+  const auto side = static_cast<std::size_t>(std::ceil((height + r) / spacing - 1e-9));
+  for (std::size_t k = 1; k <= side; ++k) {
+    addParticle(s, -r, -r + spacing * static_cast<double>(k), 0, 0, 0, r, kWall);
+    addParticle(s, width + r, -r + spacing * static_cast<double>(k), 0, 0, 0, r, kWall);
+  }
+}
+
+void setContainerFromWalls(System& s, const Config& c) {
+  Container& box = s.container;
+  box.present = false;
+  double xmin = INFINITY, xmax = -INFINITY, ymin = INFINITY, ymax = -INFINITY, rmax = 0;
+  for (std::size_t p = 0; p < s.size(); ++p) {
+    if (s.species[p] != kWall) continue;
+    box.present = true;
+    xmin = std::min(xmin, s.x_cm[p]);
+    xmax = std::max(xmax, s.x_cm[p]);
+    ymin = std::min(ymin, s.y_cm[p]);
+    ymax = std::max(ymax, s.y_cm[p]);
+    rmax = std::max(rmax, s.radius_cm[p]);
+  }
+  if (!box.present) return;
+  box.width_cm = c.box.width_cm;
+  box.wall_height_cm = ymax + rmax;
+  box.x_min_cm = xmin - rmax;
+  box.x_max_cm = xmax + rmax;
+  box.y_min_cm = ymin - rmax;
+}
+
+}  // namespace
+
+double grainMass_g(double radius_cm, const GrainsConfig& grains) {
+  const double area_factor = grains.mass_rule == MassRule::Paper ? 2.0 * M_PI : M_PI;
+  return area_factor * radius_cm * radius_cm * grains.density_g_per_cm2;
+}
+
+double defaultWallHeight_cm(const Config& c) {
+  const double mean_r2 = (c.grains.radius_min_cm * c.grains.radius_min_cm +
+                          c.grains.radius_min_cm * c.grains.radius_max_cm +
+                          c.grains.radius_max_cm * c.grains.radius_max_cm) /
+                         3.0;
+  const double area = M_PI * (c.grains.count * mean_r2 + c.intruder.radius_cm * c.intruder.radius_cm);
+  return 3.0 * area / (c.box.width_cm * 0.82);
+}
+
+System buildSystem(const Config& c) {
+  System s;
+  const double wall_r = c.box.wall_radius_cm;
+  const double height = c.box.wall_height_cm.value_or(defaultWallHeight_cm(c));
+  if (!c.initial.csv.empty()) {
+    const InitialParticles in = loadInitialCsv(c.initial.csv);
+    bool has_walls = false;
+    for (std::size_t p = 0; p < in.size(); ++p) {
+      addParticle(s, in.x_cm[p], in.y_cm[p], in.vx_cm_per_s[p], in.vy_cm_per_s[p],
+                  in.omega_rad_per_s[p], in.radius_cm[p], static_cast<std::int32_t>(in.kind[p]));
+      has_walls = has_walls || in.kind[p] == traj::Species::Wall;
+    }
+    if (!has_walls && c.box.walls) addWalls(s, c.box.width_cm, height, wall_r);
+  } else {
+    if (c.box.walls) addWalls(s, c.box.width_cm, height, wall_r);
+    const double r_max = c.grains.radius_max_cm;
+    const double gap = 0.1 * r_max;
+    const double spacing = 2.0 * r_max + gap;
+    const double width = c.box.walls ? c.box.width_cm : std::max(c.box.width_cm, spacing);
+    const auto per_row = static_cast<long>(std::floor((width - gap) / spacing));
+    if (c.grains.count > 0 && per_row < 1)
+      throw ConfigError("box.width_cm = " + fmt(c.box.width_cm) +
+                        " is too narrow for one grain of radius " + fmt(r_max) + " cm");
+    Rng rng(c.run.seed);
+    double big_x = 0, big_y = 0, big_r = c.intruder.radius_cm;
+    if (big_r > 0.0) {
+      big_x = c.intruder.x_cm.value_or(0.5 * c.box.width_cm);
+      big_y = c.intruder.y_cm.value_or(big_r + 2.0);
+      if (c.box.walls && (big_x - big_r < 0.0 || big_x + big_r > c.box.width_cm || big_y - big_r < 0.0))
+        throw ConfigError("intruder at (" + fmt(big_x) + ", " + fmt(big_y) + ") cm with radius " +
+                          fmt(big_r) + " cm does not fit in the box (width " +
+                          fmt(c.box.width_cm) + " cm, floor at y = 0)");
+      addParticle(s, big_x, big_y, 0, 0, 0, big_r, kIntruder);
+    }
+    // Grains on a lattice of spacing 2 r_max + gap, rows from the floor up;
+    // each grain jittered sideways within its slack to break the symmetry.
+    int placed = 0;
+    for (long row = 0; placed < c.grains.count; ++row) {
+      const double y = gap + r_max + spacing * static_cast<double>(row);
+      if (c.box.walls && y + r_max > height)
+        throw ConfigError(std::to_string(c.grains.count) + " grains do not fit in the box: " +
+                          std::to_string(placed) + " placed below the wall top at " + fmt(height) +
+                          " cm; raise box.wall_height_cm, widen box.width_cm or lower grains.count");
+      for (long col = 0; col < per_row && placed < c.grains.count; ++col) {
+        const double x = gap + r_max + spacing * static_cast<double>(col);
+        if (big_r > 0.0 && std::hypot(x - big_x, y - big_y) < big_r + r_max + gap) continue;
+        const double r = rng.uniform(c.grains.radius_min_cm, c.grains.radius_max_cm);
+        const double slack = r_max - r + 0.5 * gap;
+        addParticle(s, x + rng.uniform(-slack, slack), y, 0, 0, 0, r, kGrain);
+        ++placed;
+      }
+    }
+  }
+  partition(s);
+  assignMasses(s, c);
+  setContainerFromWalls(s, c);
+  if (s.container.present) s.container.width_cm = c.box.width_cm;
+  return s;
+}
+
+System systemFromTrajectory(const std::string& path, const Config& c) {
+  std::unique_ptr<traj::Reader> reader;
+  try {
+    reader = std::make_unique<traj::Reader>(path);
+  } catch (const traj::Error& e) {
+    throw ConfigError(std::string("--from: ") + e.what());
+  }
+  const std::size_t frames = reader->frameCount();
+  if (frames == 0) throw ConfigError("--from " + path + ": the file holds no complete frame");
+  const std::size_t last = frames - 1;
+  std::vector<double> pos, vel, angle, omega;
+  double offset = 0.0;
+  try {
+    reader->position_cm(last, pos);
+    reader->velocity_cm_per_s(last, vel);
+    reader->angle_rad(last, angle);
+    reader->omega_rad_per_s(last, omega);
+    if (reader->has(traj::path::kBoxOffset)) {
+      const traj::Series box = reader->observable(traj::path::kBoxOffset);
+      if (box.size() > last) offset = box.value[last];
+    }
+  } catch (const traj::Error& e) {
+    throw ConfigError(std::string("--from: ") + e.what());
+  }
+  const double width = reader->boxWidth_cm();
+  const auto& radius = reader->radius_cm();
+  const auto& species = reader->species();
+  bool walls = false;
+  for (auto k : species) walls = walls || k == kWall;
+  if (walls && std::isfinite(width) && std::fabs(width - c.box.width_cm) > 1e-9)
+    throw ConfigError("--from " + path + ": the packing was made in a box " + fmt(width) +
+                      " cm wide but box.width_cm = " + fmt(c.box.width_cm) +
+                      "; set --set box.width_cm=" + fmt(width));
+  System s;
+  for (std::size_t p = 0; p < radius.size(); ++p) {
+    if (species[p] < kGrain || species[p] > kWall)
+      throw ConfigError("--from " + path + ": particle " + std::to_string(p) +
+                        " has unknown species " + std::to_string(species[p]));
+    // Box frame: the saved frame may be taken while the box was displaced.
+    addParticle(s, pos[2 * p], pos[2 * p + 1] - offset, vel[2 * p], vel[2 * p + 1], omega[p],
+                radius[p], species[p]);
+    s.angle_rad.back() = angle[p];
+  }
+  partition(s);
+  assignMasses(s, c);
+  const auto& file_mass = reader->mass_g();
+  if (!file_mass.empty()) {
+    // partition() keeps the file order when walls already come last (as the
+    // engine writes them); compare masses in that case.
+    bool same_order = true;
+    for (std::size_t p = 0; p < s.size() && same_order; ++p)
+      same_order = s.radius_cm[p] == radius[p];
+    for (std::size_t p = 0; same_order && p < s.size(); ++p) {
+      if (s.species[p] == kWall) continue;
+      if (std::fabs(s.mass_g[p] - file_mass[p]) > 1e-9 * file_mass[p])
+        throw ConfigError("--from " + path + ": particle " + std::to_string(p) + " has mass " +
+                          fmt(file_mass[p]) + " g in the file but " + fmt(s.mass_g[p]) +
+                          " g by this config's grains.mass_rule and density_g_per_cm2");
+    }
+  }
+  setContainerFromWalls(s, c);
+  return s;
+}
+
+void checkTimeStep(const System& s, const Config& c) {
+  ContactLaw law{c.contact.stiffness_g_per_s2, c.contact.gamma_n_per_s, c.contact.gamma_s_per_s,
+                 c.contact.mu, c.contact.clamp_normal};
+  // The lightest pairs have the shortest contacts: the two lightest dynamic
+  // particles, and the lightest one against the lightest wall particle.
+  double m1 = INFINITY, m2 = INFINITY, wall_inv = -1.0;
+  for (std::size_t p = 0; p < s.size(); ++p) {
+    if (s.species[p] == kWall) {
+      wall_inv = std::max(wall_inv, s.inv_mass_per_g[p]);
+      continue;
+    }
+    const double m = s.mass_g[p];
+    if (m < m1) {
+      m2 = m1;
+      m1 = m;
+    } else if (m < m2) {
+      m2 = m;
+    }
+  }
+  double shortest = INFINITY;
+  if (std::isfinite(m2)) shortest = std::min(shortest, contactTime_s(law, m1 * m2 / (m1 + m2)));
+  if (std::isfinite(m1) && wall_inv >= 0.0)
+    shortest = std::min(shortest, contactTime_s(law, 1.0 / (1.0 / m1 + wall_inv)));
+  if (std::isfinite(shortest) && c.run.dt_s > shortest / 20.0)
+    throw ConfigError("run.dt_s = " + fmt(c.run.dt_s) + " s is too large: the shortest binary " +
+                      "contact time in this system is t_c = " + fmt(shortest) +
+                      " s, and dt must be at most t_c/20 = " + fmt(shortest / 20.0) + " s");
+}
+
+}  // namespace shakebox

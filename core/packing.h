@@ -1,0 +1,27 @@
+#pragma once
+// Building the particles of a run from its config: a generated packing (walls
+// made of particles, grains on a jittered lattice, the intruder), explicit
+// particles from [initial] csv, or the last frame of a trajectory (--from).
+#include <string>
+
+#include "core/config.h"
+#include "core/system.h"
+
+namespace shakebox {
+
+System buildSystem(const Config& config);
+// The last complete frame of a trajectory as the initial state, in the box
+// frame. Throws ConfigError when the file cannot be read or does not match the
+// config's box and material.
+System systemFromTrajectory(const std::string& path, const Config& config);
+
+// Refuses a Δt above 1/20 of the shortest binary contact time in the system
+// (SPEC §3), with a message giving both.
+void checkTimeStep(const System& system, const Config& config);
+
+double grainMass_g(double radius_cm, const GrainsConfig& grains);
+// Side-wall height used when [box] wall_height_cm is not given: 3x the
+// height of the grains packed at density 0.82 (SPEC §4).
+double defaultWallHeight_cm(const Config& config);
+
+}  // namespace shakebox

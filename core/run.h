@@ -1,0 +1,52 @@
+#pragma once
+// A whole run: build (or load) the particles, settle them with the box at
+// rest, shake, and write the trajectory. Frames are phase-locked to the
+// drive: frames_per_period per period, the first at φ = 0 (SPEC §5).
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include "core/config.h"
+#include "core/simulation.h"
+
+namespace shakebox {
+
+struct RunProgress {
+  const char* stage;  // "settling" or "shaking"
+  double time_s;      // simulated time within the stage
+  double total_s;     // the stage's length (settling may end earlier)
+  std::int64_t steps; // steps in this run so far, both stages
+  std::size_t frames;
+};
+
+struct RunRequest {
+  Config config;
+  std::string output_path;
+  std::string from_path;  // start from the last frame of this trajectory; skips settling
+  int threads = 1;
+  // Called about every 1000 steps; keep it cheap.
+  std::function<void(const RunProgress&)> progress;
+};
+
+struct RunSummary {
+  std::size_t particles = 0, grains = 0, walls = 0;
+  bool intruder = false;
+  std::int64_t settle_steps = 0, shake_steps = 0;
+  double settle_s = 0.0;  // settling time actually used
+  bool settled = false;   // reached the rest threshold
+  double settle_ke_per_grain_erg = 0.0;
+  std::size_t frames = 0;
+  std::size_t neighbor_builds = 0;
+  double wall_seconds = 0.0;
+  std::string failure;    // empty on success; the RunFailure message otherwise
+};
+
+// Throws ConfigError for bad input before anything is written. A RunFailure
+// during the run is caught: the trajectory is closed (readable up to its last
+// frame) and the summary carries the message.
+RunSummary runSimulation(const RunRequest& request);
+
+SimulationOptions simulationOptions(const Config& config, int threads);
+DriveSpec driveSpec(const Config& config);
+
+}  // namespace shakebox

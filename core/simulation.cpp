@@ -1,0 +1,290 @@
+#include "core/simulation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace shakebox {
+
+namespace {
+const char* speciesName(std::int32_t s) {
+  switch (s) {
+    case 0: return "grain";
+    case 1: return "intruder";
+    default: return "wall particle";
+  }
+}
+}  // namespace
+
+Simulation::Simulation(const System& system, const SimulationOptions& options)
+    : system_(system), options_(options), drive_(options.drive) {
+  n_ = system_.size();
+  dynamic_ = system_.dynamic;
+  const double dt = options_.dt_s;
+  gx_.resize(dynamic_);
+  gy_.resize(dynamic_);
+  ga_.resize(dynamic_);
+  for (std::size_t p = 0; p < dynamic_; ++p) {
+    gx_.r[0][p] = system_.x_cm[p];
+    gy_.r[0][p] = system_.y_cm[p];
+    ga_.r[0][p] = system_.angle_rad[p];
+    gx_.r[1][p] = system_.vx_cm_per_s[p] * dt;
+    gy_.r[1][p] = system_.vy_cm_per_s[p] * dt;
+    ga_.r[1][p] = system_.omega_rad_per_s[p] * dt;
+  }
+  for (auto* v : {&px_, &py_, &pvx_, &pvy_, &pw_, &fx_, &fy_, &torque_}) v->assign(n_, 0.0);
+  for (auto* v : {&ax_, &ay_, &alpha_}) v->assign(dynamic_, 0.0);
+  std::vector<std::uint8_t> fixed(n_, 0);
+  for (std::size_t p = dynamic_; p < n_; ++p) fixed[p] = 1;
+  neighbors_.configure(system_.radius_cm, fixed, options_.skin_cm);
+
+  // Start the Gear history from the real accelerations, so that the first
+  // steps carry no artificial kick.
+  loadCurrent(0.0);
+  computeForces();
+  for (std::size_t p = 0; p < dynamic_; ++p) {
+    gx_.r[2][p] = 0.5 * dt * dt * fx_[p] * system_.inv_mass_per_g[p];
+    gy_.r[2][p] = 0.5 * dt * dt * (fy_[p] * system_.inv_mass_per_g[p] - options_.g_cm_per_s2);
+    ga_.r[2][p] = 0.5 * dt * dt * torque_[p] * system_.inv_inertia_per_g_cm2[p];
+  }
+}
+
+void Simulation::restartClock(const DriveSpec& drive) {
+  step_ = 0;
+  drive_ = Drive(drive);
+  options_.drive = drive;
+}
+
+void Simulation::loadCurrent(double t) {
+  const double inv_dt = 1.0 / options_.dt_s;
+  for (std::size_t p = 0; p < dynamic_; ++p) {
+    px_[p] = gx_.r[0][p];
+    py_[p] = gy_.r[0][p];
+    pvx_[p] = gx_.r[1][p] * inv_dt;
+    pvy_[p] = gy_.r[1][p] * inv_dt;
+    pw_[p] = ga_.r[1][p] * inv_dt;
+  }
+  const double offset = drive_.offset_cm(t);
+  const double velocity = drive_.velocity_cm_per_s(t);
+  for (std::size_t p = dynamic_; p < n_; ++p) {
+    px_[p] = system_.x_cm[p];
+    py_[p] = system_.y_cm[p] + offset;
+    pvx_[p] = 0.0;
+    pvy_[p] = velocity;
+    pw_[p] = 0.0;
+  }
+}
+
+void Simulation::computeForces() {
+  if (neighbors_.needsRebuild(px_.data(), py_.data())) {
+    neighbors_.build(px_.data(), py_.data());
+    const std::size_t pairs = neighbors_.pairCount();
+    for (auto* v : {&pair_fx_, &pair_fy_, &pair_ti_, &pair_tj_, &pair_overlap_})
+      if (v->size() < pairs) v->resize(pairs);
+  }
+  const std::size_t pairs = neighbors_.pairCount();
+  const std::uint32_t* first = neighbors_.first().data();
+  const std::uint32_t* second = neighbors_.second().data();
+  const double* radius = system_.radius_cm.data();
+  const double* inv_mass = system_.inv_mass_per_g.data();
+  const ContactLaw law = options_.law;
+  double worst = 0.0;
+  const int threads = options_.threads;
+#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1) \
+    reduction(max : worst)
+  for (std::size_t k = 0; k < pairs; ++k) {
+    const std::uint32_t i = first[k], j = second[k];
+    const ContactBody bi{px_[i], py_[i], pvx_[i], pvy_[i], pw_[i], radius[i]};
+    const ContactBody bj{px_[j], py_[j], pvx_[j], pvy_[j], pw_[j], radius[j]};
+    const double m_eff = 1.0 / (inv_mass[i] + inv_mass[j]);
+    const ContactForce f = contactForce(law, bi, bj, m_eff);
+    pair_fx_[k] = f.fx_dyn;
+    pair_fy_[k] = f.fy_dyn;
+    pair_ti_[k] = f.torque_i_dyn_cm;
+    pair_tj_[k] = f.torque_j_dyn_cm;
+    const double ratio = f.overlap_cm / std::min(radius[i], radius[j]);
+    pair_overlap_[k] = ratio;
+    worst = std::max(worst, ratio);
+  }
+  max_overlap_ratio_ = worst;
+
+  // Gather in ascending pair order per particle: the same sums whatever the
+  // thread count.
+  const std::uint32_t* offset = neighbors_.incidenceOffset().data();
+  const std::uint32_t* incidence = neighbors_.incidence().data();
+  const std::size_t n = n_;
+#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
+  for (std::size_t p = 0; p < n; ++p) {
+    double fx = 0.0, fy = 0.0, t = 0.0;
+    for (std::uint32_t e = offset[p]; e < offset[p + 1]; ++e) {
+      const std::uint32_t k = incidence[e] >> 1;
+      if ((incidence[e] & 1u) == 0) {
+        fx += pair_fx_[k];
+        fy += pair_fy_[k];
+        t += pair_ti_[k];
+      } else {
+        fx -= pair_fx_[k];
+        fy -= pair_fy_[k];
+        t += pair_tj_[k];
+      }
+    }
+    fx_[p] = fx;
+    fy_[p] = fy;
+    torque_[p] = t;
+  }
+}
+
+void Simulation::step() {
+  gearPredict(gx_);
+  gearPredict(gy_);
+  gearPredict(ga_);
+  const double t = static_cast<double>(step_ + 1) * options_.dt_s;
+  loadCurrent(t);
+  computeForces();
+  const double g = options_.g_cm_per_s2;
+  const double drag = options_.drag_per_s;
+  for (std::size_t p = 0; p < dynamic_; ++p) {
+    ax_[p] = fx_[p] * system_.inv_mass_per_g[p] - drag * pvx_[p];
+    ay_[p] = fy_[p] * system_.inv_mass_per_g[p] - g - drag * pvy_[p];
+    alpha_[p] = torque_[p] * system_.inv_inertia_per_g_cm2[p] - drag * pw_[p];
+  }
+  gearCorrect(gx_, ax_.data(), options_.dt_s, options_.gear);
+  gearCorrect(gy_, ay_.data(), options_.dt_s, options_.gear);
+  gearCorrect(ga_, alpha_.data(), options_.dt_s, options_.gear);
+  ++step_;
+
+  if (max_overlap_ratio_ > options_.max_overlap_ratio) {
+    std::size_t k = 0;
+    while (pair_overlap_[k] != max_overlap_ratio_) ++k;
+    const std::uint32_t i = neighbors_.first()[k], j = neighbors_.second()[k];
+    std::ostringstream m;
+    m << "runaway overlap at t = " << time_s() << " s (step " << step_ << "): " << describe(i)
+      << " and " << describe(j) << " overlap by " << max_overlap_ratio_
+      << " of the smaller radius (limit run.max_overlap_ratio = " << options_.max_overlap_ratio
+      << "); the time step may be too large or the stiffness too low for this load";
+    throw RunFailure(m.str());
+  }
+  // NaN spreads from one particle to all within a few steps; a check every
+  // 64 steps (and before every frame, by the caller) catches it in time.
+  if ((step_ & 63) == 0) checkState();
+}
+
+std::string Simulation::describe(std::size_t p) const {
+  std::ostringstream m;
+  const double offset = drive_.offset_cm(time_s());
+  const double x = p < dynamic_ ? gx_.r[0][p] : system_.x_cm[p];
+  const double y = p < dynamic_ ? gy_.r[0][p] - offset : system_.y_cm[p];
+  m << speciesName(system_.species[p]) << " id " << p << " (R = " << system_.radius_cm[p]
+    << " cm) at (" << x << ", " << y << ") cm in the box frame";
+  return m.str();
+}
+
+void Simulation::checkState() const {
+  const double offset = drive_.offset_cm(time_s());
+  const Container& box = system_.container;
+  for (std::size_t p = 0; p < dynamic_; ++p) {
+    const double x = gx_.r[0][p], y = gy_.r[0][p] - offset;
+    if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(gx_.r[1][p]) ||
+        !std::isfinite(gy_.r[1][p]) || !std::isfinite(ga_.r[1][p])) {
+      std::ostringstream m;
+      m << "the state became NaN or infinite at t = " << time_s() << " s (step " << step_
+        << "), first at " << speciesName(system_.species[p]) << " id " << p;
+      throw RunFailure(m.str());
+    }
+    if (box.present && (x < box.x_min_cm || x > box.x_max_cm || y < box.y_min_cm)) {
+      std::ostringstream m;
+      m << describe(p) << " left the box (x in [" << box.x_min_cm << ", " << box.x_max_cm
+        << "], y >= " << box.y_min_cm << ") at t = " << time_s() << " s (step " << step_ << ")";
+      throw RunFailure(m.str());
+    }
+  }
+}
+
+void Simulation::positions(std::vector<double>& xy) const {
+  xy.resize(2 * n_);
+  const double offset = drive_.offset_cm(time_s());
+  for (std::size_t p = 0; p < dynamic_; ++p) {
+    xy[2 * p] = gx_.r[0][p];
+    xy[2 * p + 1] = gy_.r[0][p];
+  }
+  for (std::size_t p = dynamic_; p < n_; ++p) {
+    xy[2 * p] = system_.x_cm[p];
+    xy[2 * p + 1] = system_.y_cm[p] + offset;
+  }
+}
+
+void Simulation::velocities(std::vector<double>& xy) const {
+  xy.resize(2 * n_);
+  const double inv_dt = 1.0 / options_.dt_s;
+  const double velocity = drive_.velocity_cm_per_s(time_s());
+  for (std::size_t p = 0; p < dynamic_; ++p) {
+    xy[2 * p] = gx_.r[1][p] * inv_dt;
+    xy[2 * p + 1] = gy_.r[1][p] * inv_dt;
+  }
+  for (std::size_t p = dynamic_; p < n_; ++p) {
+    xy[2 * p] = 0.0;
+    xy[2 * p + 1] = velocity;
+  }
+}
+
+void Simulation::angles(std::vector<double>& out) const {
+  out.assign(n_, 0.0);
+  for (std::size_t p = 0; p < dynamic_; ++p) out[p] = ga_.r[0][p];
+}
+
+void Simulation::spins(std::vector<double>& out) const {
+  out.assign(n_, 0.0);
+  const double inv_dt = 1.0 / options_.dt_s;
+  for (std::size_t p = 0; p < dynamic_; ++p) out[p] = ga_.r[1][p] * inv_dt;
+}
+
+void Simulation::contactForces(std::vector<double>& xy) const {
+  xy.resize(2 * n_);
+  for (std::size_t p = 0; p < n_; ++p) {
+    xy[2 * p] = fx_[p];
+    xy[2 * p + 1] = fy_[p];
+  }
+}
+
+double Simulation::meanKineticEnergyPerDynamic_erg() const {
+  if (dynamic_ == 0) return 0.0;
+  const Energies e = energies();
+  return (e.kinetic_translational_erg + e.kinetic_rotational_erg) / static_cast<double>(dynamic_);
+}
+
+Energies Simulation::energies() const {
+  Energies e;
+  const double inv_dt = 1.0 / options_.dt_s;
+  for (std::size_t p = 0; p < dynamic_; ++p) {
+    const double vx = gx_.r[1][p] * inv_dt, vy = gy_.r[1][p] * inv_dt, w = ga_.r[1][p] * inv_dt;
+    const double m = system_.mass_g[p];
+    e.kinetic_translational_erg += 0.5 * m * (vx * vx + vy * vy);
+    e.kinetic_rotational_erg += w * w / system_.inv_inertia_per_g_cm2[p];
+    e.potential_gravitational_erg += m * options_.g_cm_per_s2 * gy_.r[0][p];
+  }
+  e.kinetic_rotational_erg *= 0.5;
+  // Elastic energy of the contacts at the current (corrected) positions.
+  const double offset = drive_.offset_cm(time_s());
+  auto at = [&](std::uint32_t p, double& x, double& y) {
+    if (p < dynamic_) {
+      x = gx_.r[0][p];
+      y = gy_.r[0][p];
+    } else {
+      x = system_.x_cm[p];
+      y = system_.y_cm[p] + offset;
+    }
+  };
+  for (std::size_t k = 0; k < neighbors_.pairCount(); ++k) {
+    const std::uint32_t i = neighbors_.first()[k], j = neighbors_.second()[k];
+    double xi, yi, xj, yj;
+    at(i, xi, yi);
+    at(j, xj, yj);
+    const double overlap =
+        system_.radius_cm[i] + system_.radius_cm[j] - std::hypot(xi - xj, yi - yj);
+    if (overlap > 0.0)
+      e.potential_elastic_erg += 0.5 * options_.law.stiffness_g_per_s2 * overlap * overlap;
+  }
+  return e;
+}
+
+}  // namespace shakebox

@@ -1,0 +1,101 @@
+#pragma once
+// One MD system advancing in time: Gear predictor–corrector on x, y and the
+// angle of every dynamic particle, walls moving with the box, the contact law
+// over a Verlet pair list, gravity. No allocation inside step() once the pair
+// list has reached its working size; results are the same on any thread count.
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "core/contact.h"
+#include "core/drive.h"
+#include "core/gear.h"
+#include "core/neighbor.h"
+#include "core/system.h"
+
+namespace shakebox {
+
+// A run that went physically wrong: NaN, a runaway overlap, an escaped grain.
+// The message says what, where and when.
+class RunFailure : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct SimulationOptions {
+  ContactLaw law;
+  double g_cm_per_s2 = 981.0;
+  double dt_s = 5e-5;
+  DriveSpec drive;
+  double max_overlap_ratio = 0.5;
+  double skin_cm = 0.2;
+  int threads = 1;
+  // Preparation only: a drag −m·drag·v (and −I·drag·Ω) that keeps grains
+  // falling into place slow enough to land without runaway overlaps. Zero in
+  // every measured run.
+  double drag_per_s = 0.0;
+  GearCoefficients gear = GearCoefficients::velocityDependent();
+};
+
+struct Energies {
+  double kinetic_translational_erg = 0, kinetic_rotational_erg = 0;
+  double potential_gravitational_erg = 0, potential_elastic_erg = 0;
+};
+
+class Simulation {
+ public:
+  Simulation(const System& system, const SimulationOptions& options);
+
+  // Advances one Δt. Throws RunFailure when the state has gone bad.
+  void step();
+  // Restarts the clock at t = 0 with another drive (after settling): the
+  // state is kept, the box is at its rest position at φ = 0.
+  void restartClock(const DriveSpec& drive);
+  void setDrag(double drag_per_s) { options_.drag_per_s = drag_per_s; }
+
+  std::int64_t stepCount() const { return step_; }
+  double time_s() const { return static_cast<double>(step_) * options_.dt_s; }
+  const Drive& drive() const { return drive_; }
+  const System& system() const { return system_; }
+  std::size_t size() const { return system_.size(); }
+
+  // Current state of all particles in id order, lab frame, interleaved x,y.
+  void positions(std::vector<double>& xy) const;
+  void velocities(std::vector<double>& xy) const;
+  void angles(std::vector<double>& out) const;
+  void spins(std::vector<double>& out) const;
+  // Total contact force on each particle (gravity excluded), from the last
+  // force evaluation (at the predicted state of the last step).
+  void contactForces(std::vector<double>& xy) const;
+  Energies energies() const;
+  double meanKineticEnergyPerDynamic_erg() const;
+  // Largest ξ / min(R_i, R_j) seen in the last force evaluation.
+  double maxOverlapRatio() const { return max_overlap_ratio_; }
+  const NeighborList& neighbors() const { return neighbors_; }
+  // Throws RunFailure when any dynamic particle is NaN or has left the box.
+  void checkState() const;
+
+ private:
+  void loadCurrent(double t_s);
+  void computeForces();
+  std::string describe(std::size_t p) const;
+
+  System system_;
+  SimulationOptions options_;
+  Drive drive_;
+  std::int64_t step_ = 0;
+  std::size_t n_ = 0, dynamic_ = 0;
+  GearState gx_, gy_, ga_;
+  // Current (predicted) state of all particles for the force evaluation.
+  std::vector<double> px_, py_, pvx_, pvy_, pw_;
+  std::vector<double> fx_, fy_, torque_;
+  std::vector<double> ax_, ay_, alpha_;
+  std::vector<double> pair_fx_, pair_fy_, pair_ti_, pair_tj_, pair_overlap_;
+  std::vector<double> inv_meff_wall_;
+  NeighborList neighbors_;
+  double max_overlap_ratio_ = 0.0;
+  std::uint32_t worst_pair_ = 0;
+};
+
+}  // namespace shakebox

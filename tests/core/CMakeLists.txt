@@ -1,0 +1,3 @@
+shakebox_test(core_tests
+  SOURCES contact_test.cpp collision_test.cpp gear_test.cpp config_test.cpp initial_csv_test.cpp
+  LIBS shakebox::core)

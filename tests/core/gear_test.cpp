@@ -1,0 +1,87 @@
+// Gear's predictor–corrector on oscillators with exact solutions: the error,
+// and the order at which it falls with Δt.
+#include "core/gear.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace shakebox {
+namespace {
+
+// x'' = −ω² x − γ x', x(0) = 1, x'(0) = 0, integrated to T; returns |x − exact|.
+double oscillatorError(double dt, double gamma, const GearCoefficients& c) {
+  const double w0 = 2.0 * M_PI, T = 2.0;
+  GearState s;
+  s.resize(1);
+  auto accel = [&](double x, double v) { return -w0 * w0 * x - gamma * v; };
+  s.r[0][0] = 1.0;
+  s.r[1][0] = 0.0;
+  s.r[2][0] = 0.5 * dt * dt * accel(1.0, 0.0);
+  // Exact higher derivatives at t = 0 keep the start-up error out of the
+  // measurement: x''' = −ω² x' − γ x'' and so on.
+  double d[6] = {1.0, 0.0, accel(1.0, 0.0), 0, 0, 0};
+  for (int k = 3; k < 6; ++k) d[k] = -w0 * w0 * d[k - 2] - gamma * d[k - 1];
+  double scale = dt * dt / 2.0;
+  for (int k = 3; k < 6; ++k) {
+    scale *= dt / k;
+    s.r[k][0] = d[k] * scale;
+  }
+  const auto steps = static_cast<long>(std::llround(T / dt));
+  for (long n = 0; n < steps; ++n) {
+    gearPredict(s);
+    const double a = accel(s.r[0][0], s.r[1][0] / dt);
+    gearCorrect(s, &a, dt, c);
+  }
+  const double beta = 0.5 * gamma, w = std::sqrt(w0 * w0 - beta * beta);
+  const double exact = std::exp(-beta * T) * (std::cos(w * T) + beta / w * std::sin(w * T));
+  return std::fabs(s.r[0][0] - exact);
+}
+
+double order(double gamma, const GearCoefficients& c) {
+  // dt = 1e-2 and 5e-3 (60–120 steps per period): far from round-off.
+  return std::log2(oscillatorError(1e-2, gamma, c) / oscillatorError(5e-3, gamma, c));
+}
+
+TEST(Gear, HarmonicOscillatorIsAccurate) {
+  EXPECT_LT(oscillatorError(1e-3, 0.0, GearCoefficients::velocityDependent()), 1e-10);
+}
+
+TEST(Gear, DampedOscillatorIsAccurate) {
+  EXPECT_LT(oscillatorError(1e-3, 1.5, GearCoefficients::velocityDependent()), 1e-10);
+}
+
+TEST(Gear, VelocityDependentSetIsFifthOrder) {
+  const auto c = GearCoefficients::velocityDependent();
+  const double harmonic = order(0.0, c), damped = order(1.5, c);
+  std::printf("global order, c0 = 3/16: harmonic %.2f, damped %.2f\n", harmonic, damped);
+  EXPECT_NEAR(harmonic, 5.0, 0.3);
+  EXPECT_NEAR(damped, 5.0, 0.3);
+}
+
+TEST(Gear, PositionOnlySetIsSeventhOrderWithoutDamping) {
+  // c0 = 3/20 cancels one more error term when the force depends on
+  // position only; with damping it falls back to fifth order.
+  const auto c = GearCoefficients::positionOnly();
+  const double harmonic = order(0.0, c), damped = order(1.5, c);
+  std::printf("global order, c0 = 3/20: harmonic %.2f, damped %.2f\n", harmonic, damped);
+  EXPECT_NEAR(harmonic, 7.0, 0.4);
+  EXPECT_NEAR(damped, 5.0, 0.3);
+}
+
+TEST(Gear, SetsAgreeWithinFactorTwoOnDampedOscillator) {
+  // VALIDATION.md asks for the comparison on a damped oscillator. Measured:
+  // both sets are fifth order there and c0 = 3/20 is not worse (about 0.65x
+  // the error of 3/16 at γ = 1.5/s). SPEC §3 names 3/16 and the engine keeps
+  // it; the comparison is reported, not hidden.
+  for (double dt : {1e-2, 5e-3}) {
+    const double e316 = oscillatorError(dt, 1.5, GearCoefficients::velocityDependent());
+    const double e320 = oscillatorError(dt, 1.5, GearCoefficients::positionOnly());
+    std::printf("damped, dt = %g: error c0 = 3/16 %.3g, c0 = 3/20 %.3g\n", dt, e316, e320);
+    EXPECT_LT(e320 / e316, 2.0);
+    EXPECT_GT(e320 / e316, 0.25);
+  }
+}
+
+}  // namespace
+}  // namespace shakebox

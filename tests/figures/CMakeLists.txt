@@ -1,0 +1,1 @@
+# figure regression tests arrive with the figures pipeline

@@ -1,0 +1,147 @@
+#include "traj/hdf5_util.h"
+
+#include "traj/error.h"
+
+namespace shakebox::traj::h5 {
+
+void Handle::reset() {
+  if (id_ < 0) return;
+  switch (H5Iget_type(id_)) {
+    case H5I_FILE: H5Fclose(id_); break;
+    case H5I_GROUP: H5Gclose(id_); break;
+    case H5I_DATASET: H5Dclose(id_); break;
+    case H5I_DATASPACE: H5Sclose(id_); break;
+    case H5I_DATATYPE: H5Tclose(id_); break;
+    case H5I_ATTR: H5Aclose(id_); break;
+    case H5I_GENPROP_LST: H5Pclose(id_); break;
+    default: break;
+  }
+  id_ = H5I_INVALID_HID;
+}
+
+hid_t check(hid_t id, const std::string& file, const std::string& what) {
+  if (id < 0) throw Error(file + ": " + what);
+  return id;
+}
+
+void check(herr_t status, const std::string& file, const std::string& what) {
+  if (status < 0) throw Error(file + ": " + what);
+}
+
+QuietErrors::QuietErrors() {
+  H5Eget_auto2(H5E_DEFAULT, &func_, &data_);
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+}
+
+QuietErrors::~QuietErrors() { H5Eset_auto2(H5E_DEFAULT, func_, data_); }
+
+bool exists(hid_t file, const std::string& path) {
+  // H5Lexists must be asked one link at a time, parent first.
+  std::size_t pos = 1;
+  while (pos <= path.size()) {
+    std::size_t next = path.find('/', pos);
+    if (next == std::string::npos) next = path.size();
+    const std::string prefix = path.substr(0, next);
+    if (H5Lexists(file, prefix.c_str(), H5P_DEFAULT) <= 0) return false;
+    pos = next + 1;
+  }
+  return true;
+}
+
+namespace {
+Handle stringType(std::size_t length) {
+  Handle type(H5Tcopy(H5T_C_S1));
+  H5Tset_size(type.get(), length == 0 ? 1 : length);
+  H5Tset_strpad(type.get(), H5T_STR_NULLTERM);
+  H5Tset_cset(type.get(), H5T_CSET_UTF8);
+  return type;
+}
+}  // namespace
+
+void writeStringAttribute(hid_t object, const char* name, const std::string& value) {
+  Handle type = stringType(value.size() + 1);
+  Handle space(H5Screate(H5S_SCALAR));
+  Handle attr(H5Acreate2(object, name, type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT));
+  if (!attr.valid()) throw Error(std::string("cannot create attribute ") + name);
+  H5Awrite(attr.get(), type.get(), value.c_str());
+}
+
+void writeStringArrayAttribute(hid_t object, const char* name,
+                               const std::vector<std::string>& values) {
+  std::size_t width = 1;
+  for (const auto& v : values) width = std::max(width, v.size() + 1);
+  std::vector<char> buffer(width * values.size(), '\0');
+  for (std::size_t i = 0; i < values.size(); ++i) values[i].copy(&buffer[i * width], width - 1);
+  Handle type = stringType(width);
+  hsize_t n = values.size();
+  Handle space(H5Screate_simple(1, &n, nullptr));
+  Handle attr(H5Acreate2(object, name, type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT));
+  if (!attr.valid()) throw Error(std::string("cannot create attribute ") + name);
+  H5Awrite(attr.get(), type.get(), buffer.data());
+}
+
+void writeIntArrayAttribute(hid_t object, const char* name, const std::vector<int>& values) {
+  hsize_t n = values.size();
+  Handle space(H5Screate_simple(1, &n, nullptr));
+  Handle attr(H5Acreate2(object, name, H5T_NATIVE_INT, space.get(), H5P_DEFAULT, H5P_DEFAULT));
+  if (!attr.valid()) throw Error(std::string("cannot create attribute ") + name);
+  H5Awrite(attr.get(), H5T_NATIVE_INT, values.data());
+}
+
+void writeIntAttribute(hid_t object, const char* name, int value) {
+  Handle space(H5Screate(H5S_SCALAR));
+  Handle attr(H5Acreate2(object, name, H5T_NATIVE_INT, space.get(), H5P_DEFAULT, H5P_DEFAULT));
+  if (!attr.valid()) throw Error(std::string("cannot create attribute ") + name);
+  H5Awrite(attr.get(), H5T_NATIVE_INT, &value);
+}
+
+std::string readStringAttribute(hid_t object, const char* name) {
+  QuietErrors quiet;
+  if (H5Aexists(object, name) <= 0) return {};
+  Handle attr(H5Aopen(object, name, H5P_DEFAULT));
+  Handle type(H5Aget_type(attr.get()));
+  if (H5Tget_class(type.get()) != H5T_STRING) return {};
+  if (H5Tis_variable_str(type.get()) > 0) {
+    char* text = nullptr;
+    Handle memtype = stringType(0);
+    H5Tset_size(memtype.get(), H5T_VARIABLE);
+    if (H5Aread(attr.get(), memtype.get(), &text) < 0 || text == nullptr) return {};
+    std::string result(text);
+    H5free_memory(text);
+    return result;
+  }
+  const std::size_t size = H5Tget_size(type.get());
+  std::string buffer(size + 1, '\0');
+  Handle memtype = stringType(size + 1);
+  if (H5Aread(attr.get(), memtype.get(), buffer.data()) < 0) return {};
+  buffer.resize(buffer.find('\0'));
+  return buffer;
+}
+
+void writeScalarString(hid_t parent, const char* name, const std::string& value) {
+  Handle type = stringType(value.size() + 1);
+  Handle space(H5Screate(H5S_SCALAR));
+  Handle set(H5Dcreate2(parent, name, type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT,
+                        H5P_DEFAULT));
+  if (!set.valid()) throw Error(std::string("cannot create dataset ") + name);
+  H5Dwrite(set.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, value.c_str());
+}
+
+void writeScalarDouble(hid_t parent, const char* name, double value, const char* unit) {
+  Handle space(H5Screate(H5S_SCALAR));
+  Handle set(H5Dcreate2(parent, name, H5T_NATIVE_DOUBLE, space.get(), H5P_DEFAULT, H5P_DEFAULT,
+                        H5P_DEFAULT));
+  if (!set.valid()) throw Error(std::string("cannot create dataset ") + name);
+  H5Dwrite(set.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, &value);
+  if (unit != nullptr) writeStringAttribute(set.get(), "unit", unit);
+}
+
+void writeScalarInt64(hid_t parent, const char* name, std::int64_t value) {
+  Handle space(H5Screate(H5S_SCALAR));
+  Handle set(H5Dcreate2(parent, name, H5T_NATIVE_INT64, space.get(), H5P_DEFAULT, H5P_DEFAULT,
+                        H5P_DEFAULT));
+  if (!set.valid()) throw Error(std::string("cannot create dataset ") + name);
+  H5Dwrite(set.get(), H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, &value);
+}
+
+}  // namespace shakebox::traj::h5

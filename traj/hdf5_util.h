@@ -1,0 +1,73 @@
+#pragma once
+// Small RAII helpers over the HDF5 C API, private to the traj target.
+#include <hdf5.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace shakebox::traj::h5 {
+
+// Owns one HDF5 identifier and closes it with the right H5*close.
+class Handle {
+ public:
+  Handle() = default;
+  explicit Handle(hid_t id) : id_(id) {}
+  ~Handle() { reset(); }
+  Handle(const Handle&) = delete;
+  Handle& operator=(const Handle&) = delete;
+  Handle(Handle&& other) noexcept : id_(other.id_) { other.id_ = H5I_INVALID_HID; }
+  Handle& operator=(Handle&& other) noexcept {
+    if (this != &other) {
+      reset();
+      id_ = other.id_;
+      other.id_ = H5I_INVALID_HID;
+    }
+    return *this;
+  }
+  hid_t get() const { return id_; }
+  bool valid() const { return id_ >= 0; }
+  void reset();
+  // Gives up ownership without closing (after an explicit H5*close).
+  hid_t release() {
+    hid_t id = id_;
+    id_ = H5I_INVALID_HID;
+    return id;
+  }
+
+ private:
+  hid_t id_ = H5I_INVALID_HID;
+};
+
+// Throws traj::Error("<file>: <what>") when id < 0.
+hid_t check(hid_t id, const std::string& file, const std::string& what);
+void check(herr_t status, const std::string& file, const std::string& what);
+
+// Silences HDF5's own error printing for the lifetime of the object; our
+// messages say what went wrong instead.
+class QuietErrors {
+ public:
+  QuietErrors();
+  ~QuietErrors();
+  QuietErrors(const QuietErrors&) = delete;
+  QuietErrors& operator=(const QuietErrors&) = delete;
+
+ private:
+  H5E_auto2_t func_ = nullptr;
+  void* data_ = nullptr;
+};
+
+bool exists(hid_t file, const std::string& path);
+
+void writeStringAttribute(hid_t object, const char* name, const std::string& value);
+void writeStringArrayAttribute(hid_t object, const char* name,
+                               const std::vector<std::string>& values);
+void writeIntArrayAttribute(hid_t object, const char* name, const std::vector<int>& values);
+void writeIntAttribute(hid_t object, const char* name, int value);
+std::string readStringAttribute(hid_t object, const char* name);  // "" when absent
+
+void writeScalarString(hid_t parent, const char* name, const std::string& value);
+void writeScalarDouble(hid_t parent, const char* name, double value, const char* unit);
+void writeScalarInt64(hid_t parent, const char* name, std::int64_t value);
+
+}  // namespace shakebox::traj::h5

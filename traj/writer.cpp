@@ -1,0 +1,259 @@
+#include "traj/writer.h"
+
+#include <array>
+#include <cmath>
+#include <vector>
+
+#include "shakebox/version.h"
+#include "traj/hdf5_util.h"
+
+namespace shakebox::traj {
+
+namespace {
+
+using h5::Handle;
+
+// One H5MD time-dependent group: step, time and value grow by one sample per
+// append. `shape` is the shape of one sample's value (empty = scalar).
+class TimeSeries {
+ public:
+  TimeSeries() = default;
+  TimeSeries(hid_t file, const std::string& file_path, const char* group_path,
+             std::vector<hsize_t> shape, const char* unit)
+      : shape_(std::move(shape)), file_path_(file_path) {
+    Handle lcpl(H5Pcreate(H5P_LINK_CREATE));
+    H5Pset_create_intermediate_group(lcpl.get(), 1);
+    group_ = Handle(h5::check(H5Gcreate2(file, group_path, lcpl.get(), H5P_DEFAULT, H5P_DEFAULT),
+                              file_path, std::string("cannot create group ") + group_path));
+    step_ = create("step", H5T_NATIVE_INT64, {}, 512);
+    time_ = create("time", H5T_NATIVE_DOUBLE, {}, 512);
+    h5::writeStringAttribute(time_.get(), "unit", "s");
+    // Big per-particle samples are chunked one sample a chunk; small ones in runs.
+    hsize_t per_sample = 1;
+    for (hsize_t d : shape_) per_sample *= d;
+    value_ = create("value", H5T_NATIVE_DOUBLE, shape_, per_sample > 64 ? 1 : 512);
+    if (unit != nullptr) h5::writeStringAttribute(value_.get(), "unit", unit);
+    per_sample_ = per_sample;
+  }
+
+  void append(std::int64_t step, double time_s, const double* values) {
+    // The value first and the step last: a reader counts samples by `step`,
+    // so a sample cut short by a kill is not counted.
+    extendAndWrite(value_, H5T_NATIVE_DOUBLE, shape_, values);
+    extendAndWrite(time_, H5T_NATIVE_DOUBLE, {}, &time_s);
+    extendAndWrite(step_, H5T_NATIVE_INT64, {}, &step);
+    ++count_;
+  }
+
+  std::size_t perSample() const { return per_sample_; }
+
+ private:
+  Handle create(const char* name, hid_t type, const std::vector<hsize_t>& sample_shape,
+                hsize_t chunk_samples) {
+    std::vector<hsize_t> dims{0}, max_dims{H5S_UNLIMITED}, chunk{chunk_samples};
+    for (hsize_t d : sample_shape) {
+      dims.push_back(d);
+      max_dims.push_back(d);
+      chunk.push_back(d);
+    }
+    Handle space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), max_dims.data()));
+    Handle dcpl(H5Pcreate(H5P_DATASET_CREATE));
+    H5Pset_chunk(dcpl.get(), static_cast<int>(chunk.size()), chunk.data());
+    return Handle(h5::check(
+        H5Dcreate2(group_.get(), name, type, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
+        file_path_, std::string("cannot create dataset ") + name));
+  }
+
+  void extendAndWrite(const Handle& set, hid_t type, const std::vector<hsize_t>& sample_shape,
+                      const void* data) {
+    std::vector<hsize_t> dims{count_ + 1}, start{count_}, count{1};
+    for (hsize_t d : sample_shape) {
+      dims.push_back(d);
+      start.push_back(0);
+      count.push_back(d);
+    }
+    h5::check(H5Dset_extent(set.get(), dims.data()), file_path_, "cannot extend a dataset");
+    Handle file_space(H5Dget_space(set.get()));
+    H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start.data(), nullptr, count.data(),
+                        nullptr);
+    Handle mem_space(H5Screate_simple(static_cast<int>(count.size()), count.data(), nullptr));
+    h5::check(H5Dwrite(set.get(), type, mem_space.get(), file_space.get(), H5P_DEFAULT, data),
+              file_path_, "cannot write a frame (disk full?)");
+  }
+
+  Handle group_, step_, time_, value_;
+  std::vector<hsize_t> shape_;
+  std::string file_path_;
+  hsize_t count_ = 0;
+  std::size_t per_sample_ = 1;
+};
+
+template <typename T>
+void writeArray(hid_t parent, const char* name, hid_t type, std::span<const T> values,
+                const char* unit, const std::string& file_path) {
+  hsize_t n = values.size();
+  Handle space(H5Screate_simple(1, &n, nullptr));
+  Handle set(h5::check(
+      H5Dcreate2(parent, name, type, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+      file_path, std::string("cannot create dataset ") + name));
+  if (n > 0) H5Dwrite(set.get(), type, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data());
+  if (unit != nullptr) h5::writeStringAttribute(set.get(), "unit", unit);
+}
+
+}  // namespace
+
+struct Writer::Impl {
+  std::string path;
+  WriterSetup setup;
+  std::size_t particles = 0;
+  Handle file;
+  TimeSeries position, velocity, angle, omega, force;
+  TimeSeries box_offset, box_velocity, drive_phase, drive_frequency;
+  TimeSeries intruder_position, intruder_velocity, kinetic, potential;
+  std::vector<double> frame_times;
+  std::size_t frames = 0;
+  bool closed = false;
+};
+
+Writer::Writer(const std::string& path, const WriterSetup& setup) : impl_(new Impl) {
+  Impl& w = *impl_;
+  w.path = path;
+  w.setup = setup;
+  w.particles = setup.radius_cm.size();
+  if (setup.mass_g.size() != w.particles || setup.species.size() != w.particles)
+    throw Error(path + ": radius, mass and species must have one entry per particle");
+
+  h5::QuietErrors quiet;
+  // SWMR needs the latest file format; it keeps the file readable whatever
+  // moment the writer dies at.
+  Handle fapl(H5Pcreate(H5P_FILE_ACCESS));
+  H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_LATEST, H5F_LIBVER_LATEST);
+  w.file = Handle(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()));
+  if (!w.file.valid())
+    throw Error(path + ": cannot create the trajectory file (is the folder writable?)");
+  const hid_t f = w.file.get();
+
+  {
+    Handle h5md(H5Gcreate2(f, "/h5md", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
+    h5::writeIntArrayAttribute(h5md.get(), "version", {1, 1});
+    Handle author(H5Gcreate2(h5md.get(), "author", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
+    h5::writeStringAttribute(author.get(), "name", setup.author);
+    Handle creator(H5Gcreate2(h5md.get(), "creator", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
+    h5::writeStringAttribute(creator.get(), "name", "shakebox");
+    h5::writeStringAttribute(creator.get(), "version",
+                             std::string(kVersion) + " (" + kGitVersion + ")");
+  }
+  const std::vector<hsize_t> vec{w.particles, 2}, scal{w.particles};
+  w.position = TimeSeries(f, path, path::kPosition, vec, "cm");
+  {
+    Handle particles(H5Gopen2(f, path::kParticles, H5P_DEFAULT));
+    Handle box(H5Gcreate2(particles.get(), "box", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
+    h5::writeIntAttribute(box.get(), "dimension", 2);
+    h5::writeStringArrayAttribute(box.get(), "boundary", {"none", "none"});
+    const std::array<double, 2> edges{setup.box_width_cm, setup.wall_height_cm};
+    writeArray<double>(box.get(), "edges", H5T_NATIVE_DOUBLE, edges, "cm", path);
+    writeArray<double>(particles.get(), "radius", H5T_NATIVE_DOUBLE, setup.radius_cm, "cm", path);
+    writeArray<double>(particles.get(), "mass", H5T_NATIVE_DOUBLE, setup.mass_g, "g", path);
+    writeArray<std::int32_t>(particles.get(), "species", H5T_NATIVE_INT32, setup.species,
+                             nullptr, path);
+    std::vector<std::int64_t> ids(w.particles);
+    for (std::size_t i = 0; i < ids.size(); ++i) ids[i] = static_cast<std::int64_t>(i);
+    writeArray<std::int64_t>(particles.get(), "id", H5T_NATIVE_INT64, ids, nullptr, path);
+  }
+  w.velocity = TimeSeries(f, path, path::kVelocity, vec, "cm s-1");
+  w.angle = TimeSeries(f, path, path::kAngle, scal, "rad");
+  w.omega = TimeSeries(f, path, path::kOmega, scal, "rad s-1");
+  if (setup.forces) w.force = TimeSeries(f, path, path::kForce, vec, "dyn");
+  w.box_offset = TimeSeries(f, path, path::kBoxOffset, {}, "cm");
+  w.box_velocity = TimeSeries(f, path, path::kBoxVelocity, {}, "cm s-1");
+  w.drive_phase = TimeSeries(f, path, path::kDrivePhase, {}, "rad");
+  w.drive_frequency = TimeSeries(f, path, path::kDriveFrequency, {}, "Hz");
+  if (setup.intruder_track) {
+    w.intruder_position = TimeSeries(f, path, path::kIntruderPosition, {2}, "cm");
+    w.intruder_velocity = TimeSeries(f, path, path::kIntruderVelocity, {2}, "cm s-1");
+  }
+  w.kinetic = TimeSeries(f, path, path::kKineticEnergy, {2}, "erg");
+  w.potential = TimeSeries(f, path, path::kPotentialEnergy, {2}, "erg");
+  {
+    Handle params(H5Gcreate2(f, path::kParameters, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
+    h5::writeScalarString(params.get(), "config", setup.config_toml);
+    h5::writeScalarInt64(params.get(), "seed", static_cast<std::int64_t>(setup.seed));
+    h5::writeScalarString(params.get(), "build_flags", kBuildFlags);
+    h5::writeScalarInt64(params.get(), "frames_per_period", setup.frames_per_period);
+    h5::writeScalarDouble(params.get(), "frame_interval_s", setup.frame_interval_s, "s");
+    h5::writeScalarDouble(params.get(), "dt_s", setup.dt_s, "s");
+  }
+  h5::check(H5Fstart_swmr_write(f), path, "cannot switch the file to SWMR mode");
+}
+
+Writer::~Writer() {
+  try {
+    close();
+  } catch (...) {
+    // A destructor must not throw; close() reports errors when called directly.
+  }
+}
+
+void Writer::appendFrame(const Frame& frame) {
+  Impl& w = *impl_;
+  if (w.closed) throw Error(w.path + ": appendFrame after close");
+  const std::size_t n = w.particles;
+  if (frame.position_cm.size() != 2 * n || frame.velocity_cm_per_s.size() != 2 * n ||
+      frame.angle_rad.size() != n || frame.omega_rad_per_s.size() != n ||
+      (w.setup.forces && frame.force_dyn.size() != 2 * n))
+    throw Error(w.path + ": frame arrays do not match the particle count");
+  const auto s = frame.step;
+  const double t = frame.time_s;
+  w.position.append(s, t, frame.position_cm.data());
+  w.velocity.append(s, t, frame.velocity_cm_per_s.data());
+  w.angle.append(s, t, frame.angle_rad.data());
+  w.omega.append(s, t, frame.omega_rad_per_s.data());
+  if (w.setup.forces) w.force.append(s, t, frame.force_dyn.data());
+  w.box_offset.append(s, t, &frame.box_offset_cm);
+  w.box_velocity.append(s, t, &frame.box_velocity_cm_per_s);
+  w.drive_phase.append(s, t, &frame.drive_phase_rad);
+  w.drive_frequency.append(s, t, &frame.drive_frequency_hz);
+  h5::check(H5Fflush(w.file.get(), H5F_SCOPE_GLOBAL), w.path, "cannot flush a frame");
+  w.frame_times.push_back(t);
+  ++w.frames;
+}
+
+void Writer::appendTrack(const TrackSample& sample) {
+  Impl& w = *impl_;
+  if (w.closed) throw Error(w.path + ": appendTrack after close");
+  if (w.setup.intruder_track) {
+    w.intruder_position.append(sample.step, sample.time_s, sample.intruder_position_cm);
+    w.intruder_velocity.append(sample.step, sample.time_s, sample.intruder_velocity_cm_per_s);
+  }
+  const double kinetic[2] = {sample.kinetic_translational_erg, sample.kinetic_rotational_erg};
+  const double potential[2] = {sample.potential_gravitational_erg, sample.potential_elastic_erg};
+  w.kinetic.append(sample.step, sample.time_s, kinetic);
+  w.potential.append(sample.step, sample.time_s, potential);
+}
+
+std::size_t Writer::framesWritten() const { return impl_->frames; }
+
+void Writer::close() {
+  Impl& w = *impl_;
+  if (w.closed) return;
+  w.closed = true;
+  H5Fflush(w.file.get(), H5F_SCOPE_GLOBAL);
+  w.position = {};
+  w.velocity = {};
+  w.angle = {};
+  w.omega = {};
+  w.force = {};
+  w.box_offset = {};
+  w.box_velocity = {};
+  w.drive_phase = {};
+  w.drive_frequency = {};
+  w.intruder_position = {};
+  w.intruder_velocity = {};
+  w.kinetic = {};
+  w.potential = {};
+  const herr_t status = H5Fclose(w.file.release());
+  if (status < 0) throw Error(w.path + ": cannot close the trajectory file");
+  writeXdmfSidecar(w.path, w.particles, w.frames, w.frame_times);
+}
+
+}  // namespace shakebox::traj

@@ -1,0 +1,81 @@
+#pragma once
+// Writes the H5MD trajectory (traj/layout.h). Each append is flushed to disk;
+// the file is in SWMR mode while open, so a killed writer leaves a file whose
+// complete frames read back.
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+
+#include "traj/error.h"
+#include "traj/layout.h"
+
+namespace shakebox::traj {
+
+struct WriterSetup {
+  // Time-independent particle data, one entry per particle in id order.
+  std::span<const double> radius_cm;
+  std::span<const double> mass_g;
+  std::span<const std::int32_t> species;
+  double box_width_cm = 0.0;
+  double wall_height_cm = 0.0;
+  bool forces = false;            // create /particles/all/force
+  bool intruder_track = false;    // create /observables/intruder_*
+  std::string config_toml;        // the resolved config
+  std::uint64_t seed = 0;
+  int frames_per_period = 0;      // 0 = fixed interval frames
+  double frame_interval_s = 0.0;
+  double dt_s = 0.0;
+  std::string author = "shakebox user";
+};
+
+struct Frame {
+  std::int64_t step = 0;
+  double time_s = 0.0;
+  std::span<const double> position_cm;      // [N][2]
+  std::span<const double> velocity_cm_per_s;  // [N][2]
+  std::span<const double> angle_rad;        // [N]
+  std::span<const double> omega_rad_per_s;  // [N]
+  std::span<const double> force_dyn;        // [N][2], only with setup.forces
+  double box_offset_cm = 0.0;
+  double box_velocity_cm_per_s = 0.0;
+  double drive_phase_rad = 0.0;
+  double drive_frequency_hz = 0.0;
+};
+
+struct TrackSample {
+  std::int64_t step = 0;
+  double time_s = 0.0;
+  double intruder_position_cm[2] = {0.0, 0.0};  // only with setup.intruder_track
+  double intruder_velocity_cm_per_s[2] = {0.0, 0.0};
+  double kinetic_translational_erg = 0.0;
+  double kinetic_rotational_erg = 0.0;
+  double potential_gravitational_erg = 0.0;
+  double potential_elastic_erg = 0.0;
+};
+
+class Writer {
+ public:
+  // Creates (truncates) the file. Throws traj::Error naming the path when it
+  // cannot be written.
+  Writer(const std::string& path, const WriterSetup& setup);
+  ~Writer();  // closes; never throws
+  Writer(const Writer&) = delete;
+  Writer& operator=(const Writer&) = delete;
+
+  void appendFrame(const Frame& frame);
+  void appendTrack(const TrackSample& sample);
+  std::size_t framesWritten() const;
+  // Flushes and closes the file and writes the XDMF sidecar (path with .xmf).
+  void close();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// Writes `<trajectory without .h5>.xmf`, describing the frames for ParaView.
+void writeXdmfSidecar(const std::string& h5_path, std::size_t particles, std::size_t frames,
+                      std::span<const double> frame_times_s);
+
+}  // namespace shakebox::traj
