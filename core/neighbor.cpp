@@ -72,7 +72,7 @@ void NeighborList::build(const double* x, const double* y) {
   }
   double cell = cell_cm_;
   std::size_t nx = 1, ny = 1;
-  if (!ordinary_.empty()) {
+  if (!ordinary_.empty() && std::isfinite(xmax - xmin) && std::isfinite(ymax - ymin)) {
     // A grain flung far away must not make the grid huge: grow the cells
     // until the grid has at most a few cells per particle.
     const std::size_t max_cells = 4 * n + 64;
@@ -83,6 +83,7 @@ void NeighborList::build(const double* x, const double* y) {
       cell *= 2.0;
     }
   }
+  if (!std::isfinite(xmin) || !std::isfinite(ymin)) xmin = ymin = 0.0;  // caller reports NaN
   const std::size_t cells = nx * ny;
   auto cellIndex = [&](double px, double py, std::size_t& cx, std::size_t& cy) {
     const double fx = std::floor((px - xmin) / cell), fy = std::floor((py - ymin) / cell);

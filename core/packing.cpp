@@ -120,6 +120,19 @@ void setContainerFromWalls(System& s, const Config& c) {
   box.y_min_cm = ymin - rmax;
 }
 
+// Bad input, not a run gone bad: a dynamic particle placed outside the walls.
+void checkInside(const System& s, const std::string& source) {
+  const Container& box = s.container;
+  if (!box.present) return;
+  for (std::size_t p = 0; p < s.dynamic; ++p) {
+    const double x = s.x_cm[p], y = s.y_cm[p];
+    if (x < box.x_min_cm || x > box.x_max_cm || y < box.y_min_cm)
+      throw ConfigError(source + ": particle " + std::to_string(p) + " at (" + fmt(x) + ", " +
+                        fmt(y) + ") cm lies outside the box (x in [" + fmt(box.x_min_cm) + ", " +
+                        fmt(box.x_max_cm) + "] cm, y >= " + fmt(box.y_min_cm) + " cm)");
+  }
+}
+
 }  // namespace
 
 double grainMass_g(double radius_cm, const GrainsConfig& grains) {
@@ -127,21 +140,20 @@ double grainMass_g(double radius_cm, const GrainsConfig& grains) {
   return area_factor * radius_cm * radius_cm * grains.density_g_per_cm2;
 }
 
-double defaultWallHeight_cm(const Config& c) {
-  const double mean_r2 = (c.grains.radius_min_cm * c.grains.radius_min_cm +
-                          c.grains.radius_min_cm * c.grains.radius_max_cm +
-                          c.grains.radius_max_cm * c.grains.radius_max_cm) /
-                         3.0;
-  const double area = M_PI * (c.grains.count * mean_r2 + c.intruder.radius_cm * c.intruder.radius_cm);
-  return 3.0 * area / (c.box.width_cm * 0.82);
+double defaultWallHeight_cm(double particle_area_cm2, double width_cm) {
+  return 3.0 * particle_area_cm2 / (width_cm * 0.82);
 }
 
 System buildSystem(const Config& c) {
   System s;
   const double wall_r = c.box.wall_radius_cm;
-  const double height = c.box.wall_height_cm.value_or(defaultWallHeight_cm(c));
   if (!c.initial.csv.empty()) {
     const InitialParticles in = loadInitialCsv(c.initial.csv);
+    double area = 0.0;
+    for (std::size_t p = 0; p < in.size(); ++p)
+      if (in.kind[p] != traj::Species::Wall) area += M_PI * in.radius_cm[p] * in.radius_cm[p];
+    const double height =
+        c.box.wall_height_cm.value_or(defaultWallHeight_cm(area, c.box.width_cm));
     bool has_walls = false;
     for (std::size_t p = 0; p < in.size(); ++p) {
       addParticle(s, in.x_cm[p], in.y_cm[p], in.vx_cm_per_s[p], in.vy_cm_per_s[p],
@@ -150,6 +162,14 @@ System buildSystem(const Config& c) {
     }
     if (!has_walls && c.box.walls) addWalls(s, c.box.width_cm, height, wall_r);
   } else {
+    const double mean_r2 = (c.grains.radius_min_cm * c.grains.radius_min_cm +
+                            c.grains.radius_min_cm * c.grains.radius_max_cm +
+                            c.grains.radius_max_cm * c.grains.radius_max_cm) /
+                           3.0;
+    const double area =
+        M_PI * (c.grains.count * mean_r2 + c.intruder.radius_cm * c.intruder.radius_cm);
+    const double height =
+        c.box.wall_height_cm.value_or(defaultWallHeight_cm(area, c.box.width_cm));
     if (c.box.walls) addWalls(s, c.box.width_cm, height, wall_r);
     const double r_max = c.grains.radius_max_cm;
     const double gap = 0.1 * r_max;
@@ -192,7 +212,7 @@ System buildSystem(const Config& c) {
   partition(s);
   assignMasses(s, c);
   setContainerFromWalls(s, c);
-  if (s.container.present) s.container.width_cm = c.box.width_cm;
+  checkInside(s, c.initial.csv.empty() ? std::string("generated packing") : c.initial.csv);
   return s;
 }
 
@@ -257,6 +277,7 @@ System systemFromTrajectory(const std::string& path, const Config& c) {
     }
   }
   setContainerFromWalls(s, c);
+  checkInside(s, "--from " + path);
   return s;
 }
 

@@ -21,7 +21,8 @@ void checkTimeStep(const System& system, const Config& config);
 
 double grainMass_g(double radius_cm, const GrainsConfig& grains);
 // Side-wall height used when [box] wall_height_cm is not given: 3x the
-// height of the grains packed at density 0.82 (SPEC §4).
-double defaultWallHeight_cm(const Config& config);
+// height of the particles (area π Σ R², all dynamic particles) packed at
+// density 0.82 in the box's width (SPEC §4).
+double defaultWallHeight_cm(double particle_area_cm2, double width_cm);
 
 }  // namespace shakebox

@@ -77,6 +77,9 @@ void Simulation::loadCurrent(double t) {
 
 void Simulation::computeForces() {
   if (neighbors_.needsRebuild(px_.data(), py_.data())) {
+    // A state gone NaN or a grain gone far must stop the run before it
+    // reaches the pair search.
+    checkState();
     neighbors_.build(px_.data(), py_.data());
     const std::size_t pairs = neighbors_.pairCount();
     for (auto* v : {&pair_fx_, &pair_fy_, &pair_ti_, &pair_tj_, &pair_overlap_})

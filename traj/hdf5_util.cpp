@@ -48,6 +48,26 @@ bool exists(hid_t file, const std::string& path) {
   return true;
 }
 
+Handle datasetProps() {
+  Handle dcpl(H5Pcreate(H5P_DATASET_CREATE));
+  H5Pset_obj_track_times(dcpl.get(), 0);
+  return dcpl;
+}
+
+Handle groupProps() {
+  Handle gcpl(H5Pcreate(H5P_GROUP_CREATE));
+  H5Pset_obj_track_times(gcpl.get(), 0);
+  return gcpl;
+}
+
+Handle createGroup(hid_t parent, const char* name) {
+  Handle lcpl(H5Pcreate(H5P_LINK_CREATE));
+  H5Pset_create_intermediate_group(lcpl.get(), 1);
+  Handle group(H5Gcreate2(parent, name, lcpl.get(), groupProps().get(), H5P_DEFAULT));
+  if (!group.valid()) throw Error(std::string("cannot create group ") + name);
+  return group;
+}
+
 namespace {
 Handle stringType(std::size_t length) {
   Handle type(H5Tcopy(H5T_C_S1));
@@ -101,18 +121,15 @@ std::string readStringAttribute(hid_t object, const char* name) {
   Handle attr(H5Aopen(object, name, H5P_DEFAULT));
   Handle type(H5Aget_type(attr.get()));
   if (H5Tget_class(type.get()) != H5T_STRING) return {};
+  Handle memtype(H5Tcopy(type.get()));
   if (H5Tis_variable_str(type.get()) > 0) {
     char* text = nullptr;
-    Handle memtype = stringType(0);
-    H5Tset_size(memtype.get(), H5T_VARIABLE);
     if (H5Aread(attr.get(), memtype.get(), &text) < 0 || text == nullptr) return {};
     std::string result(text);
     H5free_memory(text);
     return result;
   }
-  const std::size_t size = H5Tget_size(type.get());
-  std::string buffer(size + 1, '\0');
-  Handle memtype = stringType(size + 1);
+  std::string buffer(H5Tget_size(type.get()) + 1, '\0');
   if (H5Aread(attr.get(), memtype.get(), buffer.data()) < 0) return {};
   buffer.resize(buffer.find('\0'));
   return buffer;
@@ -121,16 +138,40 @@ std::string readStringAttribute(hid_t object, const char* name) {
 void writeScalarString(hid_t parent, const char* name, const std::string& value) {
   Handle type = stringType(value.size() + 1);
   Handle space(H5Screate(H5S_SCALAR));
-  Handle set(H5Dcreate2(parent, name, type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT,
+  Handle set(H5Dcreate2(parent, name, type.get(), space.get(), H5P_DEFAULT, datasetProps().get(),
                         H5P_DEFAULT));
   if (!set.valid()) throw Error(std::string("cannot create dataset ") + name);
   H5Dwrite(set.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, value.c_str());
 }
 
+std::string readScalarString(hid_t file, const std::string& object) {
+  QuietErrors quiet;
+  if (!exists(file, object)) return {};
+  Handle set(H5Dopen2(file, object.c_str(), H5P_DEFAULT));
+  Handle type(H5Dget_type(set.get()));
+  if (H5Tget_class(type.get()) != H5T_STRING) return {};
+  Handle memtype(H5Tcopy(type.get()));
+  if (H5Tis_variable_str(type.get()) > 0) {
+    char* text = nullptr;
+    if (H5Dread(set.get(), memtype.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, &text) < 0 || !text)
+      return {};
+    std::string result(text);
+    H5free_memory(text);
+    return result;
+  }
+  // Read in the file's own string type (character set and padding), so that
+  // no conversion can fail.
+  std::string buffer(H5Tget_size(type.get()) + 1, '\0');
+  if (H5Dread(set.get(), memtype.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer.data()) < 0)
+    return {};
+  buffer.resize(buffer.find('\0'));
+  return buffer;
+}
+
 void writeScalarDouble(hid_t parent, const char* name, double value, const char* unit) {
   Handle space(H5Screate(H5S_SCALAR));
-  Handle set(H5Dcreate2(parent, name, H5T_NATIVE_DOUBLE, space.get(), H5P_DEFAULT, H5P_DEFAULT,
-                        H5P_DEFAULT));
+  Handle set(H5Dcreate2(parent, name, H5T_NATIVE_DOUBLE, space.get(), H5P_DEFAULT,
+                        datasetProps().get(), H5P_DEFAULT));
   if (!set.valid()) throw Error(std::string("cannot create dataset ") + name);
   H5Dwrite(set.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, &value);
   if (unit != nullptr) writeStringAttribute(set.get(), "unit", unit);
@@ -138,8 +179,8 @@ void writeScalarDouble(hid_t parent, const char* name, double value, const char*
 
 void writeScalarInt64(hid_t parent, const char* name, std::int64_t value) {
   Handle space(H5Screate(H5S_SCALAR));
-  Handle set(H5Dcreate2(parent, name, H5T_NATIVE_INT64, space.get(), H5P_DEFAULT, H5P_DEFAULT,
-                        H5P_DEFAULT));
+  Handle set(H5Dcreate2(parent, name, H5T_NATIVE_INT64, space.get(), H5P_DEFAULT,
+                        datasetProps().get(), H5P_DEFAULT));
   if (!set.valid()) throw Error(std::string("cannot create dataset ") + name);
   H5Dwrite(set.get(), H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, &value);
 }

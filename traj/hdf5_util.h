@@ -59,6 +59,12 @@ class QuietErrors {
 
 bool exists(hid_t file, const std::string& path);
 
+// Creation properties without modification times, so that the same run
+// writes the same bytes.
+Handle datasetProps();
+Handle groupProps();
+Handle createGroup(hid_t parent, const char* name);
+
 void writeStringAttribute(hid_t object, const char* name, const std::string& value);
 void writeStringArrayAttribute(hid_t object, const char* name,
                                const std::vector<std::string>& values);
@@ -67,6 +73,8 @@ void writeIntAttribute(hid_t object, const char* name, int value);
 std::string readStringAttribute(hid_t object, const char* name);  // "" when absent
 
 void writeScalarString(hid_t parent, const char* name, const std::string& value);
+// A scalar string dataset (fixed or variable length); "" when absent.
+std::string readScalarString(hid_t file, const std::string& object);
 void writeScalarDouble(hid_t parent, const char* name, double value, const char* unit);
 void writeScalarInt64(hid_t parent, const char* name, std::int64_t value);
 

@@ -260,20 +260,6 @@ Series Reader::observable(const std::string& group_path) const {
 
 namespace {
 
-std::string readScalarString(hid_t file, const std::string& object) {
-  if (!h5::exists(file, object)) return {};
-  Handle set(H5Dopen2(file, object.c_str(), H5P_DEFAULT));
-  Handle type(H5Dget_type(set.get()));
-  if (H5Tget_class(type.get()) != H5T_STRING || H5Tis_variable_str(type.get()) > 0) return {};
-  const std::size_t size = H5Tget_size(type.get());
-  std::string buffer(size + 1, '\0');
-  Handle mem(H5Tcopy(H5T_C_S1));
-  H5Tset_size(mem.get(), size + 1);
-  if (H5Dread(set.get(), mem.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer.data()) < 0) return {};
-  buffer.resize(buffer.find('\0'));
-  return buffer;
-}
-
 template <typename T>
 T readScalar(hid_t file, const std::string& object, hid_t type, T fallback) {
   if (!h5::exists(file, object)) return fallback;
@@ -287,7 +273,7 @@ T readScalar(hid_t file, const std::string& object, hid_t type, T fallback) {
 
 std::string Reader::configToml() const {
   h5::QuietErrors quiet;
-  return readScalarString(impl_->file.get(), std::string(path::kParameters) + "/config");
+  return h5::readScalarString(impl_->file.get(), std::string(path::kParameters) + "/config");
 }
 std::uint64_t Reader::seed() const {
   h5::QuietErrors quiet;
@@ -296,7 +282,7 @@ std::uint64_t Reader::seed() const {
 }
 std::string Reader::buildFlags() const {
   h5::QuietErrors quiet;
-  return readScalarString(impl_->file.get(),
+  return h5::readScalarString(impl_->file.get(),
                           std::string(path::kParameters) + "/build_flags");
 }
 int Reader::framesPerPeriod() const {

@@ -21,10 +21,7 @@ class TimeSeries {
   TimeSeries(hid_t file, const std::string& file_path, const char* group_path,
              std::vector<hsize_t> shape, const char* unit)
       : shape_(std::move(shape)), file_path_(file_path) {
-    Handle lcpl(H5Pcreate(H5P_LINK_CREATE));
-    H5Pset_create_intermediate_group(lcpl.get(), 1);
-    group_ = Handle(h5::check(H5Gcreate2(file, group_path, lcpl.get(), H5P_DEFAULT, H5P_DEFAULT),
-                              file_path, std::string("cannot create group ") + group_path));
+    group_ = h5::createGroup(file, group_path);
     step_ = create("step", H5T_NATIVE_INT64, {}, 512);
     time_ = create("time", H5T_NATIVE_DOUBLE, {}, 512);
     h5::writeStringAttribute(time_.get(), "unit", "s");
@@ -57,7 +54,7 @@ class TimeSeries {
       chunk.push_back(d);
     }
     Handle space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), max_dims.data()));
-    Handle dcpl(H5Pcreate(H5P_DATASET_CREATE));
+    Handle dcpl = h5::datasetProps();
     H5Pset_chunk(dcpl.get(), static_cast<int>(chunk.size()), chunk.data());
     return Handle(h5::check(
         H5Dcreate2(group_.get(), name, type, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
@@ -94,7 +91,7 @@ void writeArray(hid_t parent, const char* name, hid_t type, std::span<const T> v
   hsize_t n = values.size();
   Handle space(H5Screate_simple(1, &n, nullptr));
   Handle set(h5::check(
-      H5Dcreate2(parent, name, type, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+      H5Dcreate2(parent, name, type, space.get(), H5P_DEFAULT, h5::datasetProps().get(), H5P_DEFAULT),
       file_path, std::string("cannot create dataset ") + name));
   if (n > 0) H5Dwrite(set.get(), type, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data());
   if (unit != nullptr) h5::writeStringAttribute(set.get(), "unit", unit);
@@ -128,26 +125,34 @@ Writer::Writer(const std::string& path, const WriterSetup& setup) : impl_(new Im
   // moment the writer dies at.
   Handle fapl(H5Pcreate(H5P_FILE_ACCESS));
   H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_LATEST, H5F_LIBVER_LATEST);
-  w.file = Handle(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()));
+  // The root group's times too: the same run must give the same bytes.
+  Handle fcpl(H5Pcreate(H5P_FILE_CREATE));
+  H5Pset_obj_track_times(fcpl.get(), 0);
+  w.file = Handle(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.get(), fapl.get()));
   if (!w.file.valid())
     throw Error(path + ": cannot create the trajectory file (is the folder writable?)");
   const hid_t f = w.file.get();
 
   {
-    Handle h5md(H5Gcreate2(f, "/h5md", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
+    Handle h5md = h5::createGroup(f, "/h5md");
     h5::writeIntArrayAttribute(h5md.get(), "version", {1, 1});
-    Handle author(H5Gcreate2(h5md.get(), "author", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
+    Handle author = h5::createGroup(h5md.get(), "author");
     h5::writeStringAttribute(author.get(), "name", setup.author);
-    Handle creator(H5Gcreate2(h5md.get(), "creator", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
+    Handle creator = h5::createGroup(h5md.get(), "creator");
     h5::writeStringAttribute(creator.get(), "name", "shakebox");
     h5::writeStringAttribute(creator.get(), "version",
                              std::string(kVersion) + " (" + kGitVersion + ")");
   }
+  // Parents first, explicitly: intermediate groups made on the fly would
+  // carry creation times.
+  h5::createGroup(f, "/particles");
+  h5::createGroup(f, path::kParticles);
+  h5::createGroup(f, path::kObservables);
   const std::vector<hsize_t> vec{w.particles, 2}, scal{w.particles};
   w.position = TimeSeries(f, path, path::kPosition, vec, "cm");
   {
     Handle particles(H5Gopen2(f, path::kParticles, H5P_DEFAULT));
-    Handle box(H5Gcreate2(particles.get(), "box", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
+    Handle box = h5::createGroup(particles.get(), "box");
     h5::writeIntAttribute(box.get(), "dimension", 2);
     h5::writeStringArrayAttribute(box.get(), "boundary", {"none", "none"});
     const std::array<double, 2> edges{setup.box_width_cm, setup.wall_height_cm};
@@ -175,7 +180,7 @@ Writer::Writer(const std::string& path, const WriterSetup& setup) : impl_(new Im
   w.kinetic = TimeSeries(f, path, path::kKineticEnergy, {2}, "erg");
   w.potential = TimeSeries(f, path, path::kPotentialEnergy, {2}, "erg");
   {
-    Handle params(H5Gcreate2(f, path::kParameters, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
+    Handle params = h5::createGroup(f, path::kParameters);
     h5::writeScalarString(params.get(), "config", setup.config_toml);
     h5::writeScalarInt64(params.get(), "seed", static_cast<std::int64_t>(setup.seed));
     h5::writeScalarString(params.get(), "build_flags", kBuildFlags);

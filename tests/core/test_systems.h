@@ -1,6 +1,7 @@
 #pragma once
 // Small hand-made systems for the engine tests.
 #include <cmath>
+#include <vector>
 
 #include "core/system.h"
 
@@ -12,7 +13,7 @@ struct Body {
   double mass = 0.0;  // 0: paper rule 2πR²ρ with ρ = 1
 };
 
-inline System makeSystem(std::initializer_list<Body> bodies) {
+inline System makeSystem(const std::vector<Body>& bodies) {
   System s;
   for (const Body& b : bodies) {
     if (b.wall) continue;
@@ -42,6 +43,7 @@ inline System makeSystem(std::initializer_list<Body> bodies) {
     s.species.push_back(2);
     const double m = b.mass > 0 ? b.mass : 2.0 * M_PI * b.radius * b.radius;
     s.mass_g.push_back(m);
+    // mass < 0 marks a wall of infinite mass.
     s.inv_mass_per_g.push_back(b.mass < 0 ? 0.0 : 1.0 / m);
     s.inv_inertia_per_g_cm2.push_back(0.0);
   }

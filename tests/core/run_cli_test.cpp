@@ -1,0 +1,219 @@
+// `shakebox run` end to end: determinism, a killed run, bad input and runs
+// that go bad, through the real executable.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include "../common/command.h"
+#include "traj/reader.h"
+
+extern char** environ;
+
+namespace shakebox {
+namespace {
+
+using testing::outputDir;
+using testing::runCommand;
+using testing::shakebox;
+
+std::string writeFile(const std::string& name, const std::string& text) {
+  const std::string path = outputDir() + "/" + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+// A small box that settles and shakes in well under a second.
+const char* kSmall =
+    "[box]\nwidth_cm = 16.0\nfrequency_hz = 3.0\n"
+    "[grains]\ncount = 60\n"
+    "[intruder]\nradius_cm = 2.0\n"
+    "[run]\nsettle_s = 0.5\nduration_s = 0.7\nseed = 7\n"
+    "[output]\nframes_per_period = 4\nforces = true\n";
+
+bool sameBytes(const std::string& a, const std::string& b) {
+  std::ifstream fa(a, std::ios::binary), fb(b, std::ios::binary);
+  const std::string sa((std::istreambuf_iterator<char>(fa)), {});
+  const std::string sb((std::istreambuf_iterator<char>(fb)), {});
+  return !sa.empty() && sa == sb;
+}
+
+TEST(RunCommand, SameConfigAndSeedGiveIdenticalBytes) {
+  const std::string config = writeFile("small.toml", kSmall);
+  const std::string a = outputDir() + "/det_a.h5", b = outputDir() + "/det_b.h5";
+  ASSERT_EQ(runCommand(shakebox() + " run " + config + " -o " + a + " -q").exit_code, 0);
+  ASSERT_EQ(runCommand(shakebox() + " run " + config + " -o " + b + " -q").exit_code, 0);
+  EXPECT_TRUE(sameBytes(a, b));
+  traj::Reader r(a);
+  EXPECT_GE(r.frameCount(), 8u);  // 0.7 s at 3 Hz, 4 frames a period
+}
+
+TEST(RunCommand, OneAndTwoThreadsGiveIdenticalBytes) {
+  const std::string config = writeFile("small_threads.toml", kSmall);
+  const std::string a = outputDir() + "/thr_1.h5", b = outputDir() + "/thr_2.h5";
+  ASSERT_EQ(runCommand(shakebox() + " run " + config + " -o " + a + " -q --threads 1").exit_code, 0);
+  ASSERT_EQ(runCommand(shakebox() + " run " + config + " -o " + b + " -q --threads 2").exit_code, 0);
+  EXPECT_TRUE(sameBytes(a, b));
+}
+
+TEST(RunCommand, SeedChangesThePacking) {
+  const std::string config = writeFile("small_seed.toml", kSmall);
+  const std::string a = outputDir() + "/seed_a.h5", b = outputDir() + "/seed_b.h5";
+  ASSERT_EQ(runCommand(shakebox() + " run " + config + " -o " + a + " -q --set run.duration_s=0").exit_code, 0);
+  ASSERT_EQ(runCommand(shakebox() + " run " + config + " -o " + b +
+                       " -q --set run.duration_s=0 --set run.seed=8")
+                .exit_code,
+            0);
+  EXPECT_NE(traj::Reader(a).radius_cm(), traj::Reader(b).radius_cm());
+}
+
+TEST(RunCommand, StartsFromASavedPacking) {
+  const std::string config = writeFile("small_from.toml", kSmall);
+  const std::string settled = outputDir() + "/from_settled.h5", shaken = outputDir() + "/from_run.h5";
+  ASSERT_EQ(runCommand(shakebox() + " run " + config + " -o " + settled + " -q --set run.duration_s=0")
+                .exit_code,
+            0);
+  const auto r = runCommand(shakebox() + " run " + config + " -o " + shaken + " -q --from " + settled);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("started from"), std::string::npos) << r.output;
+  traj::Reader a(settled), b(shaken);
+  std::vector<double> pa, pb;
+  a.position_cm(a.frameCount() - 1, pa);
+  b.position_cm(0, pb);
+  EXPECT_EQ(pa, pb);  // frame 0 of the new run is the saved state
+  EXPECT_EQ(a.radius_cm(), b.radius_cm());
+}
+
+TEST(RunCommand, KilledRunReadsBackUpToItsLastFrame) {
+  const std::string config = writeFile(
+      "killed.toml",
+      "[box]\nwidth_cm = 20.0\n[grains]\ncount = 120\n[run]\nsettle_s = 0.2\nduration_s = 100.0\n"
+      "[output]\nframes_per_period = 40\n");
+  const std::string path = outputDir() + "/killed.h5";
+  std::filesystem::remove(path);
+  std::string exe = shakebox();
+  std::vector<std::string> args{exe, "run", config, "-o", path, "-q"};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid;
+  ASSERT_EQ(posix_spawn(&pid, exe.c_str(), nullptr, nullptr, argv.data(), environ), 0);
+  std::size_t frames_seen = 0;
+  for (int k = 0; k < 600 && frames_seen < 5; ++k) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    try {
+      frames_seen = traj::Reader(path).frameCount();
+    } catch (const traj::Error&) {
+    }
+  }
+  kill(pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status));
+  ASSERT_GE(frames_seen, 5u) << "the run wrote no frames in 30 s";
+  traj::Reader r(path);
+  EXPECT_GE(r.frameCount(), frames_seen);
+  std::vector<double> xy;
+  r.position_cm(r.frameCount() - 1, xy);
+  for (double v : xy) ASSERT_TRUE(std::isfinite(v));
+  const auto& t = r.frameTime_s();
+  for (std::size_t k = 1; k < t.size(); ++k) EXPECT_GT(t[k], t[k - 1]);
+}
+
+struct BadInput {
+  const char* name;
+  std::string config;
+  std::string extra;
+  int exit_code;
+  const char* message;
+};
+
+class RunCommandRefuses : public ::testing::TestWithParam<BadInput> {};
+
+TEST_P(RunCommandRefuses, WithAClearMessage) {
+  const BadInput& bad = GetParam();
+  writeFile("outside.csv", "5,5,0,0,0,1.0,grain\n-30,5,0,0,0,1.0,grain\n");
+  const std::string config = writeFile(std::string(bad.name) + ".toml", bad.config);
+  const std::string out = outputDir() + "/" + bad.name + ".h5";
+  const auto r = runCommand(shakebox() + " run " + config + " -o " + out + " -q " + bad.extra);
+  EXPECT_EQ(r.exit_code, bad.exit_code) << r.output;
+  EXPECT_NE(r.output.find(bad.message), std::string::npos) << r.output;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    BadInputs, RunCommandRefuses,
+    ::testing::Values(
+        BadInput{"unknown_key", "[box]\nfrequecy_hz = 2.8\n", "", 2, "did you mean 'frequency_hz'"},
+        BadInput{"out_of_range", "[grains]\ncount = 1000000000\n", "", 2, "grains.count"},
+        BadInput{"bad_override", "", "--set box.width_cm=-3", 2, "box.width_cm"},
+        BadInput{"dt_too_large", "[run]\ndt_s = 0.001\n", "", 2, "contact time"},
+        BadInput{"does_not_fit", "[box]\nwall_height_cm = 10.0\n", "", 2, "do not fit"},
+        BadInput{"unreadable_from", "", "--from /nonexistent/settled.h5", 2, "/nonexistent/settled.h5"},
+        BadInput{"not_hdf5_from", "", "--from /etc/hostname", 2, "not an HDF5 file"},
+        BadInput{"outside_box", "[box]\nwidth_cm = 10.0\n[initial]\ncsv = \"outside.csv\"\n", "", 2,
+                 "lies outside the box"}));
+
+TEST(RunCommand, MissingConfigFileIsNamed) {
+  const auto r = runCommand(shakebox() + " run /nonexistent/config.toml -o " + outputDir() + "/x.h5");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("/nonexistent/config.toml"), std::string::npos) << r.output;
+}
+
+TEST(RunCommand, UnwritableOutputIsNamed) {
+  const std::string config = writeFile("unwritable.toml", kSmall);
+  const auto r = runCommand(shakebox() + " run " + config + " -o /nonexistent/out.h5");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("/nonexistent/out.h5"), std::string::npos) << r.output;
+}
+
+// Runs that go bad stop at once, say what happened, and keep their frames.
+struct BadRun {
+  const char* name;
+  const char* csv;
+  const char* config;
+  const char* message;
+};
+
+class RunThatGoesBad : public ::testing::TestWithParam<BadRun> {};
+
+TEST_P(RunThatGoesBad, StopsWithAMessageAndAReadableTrajectory) {
+  const BadRun& bad = GetParam();
+  const std::string csv = writeFile(std::string(bad.name) + ".csv", bad.csv);
+  const std::string config =
+      writeFile(std::string(bad.name) + ".toml",
+                std::string(bad.config) + "\n[initial]\ncsv = \"" + csv + "\"\n");
+  const std::string out = outputDir() + "/" + bad.name + ".h5";
+  const auto r = runCommand(shakebox() + " run " + config + " -o " + out + " -q");
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_NE(r.output.find(bad.message), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(" t = "), std::string::npos) << "says when: " << r.output;
+  traj::Reader reader(out);  // readable
+  EXPECT_GE(reader.frameCount(), 1u);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    BadRuns, RunThatGoesBad,
+    ::testing::Values(
+        BadRun{"runaway_overlap",
+               "-1.5,0,3000,0,0,1.0,grain\n1.5,0,-3000,0,0,1.0,grain\n",
+               "[box]\namplitude_cm = 0.0\nwalls = false\n[gravity]\ng_cm_per_s2 = 0.0\n"
+               "[run]\nsettle_s = 0.0\nduration_s = 0.01\n[output]\nframe_interval_s = 1e-4\n",
+               "runaway overlap"},
+        // 2e5 cm/s covers 10 cm a step: the grain jumps over the wall.
+        BadRun{"escaped_grain", "5,5,0,0,0,1.0,grain\n7,5,200000,0,0,1.0,grain\n",
+               "[box]\nwidth_cm = 10.0\n[run]\nsettle_s = 0.0\nduration_s = 0.1\n",
+               "left the box"},
+        BadRun{"infinite_state", "0,0,1e308,0,0,1.0,grain\n",
+               "[box]\namplitude_cm = 0.0\nwalls = false\n[gravity]\ng_cm_per_s2 = 0.0\n"
+               "[run]\nsettle_s = 0.0\nduration_s = 2.0\n",
+               "NaN or infinite"}));
+
+}  // namespace
+}  // namespace shakebox

@@ -1,0 +1,229 @@
+// The H5MD trajectory: what the writer puts in, the reader gives back, with
+// its layout and units; broken and foreign files give clear errors.
+#include <gtest/gtest.h>
+
+#include <hdf5.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "traj/reader.h"
+#include "traj/writer.h"
+
+namespace shakebox::traj {
+namespace {
+
+std::string out(const std::string& name) { return std::string(SHAKEBOX_TEST_OUTPUT_DIR) + "/" + name; }
+
+// Three particles (grain, intruder, wall), `frames` frames with values that
+// encode particle, frame and component.
+void writeSample(const std::string& path, int frames, bool forces) {
+  const std::vector<double> radius{1.0, 4.0, 1.0}, mass{6.28, 100.5, 6.28};
+  const std::vector<std::int32_t> species{0, 1, 2};
+  WriterSetup setup;
+  setup.radius_cm = radius;
+  setup.mass_g = mass;
+  setup.species = species;
+  setup.box_width_cm = 60.0;
+  setup.wall_height_cm = 180.0;
+  setup.forces = forces;
+  setup.intruder_track = true;
+  setup.config_toml = "[box]\nwidth_cm = 60.0\n";
+  setup.seed = 42;
+  setup.frames_per_period = 4;
+  setup.dt_s = 5e-5;
+  Writer w(path, setup);
+  for (int k = 0; k < frames; ++k) {
+    std::vector<double> pos(6), vel(6), ang(3), om(3), f(6);
+    for (int p = 0; p < 3; ++p) {
+      pos[2 * p] = 100 * k + 10 * p + 0.25;
+      pos[2 * p + 1] = 100 * k + 10 * p + 0.5;
+      vel[2 * p] = -pos[2 * p];
+      vel[2 * p + 1] = -pos[2 * p + 1];
+      ang[p] = 0.1 * k + p;
+      om[p] = -ang[p];
+      f[2 * p] = 1e5 * k + p;
+      f[2 * p + 1] = -1e5 * k - p;
+    }
+    Frame fr;
+    fr.step = 1000 * k;
+    fr.time_s = 0.05 * k;
+    fr.position_cm = pos;
+    fr.velocity_cm_per_s = vel;
+    fr.angle_rad = ang;
+    fr.omega_rad_per_s = om;
+    if (forces) fr.force_dyn = f;
+    fr.box_offset_cm = std::sin(k);
+    fr.box_velocity_cm_per_s = std::cos(k);
+    fr.drive_phase_rad = M_PI / 2 * k;
+    fr.drive_frequency_hz = 2.8;
+    w.appendFrame(fr);
+    TrackSample s;
+    s.step = 1000 * k;
+    s.time_s = 0.05 * k;
+    s.intruder_position_cm[0] = 30;
+    s.intruder_position_cm[1] = 5 + k;
+    s.kinetic_translational_erg = k;
+    s.potential_gravitational_erg = 2 * k;
+    w.appendTrack(s);
+  }
+  w.close();
+}
+
+TEST(Trajectory, ReadsBackWhatWasWritten) {
+  const std::string path = out("roundtrip.h5");
+  writeSample(path, 5, true);
+  Reader r(path);
+  EXPECT_EQ(r.particleCount(), 3u);
+  EXPECT_EQ(r.frameCount(), 5u);
+  EXPECT_EQ(r.radius_cm(), (std::vector<double>{1.0, 4.0, 1.0}));
+  EXPECT_EQ(r.species(), (std::vector<std::int32_t>{0, 1, 2}));
+  EXPECT_EQ(r.id(), (std::vector<std::int64_t>{0, 1, 2}));
+  EXPECT_EQ(r.boxWidth_cm(), 60.0);
+  EXPECT_EQ(r.wallHeight_cm(), 180.0);
+  EXPECT_EQ(r.frameStep()[3], 3000);
+  EXPECT_DOUBLE_EQ(r.frameTime_s()[3], 0.15);
+  EXPECT_EQ(r.seed(), 42u);
+  EXPECT_EQ(r.framesPerPeriod(), 4);
+  EXPECT_EQ(r.dt_s(), 5e-5);
+  EXPECT_EQ(r.configToml(), "[box]\nwidth_cm = 60.0\n");
+  std::vector<double> v;
+  r.position_cm(3, v);
+  EXPECT_EQ(v, (std::vector<double>{300.25, 300.5, 310.25, 310.5, 320.25, 320.5}));
+  r.velocity_cm_per_s(2, v);
+  EXPECT_EQ(v[5], -220.5);
+  r.angle_rad(4, v);
+  EXPECT_DOUBLE_EQ(v[2], 2.4);
+  r.omega_rad_per_s(4, v);
+  EXPECT_DOUBLE_EQ(v[2], -2.4);
+  r.force_dyn(1, v);
+  EXPECT_EQ(v[3], -100001.0);
+  const Series offset = r.observable(path::kBoxOffset);
+  ASSERT_EQ(offset.size(), 5u);
+  EXPECT_EQ(offset.value[2], std::sin(2));
+  EXPECT_EQ(offset.unit, "cm");
+  const Series track = r.observable(path::kIntruderPosition);
+  EXPECT_EQ(track.width, 2u);
+  EXPECT_EQ(track.value[2 * 4 + 1], 9.0);
+  EXPECT_EQ(r.observable(path::kKineticEnergy).unit, "erg");
+  EXPECT_EQ(r.observable(path::kDriveFrequency).unit, "Hz");
+}
+
+TEST(Trajectory, LayoutIsH5md) {
+  const std::string path = out("layout.h5");
+  writeSample(path, 2, false);
+  Reader r(path);
+  for (const char* object : {"/h5md", "/h5md/author", "/h5md/creator", path::kBox,
+                             "/particles/all/position/step", "/particles/all/position/time",
+                             "/particles/all/position/value", path::kRadius, path::kMass,
+                             path::kSpecies, path::kId, path::kBoxOffset, "/parameters/config"})
+    EXPECT_TRUE(r.has(object)) << object;
+  EXPECT_FALSE(r.has(path::kForce));
+  std::vector<double> v;
+  try {
+    r.force_dyn(0, v);
+    FAIL() << "force of a file without forces";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("/particles/all/force"), std::string::npos) << e.what();
+  }
+  // Units and H5MD attributes, read with the plain HDF5 API.
+  hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  auto unitOf = [&](const char* object) {
+    hid_t d = H5Dopen2(f, object, H5P_DEFAULT);
+    hid_t a = H5Aopen(d, "unit", H5P_DEFAULT);
+    hid_t t = H5Aget_type(a);
+    std::string s(H5Tget_size(t), '\0');
+    H5Aread(a, t, s.data());
+    H5Tclose(t);
+    H5Aclose(a);
+    H5Dclose(d);
+    return std::string(s.c_str());
+  };
+  EXPECT_EQ(unitOf("/particles/all/position/value"), "cm");
+  EXPECT_EQ(unitOf("/particles/all/velocity/value"), "cm s-1");
+  EXPECT_EQ(unitOf("/particles/all/position/time"), "s");
+  EXPECT_EQ(unitOf("/particles/all/radius"), "cm");
+  EXPECT_EQ(unitOf("/particles/all/mass"), "g");
+  hid_t h5md = H5Gopen2(f, "/h5md", H5P_DEFAULT);
+  int version[2] = {0, 0};
+  hid_t a = H5Aopen(h5md, "version", H5P_DEFAULT);
+  H5Aread(a, H5T_NATIVE_INT, version);
+  EXPECT_EQ(version[0], 1);
+  EXPECT_EQ(version[1], 1);
+  H5Aclose(a);
+  H5Gclose(h5md);
+  H5Fclose(f);
+  EXPECT_TRUE(std::filesystem::exists(out("layout.xmf")));
+}
+
+TEST(Trajectory, FrameOutOfRangeIsAClearError) {
+  const std::string path = out("range.h5");
+  writeSample(path, 2, false);
+  Reader r(path);
+  std::vector<double> v;
+  try {
+    r.position_cm(2, v);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("frame 2 is out of range"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Trajectory, MissingFileNotHdf5AndForeignHdf5AreClearErrors) {
+  auto message = [](const std::string& path) {
+    try {
+      Reader r(path);
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message(out("does-not-exist.h5")).find("cannot open the file"), std::string::npos);
+  {
+    std::ofstream text(out("text.h5"));
+    text << "x_cm,y_cm\n1,2\n";
+  }
+  EXPECT_NE(message(out("text.h5")).find("not an HDF5 file"), std::string::npos);
+  {
+    hid_t f = H5Fcreate(out("foreign.h5").c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    hid_t g = H5Gcreate2(f, "/something_else", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    H5Gclose(g);
+    H5Fclose(f);
+  }
+  EXPECT_NE(message(out("foreign.h5")).find("missing group /particles/all"), std::string::npos)
+      << message(out("foreign.h5"));
+}
+
+TEST(Trajectory, TruncatedFileIsAClearError) {
+  const std::string path = out("whole.h5");
+  writeSample(path, 5, false);
+  const auto size = std::filesystem::file_size(path);
+  std::filesystem::copy_file(path, out("truncated.h5"),
+                             std::filesystem::copy_options::overwrite_existing);
+  std::filesystem::resize_file(out("truncated.h5"), size / 3);
+  try {
+    Reader r(out("truncated.h5"));
+    std::vector<double> v;
+    for (std::size_t k = 0; k < r.frameCount(); ++k) r.position_cm(k, v);
+    // Reading may succeed only if what is left is consistent; then it must
+    // not claim more frames than were written.
+    EXPECT_LE(r.frameCount(), 5u);
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("truncated.h5"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Trajectory, UnwritablePathIsAClearError) {
+  WriterSetup setup;
+  try {
+    Writer w("/nonexistent-folder/x.h5", setup);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent-folder/x.h5"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace shakebox::traj
