@@ -21,7 +21,7 @@ struct BenchArgs {
   bool json = false;
   long steps = 20000;
   std::string from_path;
-  double settle_s = 3.0;
+  double settle_s = 5.0;
 };
 
 void execute(const BenchArgs& args) {
@@ -35,10 +35,9 @@ void execute(const BenchArgs& args) {
   // the contact network of a real packing, not a falling lattice.
   sim.restartClock(DriveSpec{});
   if (args.from_path.empty()) {
-    const auto settle_steps = static_cast<long>(args.settle_s / c.run.dt_s);
-    if (!args.json)
-      std::fprintf(stderr, "shakebox bench: settling %.1f s (untimed)...\n", args.settle_s);
-    for (long k = 0; k < settle_steps; ++k) sim.step();
+    if (!args.json) std::fprintf(stderr, "shakebox bench: settling (untimed)...\n");
+    c.run.settle_s = args.settle_s;
+    settle(sim, c.run, {});
   }
   sim.restartClock(driveSpec(c));
   for (long k = 0; k < 1000; ++k) sim.step();  // warm-up: caches, pair list capacity

@@ -31,11 +31,11 @@ void NeighborList::configure(const std::vector<double>& radius_cm,
   x_at_build_.clear();
 }
 
-bool NeighborList::needsRebuild(const double* x, const double* y) const {
+bool NeighborList::needsRebuild(const double* x, const double* y, double frame_dy) const {
   if (x_at_build_.size() != radius_.size()) return true;
   const double limit2 = 0.25 * skin_cm_ * skin_cm_;
   for (std::size_t p = 0; p < radius_.size(); ++p) {
-    const double dx = x[p] - x_at_build_[p], dy = y[p] - y_at_build_[p];
+    const double dx = x[p] - x_at_build_[p], dy = (y[p] - frame_dy) - y_at_build_[p];
     if (dx * dx + dy * dy > limit2) return true;
   }
   return false;
@@ -50,11 +50,12 @@ void NeighborList::addPair(std::uint32_t i, std::uint32_t j, const double* x, co
   second_.push_back(j);
 }
 
-void NeighborList::build(const double* x, const double* y) {
+void NeighborList::build(const double* x, const double* y, double frame_dy) {
   const std::size_t n = radius_.size();
   ++builds_;
   x_at_build_.assign(x, x + n);
-  y_at_build_.assign(y, y + n);
+  y_at_build_.resize(n);
+  for (std::size_t p = 0; p < n; ++p) y_at_build_[p] = y[p] - frame_dy;
   first_.clear();
   second_.clear();
   if (n == 0) {

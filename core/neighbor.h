@@ -20,8 +20,11 @@ class NeighborList {
   // other (the walls, which move rigidly together).
   void configure(const std::vector<double>& radius_cm, const std::vector<std::uint8_t>& fixed,
                  double skin_cm);
-  bool needsRebuild(const double* x_cm, const double* y_cm) const;
-  void build(const double* x_cm, const double* y_cm);
+  // `frame_dy_cm` is a vertical shift common to all particles (the box
+  // offset): distances do not depend on it, so displacements are measured
+  // after removing it, and a bed that moves with the box needs no rebuild.
+  bool needsRebuild(const double* x_cm, const double* y_cm, double frame_dy_cm = 0.0) const;
+  void build(const double* x_cm, const double* y_cm, double frame_dy_cm = 0.0);
 
   std::size_t pairCount() const { return first_.size(); }
   const std::vector<std::uint32_t>& first() const { return first_; }
@@ -41,7 +44,7 @@ class NeighborList {
   std::vector<std::uint8_t> fixed_;
   std::vector<std::uint32_t> ordinary_, large_;
   double skin_cm_ = 0.0, cell_cm_ = 0.0, ordinary_max_radius_ = 0.0;
-  std::vector<double> x_at_build_, y_at_build_;
+  std::vector<double> x_at_build_, y_at_build_;  // y with the frame shift removed
   std::vector<std::uint32_t> cell_start_, cell_items_, cell_of_;
   std::vector<std::uint32_t> first_, second_;
   std::vector<std::uint32_t> incidence_offset_, incidence_;

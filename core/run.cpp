@@ -95,6 +95,41 @@ void writeTrack(traj::Writer& writer, const Simulation& sim, long intruder,
 
 }  // namespace
 
+SettleResult settle(Simulation& sim, const RunConfig& run,
+                    const std::function<void(const RunProgress&)>& progress) {
+  SettleResult result;
+  const auto settle_steps = static_cast<std::int64_t>(std::llround(run.settle_s / run.dt_s));
+  const std::int64_t check_every = std::max<std::int64_t>(1, std::llround(0.05 / run.dt_s));
+  const std::int64_t first = sim.stepCount();
+  bool dragged = true;
+  sim.setDrag(kSettleDrag_per_s);
+  while (sim.stepCount() - first < settle_steps) {
+    sim.step();
+    const std::int64_t done = sim.stepCount() - first;
+    if (done % check_every == 0) {
+      result.ke_per_grain_erg = sim.meanKineticEnergyPerDynamic_erg();
+      if (result.ke_per_grain_erg < run.settle_ke_per_grain_erg) {
+        if (!dragged) {
+          result.settled = true;
+          break;
+        }
+        // At rest under the drag: now relax under the paper's law alone, so
+        // that the saved state is its own equilibrium.
+        dragged = false;
+        sim.setDrag(0.0);
+      }
+    }
+    if (progress && done % 1000 == 0)
+      progress({"settling", static_cast<double>(done) * run.dt_s, run.settle_s, done, 0});
+  }
+  sim.setDrag(0.0);
+  result.steps = sim.stepCount() - first;
+  result.time_s = static_cast<double>(result.steps) * run.dt_s;
+  if (!result.settled) result.ke_per_grain_erg = sim.meanKineticEnergyPerDynamic_erg();
+  sim.checkState();
+  return result;
+}
+
 RunSummary runSimulation(const RunRequest& request) {
   const Config& c = request.config;
   const auto wall_start = std::chrono::steady_clock::now();
@@ -132,37 +167,13 @@ RunSummary runSimulation(const RunRequest& request) {
 
   std::int64_t total_steps = 0;
   try {
-    // Settling: box at rest until the grains are at rest (or settle_s). The
-    // first part falls under a preparation drag so that grains dropped from
-    // the lattice land without runaway overlaps; the second part relaxes under
-    // the paper's law alone, so the saved state is its own equilibrium.
     if (request.from_path.empty() && c.run.settle_s > 0.0) {
-      const auto settle_steps = static_cast<std::int64_t>(std::llround(c.run.settle_s / c.run.dt_s));
-      const std::int64_t check_every = std::max<std::int64_t>(1, std::llround(0.05 / c.run.dt_s));
-      bool dragged = true;
-      sim.setDrag(kSettleDrag_per_s);
-      while (sim.stepCount() < settle_steps) {
-        sim.step();
-        ++total_steps;
-        summary.settle_steps = sim.stepCount();
-        summary.settle_s = sim.time_s();
-        if (sim.stepCount() % check_every == 0) {
-          summary.settle_ke_per_grain_erg = sim.meanKineticEnergyPerDynamic_erg();
-          if (summary.settle_ke_per_grain_erg < c.run.settle_ke_per_grain_erg) {
-            if (!dragged) {
-              summary.settled = true;
-              break;
-            }
-            dragged = false;
-            sim.setDrag(0.0);
-          }
-        }
-        if (request.progress && sim.stepCount() % 1000 == 0)
-          request.progress({"settling", sim.time_s(), c.run.settle_s, total_steps, 0});
-      }
-      sim.setDrag(0.0);
-      if (!summary.settled) summary.settle_ke_per_grain_erg = sim.meanKineticEnergyPerDynamic_erg();
-      sim.checkState();
+      const SettleResult settled = settle(sim, c.run, request.progress);
+      summary.settle_steps = settled.steps;
+      summary.settle_s = settled.time_s;
+      summary.settled = settled.settled;
+      summary.settle_ke_per_grain_erg = settled.ke_per_grain_erg;
+      total_steps = settled.steps;
     } else {
       summary.settled = !request.from_path.empty();
     }

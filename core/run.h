@@ -46,6 +46,20 @@ struct RunSummary {
 // frame) and the summary carries the message.
 RunSummary runSimulation(const RunRequest& request);
 
+struct SettleResult {
+  std::int64_t steps = 0;
+  double time_s = 0.0;
+  bool settled = false;  // reached run.settle_ke_per_grain_erg before run.settle_s
+  double ke_per_grain_erg = 0.0;
+};
+// Settles `sim` with the box at rest (SPEC §4): first under a preparation
+// drag so that grains dropped from the lattice land without runaway overlaps,
+// then under the paper's law alone until the mean kinetic energy per dynamic
+// particle is below run.settle_ke_per_grain_erg, or run.settle_s has passed.
+// `progress` (may be empty) is called every 1000 steps. Throws RunFailure.
+SettleResult settle(Simulation& sim, const RunConfig& run,
+                    const std::function<void(const RunProgress&)>& progress);
+
 SimulationOptions simulationOptions(const Config& config, int threads);
 DriveSpec driveSpec(const Config& config);
 

@@ -66,6 +66,7 @@ void Simulation::loadCurrent(double t) {
   }
   const double offset = drive_.offset_cm(t);
   const double velocity = drive_.velocity_cm_per_s(t);
+  current_offset_cm_ = offset;
   for (std::size_t p = dynamic_; p < n_; ++p) {
     px_[p] = system_.x_cm[p];
     py_[p] = system_.y_cm[p] + offset;
@@ -76,11 +77,11 @@ void Simulation::loadCurrent(double t) {
 }
 
 void Simulation::computeForces() {
-  if (neighbors_.needsRebuild(px_.data(), py_.data())) {
+  if (neighbors_.needsRebuild(px_.data(), py_.data(), current_offset_cm_)) {
     // A state gone NaN or a grain gone far must stop the run before it
     // reaches the pair search.
     checkState();
-    neighbors_.build(px_.data(), py_.data());
+    neighbors_.build(px_.data(), py_.data(), current_offset_cm_);
     const std::size_t pairs = neighbors_.pairCount();
     for (auto* v : {&pair_fx_, &pair_fy_, &pair_ti_, &pair_tj_, &pair_overlap_})
       if (v->size() < pairs) v->resize(pairs);

@@ -94,6 +94,7 @@ class Simulation {
   std::vector<double> pair_fx_, pair_fy_, pair_ti_, pair_tj_, pair_overlap_;
   std::vector<double> inv_meff_wall_;
   NeighborList neighbors_;
+  double current_offset_cm_ = 0.0;  // box offset of the state in px_/py_
   double max_overlap_ratio_ = 0.0;
   std::uint32_t worst_pair_ = 0;
 };

@@ -94,6 +94,18 @@ TEST(Neighbor, RebuildsBeforeAnyParticleMovesHalfTheSkin) {
   EXPECT_TRUE(list.needsRebuild(c.x.data(), c.y.data()));
 }
 
+TEST(Neighbor, CommonVerticalShiftNeedsNoRebuild) {
+  Cloud c = makeCloud(8, 200, 4.0);
+  NeighborList list;
+  list.configure(c.r, c.fixed, 0.2);
+  list.build(c.x.data(), c.y.data(), 0.5);
+  for (double& y : c.y) y += 3.0;  // everything moves with the box
+  EXPECT_FALSE(list.needsRebuild(c.x.data(), c.y.data(), 3.5));
+  EXPECT_TRUE(list.needsRebuild(c.x.data(), c.y.data(), 0.5));
+  c.y[5] += 0.2;  // one particle moves relative to the rest
+  EXPECT_TRUE(list.needsRebuild(c.x.data(), c.y.data(), 3.5));
+}
+
 TEST(Neighbor, IncidenceListsEveryPairOnBothSidesInOrder) {
   const Cloud c = makeCloud(3, 300, 4.0);
   NeighborList list;
