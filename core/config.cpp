@@ -5,7 +5,7 @@
 // up in that table and checks it on the spot, so that an error names the line
 // it comes from; the few checks that relate two keys run once at the end, after
 // the overrides. toToml walks the same table, so the order of sections and keys
-// is stated once. docs/config.md documents the same table for users.
+// is stated once. README.md documents the same table for users.
 #include "core/config.h"
 
 #include <toml++/toml.h>
@@ -793,7 +793,7 @@ Config loadConfig(const std::string& path, const std::vector<std::string>& overr
 
 std::string toToml(const Config& config) {
   Config c = config;  // the accessors take a mutable Config
-  std::string out = "# shakebox configuration: every key, cgs units (docs/config.md)\n";
+  std::string out = "# shakebox configuration: every key, cgs units (README.md)\n";
   if (!c.source_path.empty()) out += "# read from " + tomlString(c.source_path) + "\n";
   std::string_view section;
   for (const Key& key : kKeys) {

@@ -775,13 +775,13 @@ TEST(Config, ToTomlWritesAbsentOptionalsAsComments) {
 }
 
 // ---------------------------------------------------------------------------
-// docs/config.md
+// README.md, configuration reference
 
 // Every key written by toToml has a row `| `key` | ... | default | ...` in the
 // docs table under "## [section]", and that default, read as TOML, gives the
 // Config default.
 TEST(ConfigDocs, EveryKeyIsDocumentedWithItsDefault) {
-  const fs::path docs = kSourceDir / ".." / ".." / "docs" / "config.md";
+  const fs::path docs = kSourceDir / ".." / ".." / "README.md";
   std::ifstream in(docs);
   ASSERT_TRUE(in) << docs;
   // section -> key -> default column
