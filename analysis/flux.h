@@ -1,0 +1,64 @@
+#pragma once
+// SPEC §5.2: the surface height and the convective flux Φ(D) through 80
+// height lines; and the per-period flux through one plane used by the ramp.
+#include <cstddef>
+#include <vector>
+
+#include "analysis/results.h"
+#include "analysis/strobe.h"
+
+namespace shakebox::analysis {
+
+struct SurfaceOptions {
+  double column_cm = 2.0;  // one mean grain diameter
+};
+
+// Surface height of one strobe frame: the box width is cut into columns of
+// `column_cm` (the last one narrower when W is not a multiple); in each column
+// the top of the highest grain (species 0) whose centre lies in it, y + R; the
+// frame's surface is the mean of these tops over the non-empty columns.
+// Returns 0 when there is no grain.
+double frameSurfaceHeight(const StrobeSeries& series, std::size_t strobe,
+                          const SurfaceOptions& options);
+
+// The mean and standard deviation of frameSurfaceHeight over the window's
+// strobe frames first_period .. first_period + periods (both included).
+SurfaceHeight surfaceHeight(const StrobeSeries& series, const Window& window,
+                            const SurfaceOptions& options);
+
+// Lines D_k = (k + 1/2) H / lines, k = 0 .. lines-1: evenly spaced by H/lines
+// between the floor (D = 0) and the surface H, neither end on a line.
+std::vector<double> heightLines(double surface_cm, std::size_t lines);
+
+// +1 when a height goes from y0 to y1 across the line upwards (y0 < D <= y1),
+// -1 downwards (y1 < D <= y0), else 0. The half-open rule makes a grain that
+// ends exactly on a line and comes back count +1 then -1.
+inline int crossing(double y0, double y1, double line_cm) {
+  if (y0 < line_cm && line_cm <= y1) return 1;
+  if (y1 < line_cm && line_cm <= y0) return -1;
+  return 0;
+}
+
+struct FluxOptions {
+  std::size_t lines = 80;
+  double centre_half_width_cm = 0.0;  // 0 = W/4
+  std::size_t blocks = 5;             // for the standard error
+  bool include_intruder = false;
+};
+
+// For each counted particle and period p of the window: its band is decided by
+// its mean x over the period, (x(p) + x(p+1)) / 2: central when
+// |x - W/2| < half width, else a wall band. j_centre and j_walls sum
+// crossing(y(p), y(p+1), D) over the band's grains; Φ = (j_centre - j_walls)
+// / periods. The standard error comes from blockEstimate over the per-period
+// values of Φ.
+FluxProfile fluxProfile(const StrobeSeries& series, const Window& window,
+                        const FluxOptions& options, const SurfaceHeight& surface);
+
+// Convective flux through one plane for each period p = 0 .. periods()-1 of the
+// whole series: (centre up - centre down) - (walls up - walls down), bands as
+// in fluxProfile.
+std::vector<double> planeFluxPerPeriod(const StrobeSeries& series, double plane_cm,
+                                       double centre_half_width_cm, bool include_intruder);
+
+}  // namespace shakebox::analysis

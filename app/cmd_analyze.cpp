@@ -1,0 +1,126 @@
+// shakebox analyze TRAJ.h5 -o ANALYSIS.h5 [--pair OTHER.h5] [--from-period N] [--periods M]
+//                  [--csv DIR] [--cell-cm C] [--min-count N] [--only field,flux,...] ...
+// Runs the measurements of SPEC §5 (analysis/analyze.h) and writes the
+// analysis file (analysis/results_io.h). Notes and warnings go to stderr.
+#include <cstdio>
+#include <memory>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "analysis/analyze.h"
+#include "analysis/results_io.h"
+#include "analysis/summary.h"
+#include "app/commands.h"
+
+namespace shakebox::app {
+
+namespace {
+
+struct AnalyzeArgs {
+  std::string input;
+  std::string output;
+  std::string csv_dir;
+  std::string only;
+  bool quiet = false;
+  analysis::AnalysisOptions options;
+};
+
+std::set<analysis::Measurement> parseOnly(const std::string& list) {
+  std::set<analysis::Measurement> out;
+  std::stringstream in(list);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    if (!item.empty()) out.insert(analysis::parseMeasurement(item));
+  }
+  return out;
+}
+
+void execute(AnalyzeArgs& args) {
+  args.options.only = parseOnly(args.only);
+  const analysis::AnalysisResults r = analysis::analyzeTrajectory(args.input, args.options);
+  analysis::writeAnalysis(args.output, r);
+  std::vector<std::string> csv;
+  if (!args.csv_dir.empty()) csv = analysis::writeCsv(args.csv_dir, r);
+  if (!args.quiet) {
+    std::printf("shakebox analyze: %s -> %s\n", args.input.c_str(), args.output.c_str());
+    for (const auto& line : analysis::describe(r)) std::printf("  %s\n", line.c_str());
+    if (!csv.empty()) std::printf("  csv: %zu files in %s\n", csv.size(), args.csv_dir.c_str());
+    std::fflush(stdout);
+  }
+  for (const auto& n : r.notes) std::fprintf(stderr, "shakebox analyze: note: %s\n", n.c_str());
+  for (const auto& w : r.warnings) {
+    std::fprintf(stderr, "shakebox analyze: warning: %s\n", w.c_str());
+  }
+}
+
+}  // namespace
+
+void addAnalyzeCommand(CLI::App& app) {
+  auto args = std::make_shared<AnalyzeArgs>();
+  analysis::AnalysisOptions& o = args->options;
+  auto* cmd = app.add_subcommand(
+      "analyze", "Measure velocity field, flux profile, intruder rise, force ring and ramp");
+  cmd->add_option("trajectory", args->input, "Trajectory (H5MD) written by 'shakebox run'")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("-o,--output", args->output, "Analysis file to write (HDF5)")->required();
+  cmd->add_option("--pair", o.pair_path,
+                  "Run without the intruder: force ring at the same positions, and the excess");
+  cmd->add_option("--from-period", o.first_period, "Periods skipped as transient")
+      ->capture_default_str();
+  cmd->add_option("--periods", o.periods, "Periods averaged")->capture_default_str();
+  cmd->add_option("--strobe-offset", o.strobe_offset,
+                  "Strobe phase as a frame offset within the period (< frames per period)")
+      ->capture_default_str();
+  cmd->add_option("--csv", args->csv_dir, "Also write CSV files (header line, units) here");
+  cmd->add_option("--only", args->only,
+                  "Comma-separated measurements that must be made (field,flux,intruder,ring,ramp); "
+                  "default: every one the file allows");
+  cmd->add_flag("--include-intruder", o.include_intruder,
+                "Count the intruder in the velocity field and the flux (default: grains only)");
+  cmd->add_option("--cell-cm", o.field.cell_cm, "Velocity field cell size")->capture_default_str();
+  cmd->add_option("--min-count", o.field.min_count, "Cells with fewer samples are masked")
+      ->capture_default_str();
+  cmd->add_option("--grid-height-cm", o.field.height_cm,
+                  "Top of the velocity grid (default: the surface rounded up to a cell)");
+  cmd->add_option("--surface-cm", o.surface_cm, "Fix the surface height instead of measuring it");
+  cmd->add_option("--surface-column-cm", o.surface.column_cm, "Column width for the surface height")
+      ->capture_default_str();
+  cmd->add_option("--lines", o.flux.lines, "Height lines of the flux profile")
+      ->capture_default_str();
+  cmd->add_option("--band-cm", o.flux.centre_half_width_cm,
+                  "Half width of the central band (default W/4)");
+  cmd->add_option("--blocks", o.flux.blocks, "Blocks for standard errors")->capture_default_str();
+  cmd->add_option("--rise-threshold-cm", o.intruder.threshold_cm,
+                  "Rise that ends the waiting time (default: two mean grain diameters)");
+  cmd->add_option("--top-fraction", o.intruder.top_fraction,
+                  "Fraction of the rise at which the top phase starts")
+      ->capture_default_str();
+  cmd->add_option("--ring-inner-cm", o.ring.inner_cm, "Inner radius of the force ring")
+      ->capture_default_str();
+  cmd->add_option("--ring-outer-cm", o.ring.outer_cm, "Outer radius of the force ring")
+      ->capture_default_str();
+  cmd->add_option("--ramp-plane-cm", o.ramp.plane_cm,
+                  "Height of the ramp's flux plane (default: --ramp-plane-fraction x surface)");
+  cmd->add_option("--ramp-plane-fraction", o.ramp_plane_fraction,
+                  "Ramp plane as a fraction of the surface height over the whole run")
+      ->capture_default_str();
+  cmd->add_option("--ramp-window", o.ramp.running_mean_periods,
+                  "Running mean over M periods for the ramp transition")
+      ->capture_default_str();
+  cmd->add_option("--ramp-sigmas", o.ramp.threshold_sigmas,
+                  "Threshold k: mean + k sigma / sqrt(M) of the low-f reference")
+      ->capture_default_str();
+  cmd->add_option("--ramp-reference", o.ramp.reference_fraction,
+                  "Lowest-f fraction of a branch that sets the fluctuation level")
+      ->capture_default_str();
+  cmd->add_flag("-q,--quiet", args->quiet, "Print notes and warnings only");
+  cmd->callback([args] {
+    args->options.ring.blocks = args->options.flux.blocks;
+    execute(*args);
+  });
+}
+
+}  // namespace shakebox::app
