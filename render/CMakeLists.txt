@@ -1,0 +1,27 @@
+# Headless figures: OSMesa (through the GlContext interface) for the pixels,
+# FreeType for the type, libpng for the files. Takes plain data, never engine types.
+add_library(shakebox_render
+  canvas.cpp
+  color.cpp
+  colormap.cpp
+  field.cpp
+  figure.cpp
+  geometry.cpp
+  gl_api.cpp
+  gl_context.cpp
+  image.cpp
+  image_compare.cpp
+  osmesa_context.cpp
+  png_io.cpp
+  plot.cpp
+  renderer.cpp
+  schematic.cpp
+  snapshot.cpp
+  ticks.cpp
+  text.cpp
+)
+add_library(shakebox::render ALIAS shakebox_render)
+target_include_directories(shakebox_render PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(shakebox_render PRIVATE PkgConfig::OSMESA PNG::PNG Freetype::Freetype
+                      shakebox::version)
+shakebox_warnings(shakebox_render)

@@ -1,0 +1,52 @@
+#pragma once
+// Helpers shared by the render tests: one renderer per process, ink
+// measurements on rendered images, and the golden-image check.
+#include <string>
+
+#include "render/canvas.h"
+#include "render/image.h"
+#include "render/image_compare.h"
+#include "render/renderer.h"
+
+namespace shakebox::render::testing {
+
+// One OSMesa context and compiled shader for the whole test binary.
+Renderer& sharedRenderer();
+Image render(const Canvas& canvas);
+
+// "Ink" of a pixel drawn on white: 1 − (mean of R, G, B) / 255, in [0, 1].
+double ink(const Image& image, int x, int y);
+
+struct InkStats {
+  double total = 0.0;  // summed ink: the covered area in pixels for black on white
+  double cx = 0.0;     // ink-weighted centroid
+  double cy = 0.0;
+  int x0 = 0, y0 = 0, x1 = -1, y1 = -1;  // bounding box of pixels with ink > threshold
+};
+// Over the pixels of `region` (default: the whole image).
+InkStats inkStats(const Image& image, double threshold = 0.02);
+InkStats inkStats(const Image& image, int x0, int y0, int x1, int y1, double threshold = 0.02);
+
+// Where failure images go: SHAKEBOX_TEST_OUTPUT_DIR/render.
+std::string outputDir();
+
+// Golden tolerance (decoded pixels, 8-bit levels). On the machine that wrote
+// a golden the output is byte-identical (Canvas.SameBytesOnEveryRun), so any
+// difference comes from another Mesa/LLVM/FreeType build: shader rounding on a
+// different SIMD width moves coverage by a level or two; a different
+// rasteriser or FreeType version can flip single edge samples (1/16 of the
+// way between ink and paper, 16 levels at 4× supersampling) along glyph and
+// disk edges. Such changes stay far below an RMS of 1 level over the image,
+// and below 128 in any channel (measured: Mesa's other rasteriser, softpipe,
+// against llvmpipe differs by RMS 0.04–0.05 and at most 12 levels; llvmpipe
+// on 1 thread and on many gives the same bytes). A real regression — a
+// missing tick label, a disk or frame moved by one pixel, a wrong colour —
+// gives an RMS of several levels or a channel off by more than half the range.
+inline constexpr Tolerance kGoldenTolerance{1.0, 128};
+
+// Compares with tests/render/golden/<name>.png; with SHAKEBOX_UPDATE_GOLDEN=1
+// in the environment, rewrites the golden instead. Records a test failure
+// with the numbers and where the actual and diff images were written.
+void expectMatchesGolden(const Image& image, const std::string& name);
+
+}  // namespace shakebox::render::testing
