@@ -11,6 +11,10 @@
 
 namespace shakebox {
 
+// Bumped whenever a change makes the engine write different trajectories
+// for the same config: cached figure runs keyed on it are then redone.
+inline constexpr int kEngineRevision = 1;
+
 struct RunProgress {
   const char* stage;  // "settling" or "shaking"
   double time_s;      // simulated time within the stage

@@ -1,5 +1,7 @@
 #include "core/simulation.h"
 
+#include "core/fpu.h"
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -9,9 +11,12 @@ namespace shakebox {
 namespace {
 const char* speciesName(std::int32_t s) {
   switch (s) {
-    case 0: return "grain";
-    case 1: return "intruder";
-    default: return "wall particle";
+    case 0:
+      return "grain";
+    case 1:
+      return "intruder";
+    default:
+      return "wall particle";
   }
 }
 }  // namespace
@@ -40,6 +45,7 @@ Simulation::Simulation(const System& system, const SimulationOptions& options)
 
   // Start the Gear history from the real accelerations, so that the first
   // steps carry no artificial kick.
+  const FlushSubnormals flush;
   loadCurrent(0.0);
   computeForces();
   for (std::size_t p = 0; p < dynamic_; ++p) {
@@ -94,21 +100,24 @@ void Simulation::computeForces() {
   const ContactLaw law = options_.law;
   double worst = 0.0;
   const int threads = options_.threads;
-#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1) \
-    reduction(max : worst)
-  for (std::size_t k = 0; k < pairs; ++k) {
-    const std::uint32_t i = first[k], j = second[k];
-    const ContactBody bi{px_[i], py_[i], pvx_[i], pvy_[i], pw_[i], radius[i]};
-    const ContactBody bj{px_[j], py_[j], pvx_[j], pvy_[j], pw_[j], radius[j]};
-    const double m_eff = 1.0 / (inv_mass[i] + inv_mass[j]);
-    const ContactForce f = contactForce(law, bi, bj, m_eff);
-    pair_fx_[k] = f.fx_dyn;
-    pair_fy_[k] = f.fy_dyn;
-    pair_ti_[k] = f.torque_i_dyn_cm;
-    pair_tj_[k] = f.torque_j_dyn_cm;
-    const double ratio = f.overlap_cm / std::min(radius[i], radius[j]);
-    pair_overlap_[k] = ratio;
-    worst = std::max(worst, ratio);
+#pragma omp parallel num_threads(threads) if (threads > 1) reduction(max : worst)
+  {
+    const FlushSubnormals flush_here;  // each thread, so results match any thread count
+#pragma omp for schedule(static)
+    for (std::size_t k = 0; k < pairs; ++k) {
+      const std::uint32_t i = first[k], j = second[k];
+      const ContactBody bi{px_[i], py_[i], pvx_[i], pvy_[i], pw_[i], radius[i]};
+      const ContactBody bj{px_[j], py_[j], pvx_[j], pvy_[j], pw_[j], radius[j]};
+      const double m_eff = 1.0 / (inv_mass[i] + inv_mass[j]);
+      const ContactForce f = contactForce(law, bi, bj, m_eff);
+      pair_fx_[k] = f.fx_dyn;
+      pair_fy_[k] = f.fy_dyn;
+      pair_ti_[k] = f.torque_i_dyn_cm;
+      pair_tj_[k] = f.torque_j_dyn_cm;
+      const double ratio = f.overlap_cm / std::min(radius[i], radius[j]);
+      pair_overlap_[k] = ratio;
+      worst = std::max(worst, ratio);
+    }
   }
   max_overlap_ratio_ = worst;
 
@@ -117,28 +126,33 @@ void Simulation::computeForces() {
   const std::uint32_t* offset = neighbors_.incidenceOffset().data();
   const std::uint32_t* incidence = neighbors_.incidence().data();
   const std::size_t n = n_;
-#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
-  for (std::size_t p = 0; p < n; ++p) {
-    double fx = 0.0, fy = 0.0, t = 0.0;
-    for (std::uint32_t e = offset[p]; e < offset[p + 1]; ++e) {
-      const std::uint32_t k = incidence[e] >> 1;
-      if ((incidence[e] & 1u) == 0) {
-        fx += pair_fx_[k];
-        fy += pair_fy_[k];
-        t += pair_ti_[k];
-      } else {
-        fx -= pair_fx_[k];
-        fy -= pair_fy_[k];
-        t += pair_tj_[k];
+#pragma omp parallel num_threads(threads) if (threads > 1)
+  {
+    const FlushSubnormals flush_here;
+#pragma omp for schedule(static)
+    for (std::size_t p = 0; p < n; ++p) {
+      double fx = 0.0, fy = 0.0, t = 0.0;
+      for (std::uint32_t e = offset[p]; e < offset[p + 1]; ++e) {
+        const std::uint32_t k = incidence[e] >> 1;
+        if ((incidence[e] & 1u) == 0) {
+          fx += pair_fx_[k];
+          fy += pair_fy_[k];
+          t += pair_ti_[k];
+        } else {
+          fx -= pair_fx_[k];
+          fy -= pair_fy_[k];
+          t += pair_tj_[k];
+        }
       }
+      fx_[p] = fx;
+      fy_[p] = fy;
+      torque_[p] = t;
     }
-    fx_[p] = fx;
-    fy_[p] = fy;
-    torque_[p] = t;
   }
 }
 
 void Simulation::step() {
+  const FlushSubnormals flush;
   gearPredict(gx_);
   gearPredict(gy_);
   gearPredict(ga_);

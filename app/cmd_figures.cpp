@@ -1,0 +1,125 @@
+// shakebox figures [--profile quick|paper] [-o DIR] [--jobs N] [--only fig3,...]
+// The main job: recipes -> runs (cached) -> analyses -> figures -> report.md.
+#include <chrono>
+#include <filesystem>
+#include <cstdio>
+#include <map>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "app/commands.h"
+#include "figures/claims.h"
+#include "figures/draw.h"
+#include "figures/pipeline.h"
+#include "figures/plan.h"
+#include "figures/report.h"
+#include "figures/study.h"
+
+namespace shakebox::app {
+
+namespace {
+
+struct FiguresArgs {
+  std::string profile = "quick";
+  std::string output = "figures-out";
+  int jobs = 0;
+  std::vector<std::string> only;
+  std::string recipes_dir = SHAKEBOX_FIGURES_DIR;
+};
+
+// The runs each figure needs; --only also takes recipe names themselves.
+const std::map<std::string, std::vector<std::string>>& figureRecipes() {
+  static const std::map<std::string, std::vector<std::string>> m = {
+      {"fig1", {"window_f2.6_none", "window_f2.6_r4.0", "window_f2.8_none", "window_f2.8_r4.0",
+                "window_f3.0_none", "window_f3.0_r4.0"}},
+      {"fig2", {"window_f2.8_none"}},
+      {"fig3", {"window_f2.6_none", "window_f2.6_r4.0", "window_f2.8_none", "window_f2.8_r4.0",
+                "window_f3.0_none", "window_f3.0_r4.0"}},
+      {"fig4", {"rise_r2.0", "rise_r3.0"}},
+      {"ring", {"window_f2.6_r4.0", "window_f2.8_r4.0"}},
+      {"waiting", {"rise_r2.0", "rise_r2.5", "rise_r3.0", "rise_r3.5", "rise_r4.0"}},
+      {"ramp", {"ramp_none"}},
+      {"onset", {"onset_r4.0", "onset_r4.0_low"}},
+      {"width", {"scan_w40", "rise_r4.0", "scan_w80"}},
+  };
+  return m;
+}
+
+void execute(const FiguresArgs& args) {
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<std::string> recipes;
+  for (const std::string& item : args.only) {
+    std::stringstream list(item);
+    for (std::string name; std::getline(list, name, ',');) {
+      if (name.empty()) continue;
+      const auto& m = figureRecipes();
+      if (auto it = m.find(name); it != m.end()) {
+        recipes.insert(recipes.end(), it->second.begin(), it->second.end());
+      } else {
+        recipes.push_back(name);  // a recipe name; makePlan checks it
+      }
+    }
+  }
+  const int workers =
+      args.jobs > 0 ? args.jobs : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  figures::Plan plan;
+  try {
+    plan = figures::makePlan(args.recipes_dir, args.profile, args.output + "/cache", recipes);
+  } catch (const ConfigError& e) {
+    std::fprintf(stderr, "shakebox figures: error: %s\n", e.what());
+    throw CommandExit{2};
+  }
+  std::filesystem::create_directories(args.output + "/cache");
+  std::size_t runs = 0;
+  for (const auto& j : plan.jobs) runs += j.recipe->kind == "run";
+  std::fprintf(stderr, "shakebox figures: profile %s, %zu jobs (%zu packings, %zu runs), %d at a time -> %s\n",
+               args.profile.c_str(), plan.jobs.size(), plan.jobs.size() - runs, runs, workers,
+               args.output.c_str());
+  std::mutex log_mutex;
+  auto log = [&](const std::string& line) {
+    std::lock_guard<std::mutex> lock(log_mutex);
+    std::fprintf(stderr, "%s\n", line.c_str());
+  };
+  const auto outcomes = figures::runPlan(plan, workers, log);
+  log("analysing...");
+  const figures::Study study = figures::analysePlan(plan, outcomes, args.output + "/analysis", log);
+  log("drawing...");
+  const auto drawn = figures::drawFigures(study, args.output);
+  for (const auto& f : drawn)
+    log(f.drawn ? "  " + args.output + "/" + f.file : "  not drawn: " + f.file + " (" + f.why_not + ")");
+  figures::ReportContext ctx;
+  ctx.figures_dir = args.recipes_dir;
+  ctx.command = "shakebox figures --profile " + args.profile + " -o " + args.output +
+                " --jobs " + std::to_string(workers);
+  ctx.workers = workers;
+  ctx.total_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  figures::writeReport(args.output + "/report.md", study, drawn, ctx);
+  std::size_t failed = 0;
+  for (const auto& o : outcomes) failed += !o.ok;
+  for (const auto& c : figures::evaluateClaims(study))
+    log("  claim " + std::to_string(c.number) + ": " + figures::verdictName(c.verdict) + " (" + c.why + ")");
+  std::fprintf(stderr, "shakebox figures: %s/report.md written in %.0f s%s\n", args.output.c_str(),
+               ctx.total_wall_s,
+               failed ? (", " + std::to_string(failed) + " job(s) failed: see the report").c_str() : "");
+  if (failed) throw CommandExit{3};
+}
+
+}  // namespace
+
+void addFiguresCommand(CLI::App& app) {
+  auto args = std::make_shared<FiguresArgs>();
+  auto* cmd = app.add_subcommand("figures", "Recompute the paper's figures and write a report");
+  cmd->add_option("--profile", args->profile, "quick (default, minutes) or paper (the paper's statistics)");
+  cmd->add_option("-o,--output", args->output, "Output folder (figures, report.md, cache/, analysis/)");
+  cmd->add_option("--jobs", args->jobs, "Runs in parallel (default: the core count)")
+      ->check(CLI::Range(1, 256));
+  cmd->add_option("--only", args->only,
+                  "Only these figures (fig1..fig4, ring, waiting, ramp, onset, width) or recipes, "
+                  "comma-separated");
+  cmd->add_option("--recipes", args->recipes_dir, "Folder with recipes/ and profiles/");
+  cmd->callback([args] { execute(*args); });
+}
+
+}  // namespace shakebox::app

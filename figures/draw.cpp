@@ -1,0 +1,413 @@
+#include "figures/draw.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+
+#include "render/field.h"
+#include "render/figure.h"
+#include "render/plot.h"
+#include "render/png_io.h"
+#include "render/renderer.h"
+#include "render/schematic.h"
+#include "render/snapshot.h"
+#include "traj/reader.h"
+
+namespace shakebox::figures {
+
+namespace {
+
+using render::Axes;
+using render::Figure;
+
+std::string fixed(double v, int decimals) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.*f", decimals, v);
+  return text;
+}
+
+// One GL context for all figures of a call.
+render::Renderer& renderer() {
+  static render::Renderer instance;
+  return instance;
+}
+
+void save(const render::Canvas& canvas, const std::string& path, const std::string& title,
+          const std::string& source) {
+  const render::Image image = renderer().render(canvas);
+  render::writePng(path, image, render::figureText(title, source, renderer().glRenderer()), 100.0);
+}
+
+// The intruder's mean box-frame position over the analysis window.
+std::optional<render::CircleCm> intruderDuringWindow(const analysis::AnalysisResults& r) {
+  if (!r.has_intruder || r.intruder.time_s.empty()) return std::nullopt;
+  const auto& in = r.intruder;
+  double sx = 0, sy = 0;
+  std::size_t n = 0;
+  for (std::size_t k = 0; k < in.time_s.size(); ++k)
+    if (in.time_s[k] >= r.window.begin_s && in.time_s[k] <= r.window.end_s) {
+      sx += in.x_cm[k];
+      sy += in.height_cm[k];
+      ++n;
+    }
+  if (n == 0) return std::nullopt;
+  return render::CircleCm{sx / double(n), sy / double(n), in.radius_cm};
+}
+
+render::VectorFieldData fieldData(const analysis::VelocityField& v) {
+  return {v.x_edges_cm, v.y_edges_cm, v.vx_cm_per_s, v.vy_cm_per_s, v.mask};
+}
+
+const double kFrequencies[] = {2.6, 2.8, 3.0};
+std::string windowRecipe(double f, bool intruder) {
+  return "window_f" + fixed(f, 1) + (intruder ? "_r4.0" : "_none");
+}
+
+DrawnFigure fig1(const Study& s, const std::string& dir) {
+  DrawnFigure out{"fig1.png", "Fig. 1: period-averaged velocity fields without (left) and with (right) the intruder, f = 2.6, 2.8, 3.0 Hz", false, {}};
+  std::vector<const RunResult*> runs;
+  for (double f : kFrequencies)
+    for (bool with : {false, true}) {
+      const RunResult* r = s.first(windowRecipe(f, with));
+      if (r == nullptr || !r->results.has_velocity_field) {
+        out.why_not = "missing run " + windowRecipe(f, with);
+        return out;
+      }
+      runs.push_back(r);
+    }
+  // One arrow scale for all six panels, so that they can be compared.
+  double scale = INFINITY;
+  for (const RunResult* r : runs)
+    scale = std::min(scale, render::autoArrowScale(fieldData(r->results.velocity_field)));
+  Figure fig(3, 2);
+  for (int row = 0; row < 3; ++row)
+    for (int col = 0; col < 2; ++col) {
+      const RunResult* r = runs[static_cast<std::size_t>(2 * row + col)];
+      Axes& ax = fig.panel(row, col);
+      ax.title = "f = " + fixed(r->frequency_hz, 1) + " Hz, " + (col == 0 ? "no intruder" : "R_1 = 4 cm");
+      ax.x.label = row == 2 ? "x (cm)" : "";
+      ax.y.label = col == 0 ? "y (cm)" : "";
+      render::FieldOptions o;
+      o.arrow_scale_s = scale;
+      o.intruder = intruderDuringWindow(r->results);
+      render::addVectorField(ax, fieldData(r->results.velocity_field), o);
+    }
+  fig.title = "Convection rolls, averaged over " + std::to_string(runs[0]->results.window.periods) + " periods";
+  render::Canvas canvas(1000, 1300);
+  fig.draw(canvas);
+  save(canvas, dir + "/" + out.file, out.title, runs[0]->trajectory);
+  out.drawn = true;
+  return out;
+}
+
+DrawnFigure fig2(const Study& s, const std::string& dir) {
+  DrawnFigure out{"fig2.png", "Fig. 2: the central band and the wall bands, and the flows j_centre and j_walls", false, {}};
+  render::SchematicSpec spec;
+  if (const RunResult* r = s.first("window_f2.8_none"); r != nullptr && r->results.has_flux) {
+    spec.box_width_cm = r->results.flux.box_width_cm;
+    spec.fill_height_cm = r->results.flux.surface.mean_cm;
+  }
+  Figure fig(1, 1);
+  fig.panel_letters = false;
+  render::addFluxSchematic(fig.panel(0, 0), spec);
+  render::Canvas canvas(700, 700);
+  fig.draw(canvas);
+  save(canvas, dir + "/" + out.file, out.title, "");
+  out.drawn = true;
+  return out;
+}
+
+void addFlux(Axes& ax, const RunResult& r, const std::string& name, std::size_t color) {
+  const auto& f = r.results.flux;
+  render::Series& s = ax.plot(f.height_cm, f.phi_particles_per_period, name);
+  if (f.has_stderr) s.y_err = f.phi_stderr_particles_per_period;
+  s.color = render::seriesColor(color);
+}
+
+DrawnFigure fig3(const Study& s, const std::string& dir) {
+  DrawnFigure out{"fig3.png", "Fig. 3: convective flux Φ(D) against the height D, f = 2.6, 2.8, 3.0 Hz", false, {}};
+  Figure fig(3, 1);
+  for (int row = 0; row < 3; ++row) {
+    const double f = kFrequencies[row];
+    const RunResult* none = s.first(windowRecipe(f, false));
+    const RunResult* with = s.first(windowRecipe(f, true));
+    if (none == nullptr || with == nullptr || !none->results.has_flux || !with->results.has_flux) {
+      out.why_not = "missing run at " + fixed(f, 1) + " Hz";
+      return out;
+    }
+    Axes& ax = fig.panel(row, 0);
+    ax.title = "f = " + fixed(f, 1) + " Hz";
+    ax.x.label = row == 2 ? "D (cm)" : "";
+    ax.y.label = "\u03a6 (particles/period)";
+    addFlux(ax, *none, "no intruder", 0);
+    addFlux(ax, *with, "with intruder R_1 = 4 cm", 1);
+    ax.ref_lines.push_back({true, 0.0});
+  }
+  render::Canvas canvas(900, 1200);
+  fig.draw(canvas);
+  save(canvas, dir + "/" + out.file, out.title, "");
+  out.drawn = true;
+  return out;
+}
+
+void addHeight(Axes& ax, const RunResult& r, const std::string& name, std::size_t color) {
+  const auto& in = r.results.intruder;
+  render::Series& s = ax.plot(in.time_s, in.height_cm, name);
+  s.color = render::seriesColor(color);
+  s.line_width_px = 1.3;
+}
+
+DrawnFigure fig4(const Study& s, const std::string& dir) {
+  DrawnFigure out{"fig4.png", "Fig. 4: height of the intruder against time at f = 3.2 Hz, (a) R_1 = 2.0, (b) R_1 = 3.0", false, {}};
+  const RunResult* a = s.first("rise_r2.0");
+  const RunResult* b = s.first("rise_r3.0");
+  if (a == nullptr || b == nullptr || !a->results.has_intruder || !b->results.has_intruder) {
+    out.why_not = "missing rise runs R1 = 2.0 and 3.0";
+    return out;
+  }
+  Figure fig(1, 2);
+  const RunResult* runs[] = {a, b};
+  for (int col = 0; col < 2; ++col) {
+    Axes& ax = fig.panel(0, col);
+    ax.title = "R_1 = " + fixed(runs[col]->intruder_radius_cm, 1) + " cm, f = 3.2 Hz";
+    ax.x.label = "t (s)";
+    ax.y.label = col == 0 ? "height of the intruder (cm)" : "";
+    ax.legend = render::LegendPlace::None;
+    addHeight(ax, *runs[col], "", 0);
+    if (runs[col]->results.has_flux)
+      ax.ref_lines.push_back({true, runs[col]->results.flux.surface.mean_cm});
+  }
+  render::Canvas canvas(1200, 520);
+  fig.draw(canvas);
+  save(canvas, dir + "/" + out.file, out.title, a->trajectory);
+  out.drawn = true;
+  return out;
+}
+
+DrawnFigure forceRing(const Study& s, const std::string& dir) {
+  DrawnFigure out{"force_ring.png", "Force ring: mean |F| of small grains 4.5–8 cm around the intruder (1 whole, 2 lower half, 3 upper half), with and without the intruder", false, {}};
+  Figure fig(1, 2);
+  const double fs[] = {2.6, 2.8};
+  for (int col = 0; col < 2; ++col) {
+    const RunResult* r = s.first(windowRecipe(fs[col], true));
+    if (r == nullptr || !r->results.has_force_ring || !r->results.force_ring.has_pair) {
+      out.why_not = "missing paired runs at " + fixed(fs[col], 1) + " Hz";
+      return out;
+    }
+    const auto& fr = r->results.force_ring;
+    Axes& ax = fig.panel(0, col);
+    ax.title = "f = " + fixed(fs[col], 1) + " Hz";
+    ax.x.label = "region";
+    ax.x.ticks = {1, 2, 3};
+    ax.x.min = 0.5;
+    ax.x.max = 3.5;
+    ax.y.label = col == 0 ? "mean |F| (dyn)" : "";
+    auto series = [&](const analysis::RingValues& w, const analysis::RingValues& l,
+                      const analysis::RingValues& u, const std::string& name, std::size_t c, double dx) {
+      render::Series& sr = ax.plot({1 + dx, 2 + dx, 3 + dx}, {w.mean_force_dyn, l.mean_force_dyn, u.mean_force_dyn}, name);
+      sr.y_err = {w.mean_force_stderr_dyn, l.mean_force_stderr_dyn, u.mean_force_stderr_dyn};
+      sr.error_style = render::ErrorStyle::Bars;
+      sr.line = false;
+      sr.marker = c == 0 ? render::Marker::Circle : render::Marker::Square;
+      sr.color = render::seriesColor(c);
+    };
+    series(fr.whole, fr.lower, fr.upper, "with intruder", 1, 0.06);
+    series(fr.pair_whole, fr.pair_lower, fr.pair_upper, "without", 0, -0.06);
+  }
+  render::Canvas canvas(1100, 520);
+  fig.draw(canvas);
+  save(canvas, dir + "/" + out.file, out.title, "");
+  out.drawn = true;
+  return out;
+}
+
+DrawnFigure waitingTimes(const Study& s, const std::string& dir) {
+  DrawnFigure out{"waiting_time.png", "Waiting time of the intruder at f = 3.2 Hz against its radius (open squares: did not rise within the run)", false, {}};
+  std::vector<double> r_rose, w_rose, r_not, w_not;
+  for (const char* R : {"2.0", "2.5", "3.0", "3.5", "4.0"})
+    for (const RunResult* r : s.all(std::string("rise_r") + R)) {
+      if (!r->results.has_intruder) continue;
+      const auto& in = r->results.intruder;
+      const double run = in.time_s.empty() ? 0.0 : in.time_s.back() - in.time_s.front();
+      (in.rose ? r_rose : r_not).push_back(r->intruder_radius_cm);
+      (in.rose ? w_rose : w_not).push_back(in.rose ? in.waiting_time_s : run);
+    }
+  if (r_rose.empty() && r_not.empty()) {
+    out.why_not = "missing rise runs";
+    return out;
+  }
+  Figure fig(1, 1);
+  fig.panel_letters = false;
+  Axes& ax = fig.panel(0, 0);
+  ax.x.label = "R_1 (cm)";
+  ax.y.label = "waiting time (s)";
+  ax.x.min = 1.5;
+  ax.x.max = 4.5;
+  ax.y.min = 0.0;
+  if (!r_rose.empty()) {
+    render::Series& a = ax.plot(r_rose, w_rose, "rose");
+    a.line = false;
+    a.marker = render::Marker::Circle;
+  }
+  if (!r_not.empty()) {
+    render::Series& b = ax.plot(r_not, w_not, "not yet risen (run length)");
+    b.line = false;
+    b.marker = render::Marker::Square;
+    b.color = render::seriesColor(3);
+  }
+  render::Canvas canvas(800, 560);
+  fig.draw(canvas);
+  save(canvas, dir + "/" + out.file, out.title, "");
+  out.drawn = true;
+  return out;
+}
+
+DrawnFigure ramp(const Study& s, const std::string& dir) {
+  DrawnFigure out{"ramp.png", "Frequency ramp: flux through the plane at half the surface height per period, against f, rising and falling", false, {}};
+  const RunResult* r = s.first("ramp_none");
+  if (r == nullptr || !r->results.has_ramp) {
+    out.why_not = "missing ramp run";
+    return out;
+  }
+  const auto& rp = r->results.ramp;
+  std::vector<double> fu, qu, fd, qd;
+  for (std::size_t k = 0; k < rp.frequency_hz.size(); ++k) {
+    if (rp.branch[k] > 0) fu.push_back(rp.frequency_hz[k]), qu.push_back(rp.flux_particles[k]);
+    if (rp.branch[k] < 0) fd.push_back(rp.frequency_hz[k]), qd.push_back(rp.flux_particles[k]);
+  }
+  Figure fig(1, 1);
+  fig.panel_letters = false;
+  Axes& ax = fig.panel(0, 0);
+  ax.x.label = "f (Hz)";
+  ax.y.label = "flux through the plane (particles/period)";
+  if (!fu.empty()) ax.plot(fu, qu, "rising f").line_width_px = 1.0;
+  if (!fd.empty()) ax.plot(fd, qd, "falling f").line_width_px = 1.0;
+  if (rp.rising.found) ax.ref_lines.push_back({false, rp.rising.frequency_hz, {render::seriesColor(0), 1.5, render::Dash::dashed(1.5), render::LineCap::Butt}});
+  if (rp.falling.found) ax.ref_lines.push_back({false, rp.falling.frequency_hz, {render::seriesColor(1), 1.5, render::Dash::dotted(1.5), render::LineCap::Butt}});
+  render::Canvas canvas(900, 560);
+  fig.draw(canvas);
+  save(canvas, dir + "/" + out.file, out.title, r->trajectory);
+  out.drawn = true;
+  return out;
+}
+
+// The first frame of a trajectory in the box frame, owning its arrays.
+struct Snapshot {
+  std::vector<double> x, y, r, speed;
+  std::vector<std::int32_t> species;
+  render::SnapshotData data() const { return {x, y, r, species, speed}; }
+};
+
+std::optional<Snapshot> loadSnapshot(const std::string& path, bool last) {
+  if (path.empty() || !std::filesystem::exists(path)) return std::nullopt;
+  const traj::Reader reader(path);
+  if (reader.frameCount() == 0) return std::nullopt;
+  const std::size_t frame = last ? reader.frameCount() - 1 : 0;
+  std::vector<double> xy;
+  reader.position_cm(frame, xy);
+  double offset = 0.0;
+  if (reader.has(traj::path::kBoxOffset)) offset = reader.observable(traj::path::kBoxOffset).value.at(frame);
+  Snapshot s;
+  for (std::size_t p = 0; p < reader.particleCount(); ++p) {
+    s.x.push_back(xy[2 * p]);
+    s.y.push_back(xy[2 * p + 1] - offset);
+  }
+  s.r = reader.radius_cm();
+  s.species = reader.species();
+  s.speed.assign(s.r.size(), 0.0);
+  return s;
+}
+
+DrawnFigure packings(const Study& s, const std::string& dir) {
+  DrawnFigure out{"packings.png", "Settled packings: (a) small grains only, (b) R_1 = 4 cm, (c) R_1 = 4 cm one row lower", false, {}};
+  const char* recipes[] = {"window_f2.8_none", "window_f2.8_r4.0", "onset_r4.0_low"};
+  std::vector<Snapshot> snaps;
+  for (const char* recipe : recipes) {
+    const RunResult* r = s.first(recipe);
+    auto snap = r ? loadSnapshot(r->packing, true) : std::nullopt;
+    if (!snap) {
+      out.why_not = std::string("no packing trajectory for ") + recipe;
+      return out;
+    }
+    snaps.push_back(std::move(*snap));
+  }
+  render::Canvas canvas(1500, 620);
+  const double w = canvas.width() / 3.0;
+  const char* titles[] = {"(a) no intruder", "(b) R_1 = 4 cm", "(c) R_1 = 4 cm, one row lower"};
+  for (std::size_t k = 0; k < snaps.size(); ++k)
+    render::drawSnapshot(canvas, {w * double(k), 0.0, w, double(canvas.height())}, snaps[k].data(), {}, titles[k]);
+  save(canvas, dir + "/" + out.file, out.title, "");
+  out.drawn = true;
+  return out;
+}
+
+DrawnFigure widthScan(const Study& s, const std::string& dir) {
+  DrawnFigure out{"width_scan.png", "Box-width scan: height of the R_1 = 4 cm intruder at f = 3.2 Hz for W = 40, 60, 80 cm", false, {}};
+  Figure fig(1, 1);
+  fig.panel_letters = false;
+  Axes& ax = fig.panel(0, 0);
+  ax.x.label = "t (s)";
+  ax.y.label = "height of the intruder (cm)";
+  const std::pair<const char*, const char*> cases[] = {{"scan_w40", "W = 40 cm"}, {"rise_r4.0", "W = 60 cm"}, {"scan_w80", "W = 80 cm"}};
+  std::size_t c = 0, drawn = 0;
+  for (const auto& [recipe, name] : cases) {
+    if (const RunResult* r = s.first(recipe); r != nullptr && r->results.has_intruder) {
+      addHeight(ax, *r, name, c);
+      ++drawn;
+    }
+    ++c;
+  }
+  if (drawn == 0) {
+    out.why_not = "missing scan runs";
+    return out;
+  }
+  render::Canvas canvas(900, 560);
+  fig.draw(canvas);
+  save(canvas, dir + "/" + out.file, out.title, "");
+  out.drawn = true;
+  return out;
+}
+
+DrawnFigure intruderPaths(const Study& s, const std::string& dir) {
+  DrawnFigure out{"intruder_paths.png", "Paths of the intruders at f = 3.2 Hz in the box (x against height)", false, {}};
+  Figure fig(1, 1);
+  fig.panel_letters = false;
+  Axes& ax = fig.panel(0, 0);
+  ax.x.label = "x (cm)";
+  ax.y.label = "height (cm)";
+  ax.equal_aspect = true;
+  std::size_t c = 0, drawn = 0;
+  for (const char* R : {"2.0", "3.0", "4.0"}) {
+    if (const RunResult* r = s.first(std::string("rise_r") + R); r != nullptr && r->results.has_intruder) {
+      render::Series& sr = ax.plot(r->results.intruder.x_cm, r->results.intruder.height_cm, std::string("R_1 = ") + R + " cm");
+      sr.color = render::seriesColor(c);
+      sr.line_width_px = 1.0;
+      ++drawn;
+    }
+    ++c;
+  }
+  if (drawn == 0) {
+    out.why_not = "missing rise runs";
+    return out;
+  }
+  render::Canvas canvas(800, 800);
+  fig.draw(canvas);
+  save(canvas, dir + "/" + out.file, out.title, "");
+  out.drawn = true;
+  return out;
+}
+
+}  // namespace
+
+std::vector<DrawnFigure> drawFigures(const Study& study, const std::string& out_dir) {
+  std::filesystem::create_directories(out_dir);
+  using Draw = DrawnFigure (*)(const Study&, const std::string&);
+  const Draw all[] = {fig1, fig2, fig3, fig4, forceRing, waitingTimes, ramp, packings, widthScan, intruderPaths};
+  std::vector<DrawnFigure> out;
+  for (Draw d : all) out.push_back(d(study, out_dir));
+  return out;
+}
+
+}  // namespace shakebox::figures

@@ -1,0 +1,302 @@
+#include "figures/plan.h"
+
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "core/run.h"
+
+namespace shakebox::figures {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+toml::table parseFile(const std::string& path) {
+  try {
+    return toml::parse_file(path);
+  } catch (const toml::parse_error& e) {
+    std::ostringstream m;
+    m << path << ":" << e.source().begin.line << ":" << e.source().begin.column << ": "
+      << e.description();
+    throw ConfigError(m.str());
+  }
+}
+
+std::string leadingComment(const std::string& path) {
+  std::ifstream in(path);
+  std::string text, line;
+  while (std::getline(in, line) && line.rfind("#", 0) == 0) {
+    const auto start = line.find_first_not_of("# ");
+    if (start == std::string::npos) continue;
+    if (!text.empty()) text.push_back(' ');
+    text.append(line, start, std::string::npos);
+  }
+  return text;
+}
+
+std::vector<std::uint64_t> seedList(const toml::table& t, const char* key, const std::string& path) {
+  std::vector<std::uint64_t> seeds;
+  const toml::array* a = t[key].as_array();
+  if (a == nullptr || a->empty())
+    throw ConfigError(path + ": '" + key + "' must be a non-empty array of seeds, e.g. [1, 2, 3]");
+  for (const auto& v : *a) {
+    const auto s = v.value<std::int64_t>();
+    if (!s || *s < 0) throw ConfigError(path + ": '" + key + "' holds a value that is not a seed >= 0");
+    seeds.push_back(static_cast<std::uint64_t>(*s));
+  }
+  return seeds;
+}
+
+template <typename T>
+T number(const toml::table& t, const char* section, const char* key, T low, T high,
+         const std::string& path) {
+  const auto node = t[section][key];
+  const auto v = node.value<T>();
+  if (!v) throw ConfigError(path + ": missing or mistyped " + section + "." + key);
+  if (*v < low || *v > high) {
+    std::ostringstream m;
+    m << path << ": " << section << "." << key << " = " << *v << " is out of range: allowed "
+      << low << ".." << high;
+    throw ConfigError(m.str());
+  }
+  return *v;
+}
+
+Recipe loadRecipe(const fs::path& file) {
+  const std::string path = file.string();
+  const toml::table t = parseFile(path);
+  Recipe r;
+  r.name = file.stem().string();
+  r.path = path;
+  r.comment = leadingComment(path);
+  const toml::table* meta = t["recipe"].as_table();
+  if (meta == nullptr) throw ConfigError(path + ": missing the [recipe] table (kind = ...)");
+  for (const auto& [key, value] : *meta) {
+    const std::string k(key.str());
+    if (k == "kind" || k == "packing" || k == "length" || k == "pair") {
+      const auto s = value.value<std::string>();
+      if (!s) throw ConfigError(path + ": recipe." + k + " must be a string");
+      (k == "kind" ? r.kind : k == "packing" ? r.packing : k == "length" ? r.length : r.pair) = *s;
+    } else if (k == "onset") {
+      const auto b = value.value<bool>();
+      if (!b) throw ConfigError(path + ": recipe.onset must be true or false");
+      r.onset = *b;
+    } else {
+      throw ConfigError(path + ": unknown key recipe." + k +
+                        " (allowed: kind, packing, length, pair, onset)");
+    }
+  }
+  if (r.kind != "packing" && r.kind != "run")
+    throw ConfigError(path + ": recipe.kind = '" + r.kind + "': allowed \"packing\", \"run\"");
+  if (r.kind == "run") {
+    if (r.packing.empty()) throw ConfigError(path + ": a run recipe needs recipe.packing");
+    if (r.length != "window" && r.length != "rise" && r.length != "ramp")
+      throw ConfigError(path + ": recipe.length = '" + r.length +
+                        "': allowed \"window\", \"rise\", \"ramp\"");
+  }
+  // Every other table holds config keys: section.key=value overrides, which
+  // the config parser checks (and names) like --set.
+  for (const auto& [section, node] : t) {
+    if (section.str() == "recipe") continue;
+    const toml::table* keys = node.as_table();
+    if (keys == nullptr) throw ConfigError(path + ": '" + std::string(section.str()) + "' must be a table");
+    for (const auto& [key, value] : *keys) {
+      std::ostringstream text;
+      text.precision(17);
+      if (value.is_string()) {
+        text << '"' << *value.value<std::string>() << '"';
+      } else if (value.is_boolean()) {
+        text << (*value.value<bool>() ? "true" : "false");
+      } else if (value.is_integer()) {
+        text << *value.value<std::int64_t>();
+      } else if (value.is_floating_point()) {
+        text << std::showpoint << *value.value<double>();
+      } else {
+        throw ConfigError(path + ": " + std::string(section.str()) + "." + std::string(key.str()) +
+                          " must be a string, number or boolean");
+      }
+      r.overrides.push_back(std::string(section.str()) + "." + std::string(key.str()) + "=" +
+                            text.str());
+    }
+  }
+  return r;
+}
+
+std::string readText(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError(path + ": cannot read the file");
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+double estimateCost(const Config& c, bool packing, std::size_t particles) {
+  const double seconds = packing ? 0.3 * c.run.settle_s : c.run.duration_s;
+  return seconds / c.run.dt_s * static_cast<double>(particles);
+}
+
+}  // namespace
+
+std::string hashText(const std::string& text) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (unsigned char ch : text) {
+    h ^= ch;
+    h *= 0x100000001b3ULL;
+  }
+  char out[17];
+  std::snprintf(out, sizeof out, "%016llx", static_cast<unsigned long long>(h));
+  return out;
+}
+
+Profile loadProfile(const std::string& figures_dir, const std::string& name) {
+  const std::string path = figures_dir + "/profiles/" + name + ".toml";
+  if (!fs::exists(path)) {
+    std::string known;
+    for (const auto& e : fs::directory_iterator(figures_dir + "/profiles"))
+      if (e.path().extension() == ".toml") known += (known.empty() ? "" : ", ") + e.path().stem().string();
+    throw ConfigError("unknown profile '" + name + "' (no " + path + "); known: " + known);
+  }
+  const toml::table t = parseFile(path);
+  Profile p;
+  p.name = name;
+  p.seeds = seedList(t, "seeds", path);
+  p.onset_seeds = seedList(t, "onset_seeds", path);
+  p.skip_periods = static_cast<int>(number<std::int64_t>(t, "window", "skip_periods", 0, 100000, path));
+  p.average_periods =
+      static_cast<int>(number<std::int64_t>(t, "window", "average_periods", 1, 100000, path));
+  p.rise_s = number<double>(t, "rise", "duration_s", 0.1, 1e6, path);
+  p.ramp_s = number<double>(t, "ramp", "ramp_s", 0.1, 1e6, path);
+  return p;
+}
+
+std::vector<const Job*> Plan::jobsOf(const std::string& recipe) const {
+  std::vector<const Job*> out;
+  for (const Job& j : jobs)
+    if (j.recipe->name == recipe) out.push_back(&j);
+  return out;
+}
+
+Plan makePlan(const std::string& figures_dir, const std::string& profile_name,
+              const std::string& cache_dir, const std::vector<std::string>& only) {
+  Plan plan;
+  plan.figures_dir = figures_dir;
+  plan.profile = loadProfile(figures_dir, profile_name);
+  const std::string recipes_dir = figures_dir + "/recipes";
+  const std::string base_path = recipes_dir + "/base.toml";
+  const std::string base_text = readText(base_path);
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(recipes_dir))
+    if (e.path().extension() == ".toml" && e.path().stem() != "base") files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  for (const auto& f : files) {
+    Recipe r = loadRecipe(f);
+    plan.recipes.emplace(r.name, std::move(r));
+  }
+  for (const auto& [name, r] : plan.recipes) {
+    if (r.kind != "run") continue;
+    const auto p = plan.recipes.find(r.packing);
+    if (p == plan.recipes.end() || p->second.kind != "packing")
+      throw ConfigError(r.path + ": recipe.packing = '" + r.packing + "' is not a packing recipe");
+    if (!r.pair.empty() && !plan.recipes.count(r.pair))
+      throw ConfigError(r.path + ": recipe.pair = '" + r.pair + "' is not a recipe");
+  }
+
+  // The runs wanted, with their pairs; then the packings they need.
+  std::set<std::string> wanted;
+  for (const auto& [name, r] : plan.recipes)
+    if (r.kind == "run" && (only.empty() || std::count(only.begin(), only.end(), name))) {
+      wanted.insert(name);
+      if (!r.pair.empty()) wanted.insert(r.pair);
+    }
+  for (const auto& name : only)
+    if (!plan.recipes.count(name)) throw ConfigError("--only: no recipe named '" + name + "'");
+
+  const Profile& prof = plan.profile;
+  std::map<std::string, int> index;  // job name -> index
+  auto resolve = [&](const Recipe& r, std::uint64_t seed, std::vector<std::string> extra) {
+    std::vector<std::string> overrides = r.overrides;
+    overrides.push_back("run.seed=" + std::to_string(seed));
+    for (auto& e : extra) overrides.push_back(std::move(e));
+    return parseConfig(base_text, base_path, overrides);
+  };
+  auto addPacking = [&](const std::string& recipe, std::uint64_t seed) -> int {
+    const std::string name = recipe + "@s" + std::to_string(seed);
+    if (auto it = index.find(name); it != index.end()) return it->second;
+    Job j;
+    j.name = name;
+    j.recipe = &plan.recipes.at(recipe);
+    j.seed = seed;
+    j.config = resolve(*j.recipe, seed, {"run.duration_s=0"});
+    j.config_toml = toToml(j.config);
+    j.hash = hashText(std::to_string(kEngineRevision) + "\n" + j.config_toml);
+    j.cost_particle_steps = estimateCost(j.config, true, j.config.grains.count + 200);
+    plan.jobs.push_back(std::move(j));
+    return index[name] = static_cast<int>(plan.jobs.size() - 1);
+  };
+  std::vector<std::pair<std::string, std::uint64_t>> runs;
+  for (const auto& name : wanted) {
+    const Recipe& r = plan.recipes.at(name);
+    for (std::uint64_t seed : r.onset ? prof.onset_seeds : prof.seeds) runs.emplace_back(name, seed);
+  }
+  for (const auto& [name, seed] : runs) {
+    const Recipe& r = plan.recipes.at(name);
+    const int packing = addPacking(r.packing, seed);
+    Job j;
+    j.name = name + "@s" + std::to_string(seed);
+    j.recipe = &r;
+    j.seed = seed;
+    j.packing_job = packing;
+    std::vector<std::string> extra;
+    // Lengths come from the profile, so that one recipe serves both.
+    Config probe = resolve(r, seed, {});
+    if (r.length == "window") {
+      const double f = probe.box.frequency_hz;
+      const int periods = prof.skip_periods + prof.average_periods + 1;
+      // A few steps beyond the last strobe frame so that it is written.
+      extra.push_back("run.duration_s=" + std::to_string(periods / f + 0.01));
+    } else if (r.length == "rise") {
+      extra.push_back("run.duration_s=" + std::to_string(prof.rise_s));
+    } else {
+      extra.push_back("box.ramp_s=" + std::to_string(prof.ramp_s));
+      extra.push_back("run.duration_s=" +
+                      std::to_string(prof.ramp_s * (probe.box.ramp_back ? 2.0 : 1.0)));
+    }
+    j.config = resolve(r, seed, extra);
+    j.config_toml = toToml(j.config);
+    j.cost_particle_steps = estimateCost(j.config, false, j.config.grains.count + 200);
+    plan.jobs.push_back(std::move(j));
+    index[plan.jobs.back().name] = static_cast<int>(plan.jobs.size() - 1);
+  }
+  // Hashes chain through the packing: a new packing invalidates its runs.
+  for (Job& j : plan.jobs) {
+    if (j.packing_job >= 0)
+      j.hash = hashText(std::to_string(kEngineRevision) + "\n" + j.config_toml + "\nfrom " +
+                        plan.jobs[j.packing_job].hash);
+    j.trajectory = cache_dir + "/" + j.name + "-" + j.hash + ".h5";
+    if (j.recipe->kind == "run" && !j.recipe->pair.empty()) {
+      const std::string pair = j.recipe->pair + "@s" + std::to_string(j.seed);
+      if (auto it = index.find(pair); it != index.end()) j.pair_job = it->second;
+    }
+  }
+  // Packings first: a stable order whatever the recipe names.
+  std::stable_partition(plan.jobs.begin(), plan.jobs.end(),
+                        [](const Job& j) { return j.recipe->kind == "packing"; });
+  // Re-link indices after the reorder.
+  std::map<std::string, int> final_index;
+  for (std::size_t k = 0; k < plan.jobs.size(); ++k) final_index[plan.jobs[k].name] = static_cast<int>(k);
+  for (Job& j : plan.jobs) {
+    if (j.recipe->kind != "run") continue;
+    j.packing_job = final_index.at(j.recipe->packing + "@s" + std::to_string(j.seed));
+    if (!j.recipe->pair.empty()) {
+      auto it = final_index.find(j.recipe->pair + "@s" + std::to_string(j.seed));
+      j.pair_job = it == final_index.end() ? -1 : it->second;
+    }
+  }
+  return plan;
+}
+
+}  // namespace shakebox::figures

@@ -1,0 +1,135 @@
+#include "figures/report.h"
+
+#include <sys/utsname.h>
+
+#include <cstdio>
+#include <ctime>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "shakebox/version.h"
+
+namespace shakebox::figures {
+
+namespace {
+
+std::string cpuModel() {
+  std::ifstream in("/proc/cpuinfo");
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
+  return "unknown CPU";
+}
+
+std::string num(double v, int digits = 3) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%.*g", digits, v);
+  return text;
+}
+
+std::string cell(std::string text) {
+  for (auto& ch : text)
+    if (ch == '|' || ch == '\n') ch = ' ';
+  return text;
+}
+
+}  // namespace
+
+void writeReport(const std::string& path, const Study& study, const std::vector<DrawnFigure>& figures,
+                 const ReportContext& ctx) {
+  std::ostringstream md;
+  const std::time_t now = std::time(nullptr);
+  char date[64];
+  std::strftime(date, sizeof date, "%Y-%m-%d %H:%M UTC", std::gmtime(&now));
+  md << "# shakebox: Pöschel & Herrmann (1995) recomputed\n\n"
+     << "Profile **" << study.profile.name << "** (window: skip " << study.profile.skip_periods
+     << " periods, average " << study.profile.average_periods << "; rise runs "
+     << num(study.profile.rise_s) << " s; ramp branches " << num(study.profile.ramp_s)
+     << " s; seeds " << study.profile.seeds.size() << ", near the onset "
+     << study.profile.onset_seeds.size() << "), made " << date << ".\n\n";
+  if (study.profile.name == "quick")
+    md << "The quick profile runs every case briefly and with one packing seed: its numbers show "
+          "that the pipeline works and where the physics is heading, not the paper's statistics. "
+          "Near the onset two realisations can differ several fold (SPEC §6); `--profile paper` "
+          "uses the paper's windows and several seeds.\n\n";
+
+  md << "## Claims\n\n| # | the paper | shakebox | verdict | why |\n|---|---|---|---|---|\n";
+  for (const Claim& c : evaluateClaims(study))
+    md << "| " << c.number << " | " << cell(c.paper) << " | " << cell(c.ours) << " | **"
+       << verdictName(c.verdict) << "** | " << cell(c.why) << " |\n";
+  md << "\nUncertainties are standard errors over blocks of periods within a run (± after the "
+        "value); with several seeds, the spread between realisations is given beside them.\n\n";
+
+  const WidthScan scan = evaluateWidthScan(study);
+  md << "## Box width (SPEC §4)\n\nR₁ = 4 cm at f = 3.2 Hz, 950 grains:\n\n"
+     << "| W (cm) | intruder | peak Φ (particles/period) | surface height (cm) |\n|---|---|---|---|\n";
+  for (const auto& row : scan.rows) {
+    md << "| " << num(row.width_cm) << " | ";
+    if (!row.measured) {
+      md << "not measured | | |\n";
+      continue;
+    }
+    md << (row.rose ? "rose after " + num(row.waiting_s) + " s" : "did not rise in " + num(row.waiting_s) + " s")
+       << " | " << num(row.peak_phi) << " | " << num(row.surface_cm) << " |\n";
+  }
+  if (scan.best_width_cm > 0)
+    md << "\nBest match to the paper: **W = " << num(scan.best_width_cm) << " cm** (" << scan.why
+       << "). The engine's default is W = 60 cm"
+       << (scan.best_width_cm == 60.0 ? ", which this measurement supports.\n\n"
+                                      : "; this measurement points elsewhere, so the default is "
+                                        "open to change once the paper profile confirms it.\n\n");
+
+  md << "## Figures\n\n";
+  for (const DrawnFigure& f : figures) {
+    if (f.drawn) {
+      md << "### " << f.title << "\n\n![" << f.title << "](" << f.file << ")\n\n";
+    } else {
+      md << "### " << f.title << "\n\nnot drawn: " << f.why_not << "\n\n";
+    }
+  }
+
+  md << "## Runs\n\n| run | seed | f (Hz) | R₁ (cm) | W (cm) | simulated | status |\n|---|---|---|---|---|---|---|\n";
+  for (const RunResult& r : study.runs)
+    md << "| " << r.recipe << " | " << r.seed << " | " << num(r.frequency_hz) << " | "
+       << num(r.intruder_radius_cm) << " | " << num(r.width_cm) << " | "
+       << (r.cached ? std::string("cached") : num(r.wall_s) + " s") << " | "
+       << (r.ok ? std::string("ok") : cell("FAILED: " + r.failure)) << " |\n";
+  bool any_warning = false;
+  for (const RunResult& r : study.runs)
+    for (const auto& w : r.results.warnings) {
+      if (!any_warning) md << "\nAnalysis warnings:\n\n";
+      any_warning = true;
+      md << "- " << r.recipe << "@s" << r.seed << ": " << w << "\n";
+    }
+
+  md << "\n## Not measured yet\n\n"
+     << "- Which mass rule (m = 2πR²ρ as printed, or πR²ρ) reproduces the onset better: SPEC asks "
+        "for a measurement; no recipe runs the disk rule yet.\n"
+     << "- Run-to-run spread of the onset from several ramp runs (one seed per profile so far).\n\n";
+
+  {
+    std::ifstream decisions(ctx.figures_dir + "/decisions.md");
+    if (decisions) {
+      std::string text((std::istreambuf_iterator<char>(decisions)), {});
+      if (text.rfind("# ", 0) == 0) text = "#" + text;  // one level down
+      md << text << "\n";
+    }
+  }
+
+  utsname u{};
+  uname(&u);
+  md << "## Machine and versions\n\n"
+     << "- shakebox " << kVersion << " (" << kGitVersion << "), " << kBuildFlags << "\n"
+     << "- " << cpuModel() << ", " << std::thread::hardware_concurrency() << " hardware threads, "
+     << u.sysname << " " << u.release << "\n"
+     << "- " << ctx.workers << " runs in parallel, one thread each; total wall time "
+     << num(ctx.total_wall_s) << " s\n";
+  if (!ctx.gl_renderer.empty()) md << "- GL renderer: " << ctx.gl_renderer << "\n";
+  md << "- made by: `" << ctx.command << "`\n";
+
+  std::ofstream out(path);
+  out << md.str();
+  if (!out) throw std::runtime_error(path + ": cannot write the report");
+}
+
+}  // namespace shakebox::figures

@@ -1,0 +1,120 @@
+#include "figures/study.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include "analysis/analyze.h"
+#include "analysis/results_io.h"
+
+namespace shakebox::figures {
+
+namespace fs = std::filesystem;
+
+const RunResult* Study::find(const std::string& recipe, std::uint64_t seed) const {
+  for (const RunResult& r : runs)
+    if (r.recipe == recipe && r.seed == seed && r.ok) return &r;
+  return nullptr;
+}
+
+std::vector<const RunResult*> Study::all(const std::string& recipe) const {
+  std::vector<const RunResult*> out;
+  for (const RunResult& r : runs)
+    if (r.recipe == recipe && r.ok) out.push_back(&r);
+  std::sort(out.begin(), out.end(), [](auto* a, auto* b) { return a->seed < b->seed; });
+  return out;
+}
+
+const RunResult* Study::first(const std::string& recipe) const {
+  const auto list = all(recipe);
+  return list.empty() ? nullptr : list.front();
+}
+
+namespace {
+
+void describeRun(RunResult& r, const Config& c) {
+  r.frequency_hz = c.box.frequency_hz;
+  r.intruder_radius_cm = c.intruder.radius_cm;
+  r.width_cm = c.box.width_cm;
+}
+
+}  // namespace
+
+Study analysePlan(const Plan& plan, const std::vector<JobOutcome>& outcomes,
+                  const std::string& analysis_dir,
+                  const std::function<void(const std::string&)>& log) {
+  Study study;
+  study.profile = plan.profile;
+  fs::create_directories(analysis_dir);
+  for (std::size_t k = 0; k < plan.jobs.size(); ++k) {
+    const Job& job = plan.jobs[k];
+    if (job.recipe->kind != "run") continue;
+    RunResult r;
+    r.recipe = job.recipe->name;
+    r.comment = job.recipe->comment;
+    r.seed = job.seed;
+    r.trajectory = job.trajectory;
+    r.packing = plan.jobs[job.packing_job].trajectory;
+    r.wall_s = outcomes[k].wall_s;
+    r.cached = outcomes[k].cached;
+    describeRun(r, job.config);
+    if (!outcomes[k].ok) {
+      r.failure = outcomes[k].failure;
+      study.runs.push_back(std::move(r));
+      continue;
+    }
+    analysis::AnalysisOptions options;
+    const double periods_in_run = job.config.run.duration_s * job.config.box.frequency_hz;
+    if (job.recipe->length == "window") {
+      options.first_period = static_cast<std::size_t>(plan.profile.skip_periods);
+      options.periods = static_cast<std::size_t>(plan.profile.average_periods);
+    } else {
+      // Rise and ramp runs: the whole run is the measurement.
+      options.first_period = 0;
+      options.periods = static_cast<std::size_t>(std::floor(periods_in_run));
+    }
+    if (job.pair_job >= 0 && outcomes[job.pair_job].ok)
+      options.pair_path = plan.jobs[job.pair_job].trajectory;
+    try {
+      r.results = analysis::analyzeTrajectory(job.trajectory, options);
+      analysis::writeAnalysis(analysis_dir + "/" + job.name + ".h5", r.results);
+      r.ok = true;
+    } catch (const std::exception& e) {
+      r.failure = std::string("analysis failed: ") + e.what();
+      if (log) log("analysis of " + job.name + " failed: " + e.what());
+    }
+    study.runs.push_back(std::move(r));
+  }
+  return study;
+}
+
+Study loadStudy(const std::string& analysis_dir, const Profile& profile) {
+  Study study;
+  study.profile = profile;
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(analysis_dir))
+    if (e.path().extension() == ".h5") files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  for (const auto& f : files) {
+    const std::string stem = f.stem().string();
+    const auto at = stem.rfind("@s");
+    if (at == std::string::npos) continue;
+    RunResult r;
+    r.recipe = stem.substr(0, at);
+    r.seed = std::stoull(stem.substr(at + 2));
+    r.results = analysis::readAnalysis(f.string());
+    r.trajectory = r.results.source;
+    try {
+      const Config c = parseConfig(r.results.source_config_toml, f.string());
+      describeRun(r, c);
+    } catch (const ConfigError&) {
+      // Not ours: describe from the results alone.
+      r.width_cm = r.results.box_width_cm;
+    }
+    r.ok = true;
+    study.runs.push_back(std::move(r));
+  }
+  return study;
+}
+
+}  // namespace shakebox::figures
