@@ -64,10 +64,12 @@ void execute(const RunArgs& args) {
   }
   std::fprintf(stderr,
                "shakebox run: %zu particles (%zu grains, %s, %zu wall); %s; shook %.3g s in %lld "
-               "steps; %zu frames -> %s; %.1f s wall, %.3g particle-steps/s on %d thread%s\n",
+               "steps (largest overlap %.2g R); %zu frames -> %s; %.1f s wall, %.3g particle-steps/s on %d "
+               "thread%s\n",
                s.particles, s.grains, s.intruder ? "1 intruder" : "no intruder", s.walls,
                settle.c_str(), static_cast<double>(s.shake_steps) * request.config.run.dt_s,
-               static_cast<long long>(s.shake_steps), s.frames, args.output_path.c_str(),
+               static_cast<long long>(s.shake_steps), s.max_overlap_ratio, s.frames,
+               args.output_path.c_str(),
                s.wall_seconds, rate, args.threads, args.threads == 1 ? "" : "s");
   if (!s.failure.empty()) {
     std::fprintf(stderr,

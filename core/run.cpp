@@ -201,6 +201,7 @@ RunSummary runSimulation(const RunRequest& request) {
       if (sim.stepCount() >= shake_steps) break;
       sim.step();
       ++total_steps;
+      summary.max_overlap_ratio = std::max(summary.max_overlap_ratio, sim.maxOverlapRatio());
       if (request.progress && sim.stepCount() % 1000 == 0)
         request.progress({"shaking", sim.time_s(), c.run.duration_s, total_steps,
                           writer->framesWritten()});

@@ -41,6 +41,7 @@ struct RunSummary {
   double settle_ke_per_grain_erg = 0.0;
   std::size_t frames = 0;
   std::size_t neighbor_builds = 0;
+  double max_overlap_ratio = 0.0;  // largest ξ / min(R_i, R_j) while shaking
   double wall_seconds = 0.0;
   std::string failure;    // empty on success; the RunFailure message otherwise
 };

@@ -334,13 +334,21 @@ Claim claim7(const Study& s) {
     c.why = "a transition was not found on both branches";
     return c;
   }
-  const double limit = std::max(0.05, 2.0 * hyst.error());
-  if (std::fabs(hyst.mean()) <= limit) {
-    c.verdict = Verdict::Reproduced;
-    c.why = "|hysteresis| within " + num(limit, 2) + " Hz (resolution " + num(resolution, 2) + " Hz)";
-  } else {
+  // The paper's scale is 0.05 Hz: a measurement coarser than that can
+  // refute a large hysteresis but not confirm its absence.
+  const double sigma = hyst.error();
+  if (std::fabs(hyst.mean()) > 0.05 + 2.0 * sigma) {
     c.verdict = Verdict::NotReproduced;
-    c.why = "hysteresis " + num(hyst.mean(), 2) + " Hz exceeds " + num(limit, 2) + " Hz";
+    c.why = "hysteresis " + num(hyst.mean(), 2) + " Hz exceeds 0.05 Hz by more than 2σ (σ = " +
+            num(sigma, 2) + " Hz)";
+  } else if (sigma <= 0.05) {
+    c.verdict = Verdict::Reproduced;
+    c.why = "|hysteresis| " + num(std::fabs(hyst.mean()), 2) + " Hz, within 0.05 Hz + 2σ (σ = " +
+            num(sigma, 2) + " Hz)";
+  } else {
+    c.why = "hysteresis " + num(hyst.mean(), 2) + " ± " + num(sigma, 2) +
+            " Hz: consistent with none, but the ramp resolves only " + num(resolution, 2) +
+            " Hz (a slower ramp, as in the paper profile, resolves more)";
   }
   if (runs.size() < 2) c.why += "; run-to-run spread needs several seeds";
   return c;
@@ -409,17 +417,20 @@ WidthScan evaluateWidthScan(const Study& s) {
         row.surface_cm = p.surface_cm;
       }
       // The paper: at 3.2 Hz R1 = 4 rises at once, carried by convection.
-      const double score = (row.rose ? 1000.0 - row.waiting_s : 0.0) + row.peak_phi * 1e-3;
-      if (score > best_score) {
+      const double score = row.rose ? 1000.0 - row.waiting_s + row.peak_phi * 1e-3 : -1.0;
+      if (row.rose && score > best_score) {
         best_score = score;
         scan.best_width_cm = width;
       }
     }
     scan.rows.push_back(row);
   }
+  bool measured = false;
+  for (const auto& row : scan.rows) measured = measured || row.measured;
   scan.why = scan.best_width_cm > 0
                  ? "the width at which R1 = 4 rises soonest at 3.2 Hz (the paper: at once), ties broken by the stronger flux"
-                 : "no width measured";
+                 : measured ? "at no width did R1 = 4 rise within the run, so none reproduces the paper's prompt rise"
+                            : "no width measured";
   return scan;
 }
 

@@ -77,10 +77,10 @@ DrawnFigure fig1(const Study& s, const std::string& dir) {
       }
       runs.push_back(r);
     }
-  // One arrow scale for all six panels, so that they can be compared.
-  double scale = INFINITY;
-  for (const RunResult* r : runs)
-    scale = std::min(scale, render::autoArrowScale(fieldData(r->results.velocity_field)));
+  // One arrow scale and one reference arrow for all six panels, so that they
+  // can be compared: those of the central case (2.8 Hz with the intruder).
+  const double scale = render::autoArrowScale(fieldData(runs[3]->results.velocity_field));
+  const double reference = 5.0;
   Figure fig(3, 2);
   for (int row = 0; row < 3; ++row)
     for (int col = 0; col < 2; ++col) {
@@ -91,6 +91,7 @@ DrawnFigure fig1(const Study& s, const std::string& dir) {
       ax.y.label = col == 0 ? "y (cm)" : "";
       render::FieldOptions o;
       o.arrow_scale_s = scale;
+      o.reference_cm_per_s = reference;
       o.intruder = intruderDuringWindow(r->results);
       render::addVectorField(ax, fieldData(r->results.velocity_field), o);
     }

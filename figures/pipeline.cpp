@@ -119,6 +119,7 @@ std::vector<JobOutcome> runPlan(const Plan& plan, int workers,
                         static_cast<double>(s.settle_steps + s.shake_steps) *
                             static_cast<double>(s.particles) / std::max(1e-9, s.wall_seconds));
           result.summary = line;
+          result.max_overlap_ratio = s.max_overlap_ratio;
         } catch (const std::exception& e) {
           result.failure = e.what();
         }

@@ -16,6 +16,7 @@ struct JobOutcome {
   double wall_s = 0.0;   // time this call spent on it
   std::string failure;   // why not ok
   std::string summary;   // one line: particles, steps, frames
+  double max_overlap_ratio = 0.0;
 };
 
 // Runs every job of `plan` whose trajectory is not cached yet, `workers` at a

@@ -68,6 +68,24 @@ T number(const toml::table& t, const char* section, const char* key, T low, T hi
   return *v;
 }
 
+// A TOML leaf value as the text of a `--set` override.
+std::string overrideText(const toml::node& value, const std::string& where) {
+  std::ostringstream text;
+  text.precision(17);
+  if (value.is_string()) {
+    text << '"' << *value.value<std::string>() << '"';
+  } else if (value.is_boolean()) {
+    text << (*value.value<bool>() ? "true" : "false");
+  } else if (value.is_integer()) {
+    text << *value.value<std::int64_t>();
+  } else if (value.is_floating_point()) {
+    text << std::showpoint << *value.value<double>();
+  } else {
+    throw ConfigError(where + " must be a string, number or boolean");
+  }
+  return text.str();
+}
+
 Recipe loadRecipe(const fs::path& file) {
   const std::string path = file.string();
   const toml::table t = parseFile(path);
@@ -107,22 +125,8 @@ Recipe loadRecipe(const fs::path& file) {
     const toml::table* keys = node.as_table();
     if (keys == nullptr) throw ConfigError(path + ": '" + std::string(section.str()) + "' must be a table");
     for (const auto& [key, value] : *keys) {
-      std::ostringstream text;
-      text.precision(17);
-      if (value.is_string()) {
-        text << '"' << *value.value<std::string>() << '"';
-      } else if (value.is_boolean()) {
-        text << (*value.value<bool>() ? "true" : "false");
-      } else if (value.is_integer()) {
-        text << *value.value<std::int64_t>();
-      } else if (value.is_floating_point()) {
-        text << std::showpoint << *value.value<double>();
-      } else {
-        throw ConfigError(path + ": " + std::string(section.str()) + "." + std::string(key.str()) +
-                          " must be a string, number or boolean");
-      }
-      r.overrides.push_back(std::string(section.str()) + "." + std::string(key.str()) + "=" +
-                            text.str());
+      const std::string name = std::string(section.str()) + "." + std::string(key.str());
+      r.overrides.push_back(name + "=" + overrideText(value, path + ": " + name));
     }
   }
   return r;
@@ -170,6 +174,17 @@ Profile loadProfile(const std::string& figures_dir, const std::string& name) {
       static_cast<int>(number<std::int64_t>(t, "window", "average_periods", 1, 100000, path));
   p.rise_s = number<double>(t, "rise", "duration_s", 0.1, 1e6, path);
   p.ramp_s = number<double>(t, "ramp", "ramp_s", 0.1, 1e6, path);
+  if (const toml::table* o = t["override"].as_table())
+    for (const auto& [key, value] : *o)
+      p.overrides.push_back(std::string(key.str()) + "=" +
+                            overrideText(value, path + ": override." + std::string(key.str())));
+  for (const auto& [key, value] : t) {
+    const std::string k(key.str());
+    if (k != "seeds" && k != "onset_seeds" && k != "window" && k != "rise" && k != "ramp" &&
+        k != "override")
+      throw ConfigError(path + ": unknown key '" + k +
+                        "' (allowed: seeds, onset_seeds, [window], [rise], [ramp], [override])");
+  }
   return p;
 }
 
@@ -219,6 +234,7 @@ Plan makePlan(const std::string& figures_dir, const std::string& profile_name,
   std::map<std::string, int> index;  // job name -> index
   auto resolve = [&](const Recipe& r, std::uint64_t seed, std::vector<std::string> extra) {
     std::vector<std::string> overrides = r.overrides;
+    overrides.insert(overrides.end(), prof.overrides.begin(), prof.overrides.end());
     overrides.push_back("run.seed=" + std::to_string(seed));
     for (auto& e : extra) overrides.push_back(std::move(e));
     return parseConfig(base_text, base_path, overrides);

@@ -20,6 +20,9 @@ struct Profile {
   int average_periods = 50;                // window runs: periods averaged
   double rise_s = 90.0;                    // rise runs
   double ramp_s = 120.0;                   // each branch of the ramp
+  // [override] "section.key" = value: applied to every recipe after its own
+  // keys (the CI fixture profile shrinks the box this way).
+  std::vector<std::string> overrides;
 };
 
 struct Recipe {

@@ -27,10 +27,14 @@ std::string num(double v, int digits = 3) {
   return text;
 }
 
-std::string cell(std::string text) {
-  for (auto& ch : text)
-    if (ch == '|' || ch == '\n') ch = ' ';
-  return text;
+// Table cells: pipes escaped, one line.
+std::string cell(const std::string& text) {
+  std::string out;
+  for (char ch : text) {
+    if (ch == '|') out += "\\|";
+    else out += ch == '\n' ? ' ' : ch;
+  }
+  return out;
 }
 
 }  // namespace
@@ -72,12 +76,15 @@ void writeReport(const std::string& path, const Study& study, const std::vector<
     md << (row.rose ? "rose after " + num(row.waiting_s) + " s" : "did not rise in " + num(row.waiting_s) + " s")
        << " | " << num(row.peak_phi) << " | " << num(row.surface_cm) << " |\n";
   }
-  if (scan.best_width_cm > 0)
+  if (scan.best_width_cm > 0) {
     md << "\nBest match to the paper: **W = " << num(scan.best_width_cm) << " cm** (" << scan.why
        << "). The engine's default is W = 60 cm"
        << (scan.best_width_cm == 60.0 ? ", which this measurement supports.\n\n"
                                       : "; this measurement points elsewhere, so the default is "
                                         "open to change once the paper profile confirms it.\n\n");
+  } else {
+    md << "\nNo width decided: " << scan.why << ". The engine keeps W = 60 cm.\n\n";
+  }
 
   md << "## Figures\n\n";
   for (const DrawnFigure& f : figures) {
@@ -88,11 +95,12 @@ void writeReport(const std::string& path, const Study& study, const std::vector<
     }
   }
 
-  md << "## Runs\n\n| run | seed | f (Hz) | R₁ (cm) | W (cm) | simulated | status |\n|---|---|---|---|---|---|---|\n";
+  md << "## Runs\n\n| run | seed | f (Hz) | R₁ (cm) | W (cm) | simulated | largest overlap (of R) | status |\n|---|---|---|---|---|---|---|---|\n";
   for (const RunResult& r : study.runs)
     md << "| " << r.recipe << " | " << r.seed << " | " << num(r.frequency_hz) << " | "
        << num(r.intruder_radius_cm) << " | " << num(r.width_cm) << " | "
        << (r.cached ? std::string("cached") : num(r.wall_s) + " s") << " | "
+       << (r.cached ? std::string("-") : num(r.max_overlap_ratio, 2)) << " | "
        << (r.ok ? std::string("ok") : cell("FAILED: " + r.failure)) << " |\n";
   bool any_warning = false;
   for (const RunResult& r : study.runs)

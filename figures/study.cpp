@@ -57,6 +57,7 @@ Study analysePlan(const Plan& plan, const std::vector<JobOutcome>& outcomes,
     r.packing = plan.jobs[job.packing_job].trajectory;
     r.wall_s = outcomes[k].wall_s;
     r.cached = outcomes[k].cached;
+    r.max_overlap_ratio = outcomes[k].max_overlap_ratio;
     describeRun(r, job.config);
     if (!outcomes[k].ok) {
       r.failure = outcomes[k].failure;
@@ -93,7 +94,8 @@ Study loadStudy(const std::string& analysis_dir, const Profile& profile) {
   study.profile = profile;
   std::vector<fs::path> files;
   for (const auto& e : fs::directory_iterator(analysis_dir))
-    if (e.path().extension() == ".h5") files.push_back(e.path());
+    if (e.path().extension() == ".h5" && e.path().stem().extension() != ".packing")
+      files.push_back(e.path());
   std::sort(files.begin(), files.end());
   for (const auto& f : files) {
     const std::string stem = f.stem().string();
@@ -104,6 +106,9 @@ Study loadStudy(const std::string& analysis_dir, const Profile& profile) {
     r.seed = std::stoull(stem.substr(at + 2));
     r.results = analysis::readAnalysis(f.string());
     r.trajectory = r.results.source;
+    // A packing saved beside the analysis (the figure fixtures do this).
+    const fs::path packing = f.parent_path() / (stem + ".packing.h5");
+    if (fs::exists(packing)) r.packing = packing.string();
     try {
       const Config c = parseConfig(r.results.source_config_toml, f.string());
       describeRun(r, c);

@@ -19,6 +19,7 @@ struct RunResult {
   bool ok = false;         // simulated and analysed
   std::string failure;     // why not
   double wall_s = 0.0;     // simulation time of this call (0 when cached)
+  double max_overlap_ratio = 0.0;  // largest ξ / min(R) while shaking (0 when cached)
   bool cached = false;
   double frequency_hz = 0.0;        // at t = 0
   double intruder_radius_cm = 0.0;  // 0 = none
@@ -46,7 +47,7 @@ Study analysePlan(const Plan& plan, const std::vector<JobOutcome>& outcomes,
 
 // Reads a study back from analysis files written by analysePlan (for redrawing
 // and for the figure regression test): every <dir>/*.h5 whose name is
-// recipe@s<seed>.h5.
+// recipe@s<seed>.h5; a <name>.packing.h5 beside it is the run's packing.
 Study loadStudy(const std::string& analysis_dir, const Profile& profile);
 
 }  // namespace shakebox::figures

@@ -1,1 +1,4 @@
-# figure regression tests arrive with the figures pipeline
+# Figure regression (goldens in figures/golden) and the numeric regression.
+shakebox_test(figures_tests
+  SOURCES figures_test.cpp
+  LIBS shakebox::figures shakebox::render shakebox::analysis)
