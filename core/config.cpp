@@ -252,8 +252,9 @@ constexpr auto kKeys = std::to_array<Key>({
      OptionalFloatKey{&field<&C::intruder, &IntruderConfig::x_cm>, above(0),
                       "absent: the box centre, width_cm / 2"}},
     {"intruder", "y_cm",
-     OptionalFloatKey{&field<&C::intruder, &IntruderConfig::y_cm>, aboveUpTo(0, kMaxHeightCm),
-                      "absent: radius_cm + 2 cm above the floor line"}},
+     OptionalFloatKey{
+         &field<&C::intruder, &IntruderConfig::y_cm>, aboveUpTo(0, kMaxHeightCm),
+         "absent: radius_cm + 2.2 radius_max_cm above the floor line (on one row of grains)"}},
 
     {"contact", "stiffness_g_per_s2",
      FloatKey{&field<&C::contact, &ContactConfig::stiffness_g_per_s2>, above(0)}},

@@ -46,7 +46,7 @@ struct GrainsConfig {
 struct IntruderConfig {
   double radius_cm = 0.0;        // 0 = no intruder
   std::optional<double> x_cm;    // absent = W/2
-  std::optional<double> y_cm;    // centre above the floor line; absent = R1 + 2 cm (one row up)
+  std::optional<double> y_cm;    // centre above the floor line; absent = R1 + 2.2 r_max (on one row of grains)
 };
 
 struct ContactConfig {

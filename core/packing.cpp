@@ -14,7 +14,8 @@ namespace shakebox {
 
 long System::intruder() const {
   for (std::size_t p = 0; p < dynamic; ++p)
-    if (species[p] == static_cast<std::int32_t>(traj::Species::Intruder)) return static_cast<long>(p);
+    if (species[p] == static_cast<std::int32_t>(traj::Species::Intruder))
+      return static_cast<long>(p);
   return -1;
 }
 
@@ -152,8 +153,7 @@ System buildSystem(const Config& c) {
     double area = 0.0;
     for (std::size_t p = 0; p < in.size(); ++p)
       if (in.kind[p] != traj::Species::Wall) area += M_PI * in.radius_cm[p] * in.radius_cm[p];
-    const double height =
-        c.box.wall_height_cm.value_or(defaultWallHeight_cm(area, c.box.width_cm));
+    const double height = c.box.wall_height_cm.value_or(defaultWallHeight_cm(area, c.box.width_cm));
     bool has_walls = false;
     for (std::size_t p = 0; p < in.size(); ++p) {
       addParticle(s, in.x_cm[p], in.y_cm[p], in.vx_cm_per_s[p], in.vy_cm_per_s[p],
@@ -168,8 +168,7 @@ System buildSystem(const Config& c) {
                            3.0;
     const double area =
         M_PI * (c.grains.count * mean_r2 + c.intruder.radius_cm * c.intruder.radius_cm);
-    const double height =
-        c.box.wall_height_cm.value_or(defaultWallHeight_cm(area, c.box.width_cm));
+    const double height = c.box.wall_height_cm.value_or(defaultWallHeight_cm(area, c.box.width_cm));
     if (c.box.walls) addWalls(s, c.box.width_cm, height, wall_r);
     const double r_max = c.grains.radius_max_cm;
     const double gap = 0.1 * r_max;
@@ -183,11 +182,14 @@ System buildSystem(const Config& c) {
     double big_x = 0, big_y = 0, big_r = c.intruder.radius_cm;
     if (big_r > 0.0) {
       big_x = c.intruder.x_cm.value_or(0.5 * c.box.width_cm);
-      big_y = c.intruder.y_cm.value_or(big_r + 2.0);
-      if (c.box.walls && (big_x - big_r < 0.0 || big_x + big_r > c.box.width_cm || big_y - big_r < 0.0))
+      // Default: resting on one row of grains, the lattice's first row fitting
+      // under it (one row lower, y = R1, puts it on the floor: claim 8).
+      big_y = c.intruder.y_cm.value_or(big_r + 2.2 * c.grains.radius_max_cm);
+      if (c.box.walls &&
+          (big_x - big_r < 0.0 || big_x + big_r > c.box.width_cm || big_y - big_r < 0.0))
         throw ConfigError("intruder at (" + fmt(big_x) + ", " + fmt(big_y) + ") cm with radius " +
-                          fmt(big_r) + " cm does not fit in the box (width " +
-                          fmt(c.box.width_cm) + " cm, floor at y = 0)");
+                          fmt(big_r) + " cm does not fit in the box (width " + fmt(c.box.width_cm) +
+                          " cm, floor at y = 0)");
       addParticle(s, big_x, big_y, 0, 0, 0, big_r, kIntruder);
     }
     // Grains on a lattice of spacing 2 r_max + gap, rows from the floor up;
@@ -196,9 +198,10 @@ System buildSystem(const Config& c) {
     for (long row = 0; placed < c.grains.count; ++row) {
       const double y = gap + r_max + spacing * static_cast<double>(row);
       if (c.box.walls && y + r_max > height)
-        throw ConfigError(std::to_string(c.grains.count) + " grains do not fit in the box: " +
-                          std::to_string(placed) + " placed below the wall top at " + fmt(height) +
-                          " cm; raise box.wall_height_cm, widen box.width_cm or lower grains.count");
+        throw ConfigError(
+            std::to_string(c.grains.count) + " grains do not fit in the box: " +
+            std::to_string(placed) + " placed below the wall top at " + fmt(height) +
+            " cm; raise box.wall_height_cm, widen box.width_cm or lower grains.count");
       for (long col = 0; col < per_row && placed < c.grains.count; ++col) {
         const double x = gap + r_max + spacing * static_cast<double>(col);
         if (big_r > 0.0 && std::hypot(x - big_x, y - big_y) < big_r + r_max + gap) continue;
@@ -249,6 +252,26 @@ System systemFromTrajectory(const std::string& path, const Config& c) {
     throw ConfigError("--from " + path + ": the packing was made in a box " + fmt(width) +
                       " cm wide but box.width_cm = " + fmt(c.box.width_cm) +
                       "; set --set box.width_cm=" + fmt(width));
+  // The config must describe the particles it runs, so that the resolved
+  // config written into the new trajectory is true.
+  {
+    long grains = 0;
+    double intruder = 0.0;
+    for (std::size_t p = 0; p < radius.size(); ++p) {
+      if (species[p] == kGrain) ++grains;
+      if (species[p] == kIntruder) intruder = radius[p];
+    }
+    if (grains != c.grains.count)
+      throw ConfigError("--from " + path + " holds " + std::to_string(grains) +
+                        " grains but grains.count = " + std::to_string(c.grains.count) +
+                        "; set --set grains.count=" + std::to_string(grains));
+    if (std::fabs(intruder - c.intruder.radius_cm) > 1e-12)
+      throw ConfigError("--from " + path + " holds " +
+                        (intruder > 0 ? "an intruder of radius " + fmt(intruder) + " cm"
+                                      : std::string("no intruder")) +
+                        " but intruder.radius_cm = " + fmt(c.intruder.radius_cm) +
+                        "; set --set intruder.radius_cm=" + fmt(intruder));
+  }
   System s;
   for (std::size_t p = 0; p < radius.size(); ++p) {
     if (species[p] < kGrain || species[p] > kWall)

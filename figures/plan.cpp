@@ -232,8 +232,12 @@ Plan makePlan(const std::string& figures_dir, const std::string& profile_name,
 
   const Profile& prof = plan.profile;
   std::map<std::string, int> index;  // job name -> index
+  // A run carries its packing's keys too, so that its config describes the
+  // particles it starts from.
   auto resolve = [&](const Recipe& r, std::uint64_t seed, std::vector<std::string> extra) {
-    std::vector<std::string> overrides = r.overrides;
+    std::vector<std::string> overrides;
+    if (r.kind == "run") overrides = plan.recipes.at(r.packing).overrides;
+    overrides.insert(overrides.end(), r.overrides.begin(), r.overrides.end());
     overrides.insert(overrides.end(), prof.overrides.begin(), prof.overrides.end());
     overrides.push_back("run.seed=" + std::to_string(seed));
     for (auto& e : extra) overrides.push_back(std::move(e));

@@ -127,6 +127,22 @@ TEST(RunCommand, KilledRunReadsBackUpToItsLastFrame) {
   for (std::size_t k = 1; k < t.size(); ++k) EXPECT_GT(t[k], t[k - 1]);
 }
 
+TEST(RunCommand, FromAPackingThatTheConfigDoesNotDescribeIsRefused) {
+  const std::string config = writeFile("small_mismatch.toml", kSmall);
+  const std::string settled = outputDir() + "/mismatch_settled.h5";
+  ASSERT_EQ(runCommand(shakebox() + " run " + config + " -o " + settled + " -q --set run.duration_s=0")
+                .exit_code,
+            0);
+  auto r = runCommand(shakebox() + " run " + config + " -o " + outputDir() + "/mm.h5 -q --from " +
+                      settled + " --set intruder.radius_cm=0");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("intruder.radius_cm=2"), std::string::npos) << r.output;
+  r = runCommand(shakebox() + " run " + config + " -o " + outputDir() + "/mm.h5 -q --from " +
+                 settled + " --set grains.count=61");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("grains.count=60"), std::string::npos) << r.output;
+}
+
 struct BadInput {
   const char* name;
   std::string config;
