@@ -143,6 +143,16 @@ double estimateCost(const Config& c, bool packing, std::size_t particles) {
   return seconds / c.run.dt_s * static_cast<double>(particles);
 }
 
+// The config without comment lines: toToml notes where the file was read
+// from, which must not change the cache key of a checkout moved elsewhere.
+std::string hashableConfig(const std::string& toml) {
+  std::string out, line;
+  std::istringstream in(toml);
+  while (std::getline(in, line))
+    if (line.rfind("#", 0) != 0) out += line + "\n";
+  return out;
+}
+
 }  // namespace
 
 std::string hashText(const std::string& text) {
@@ -252,7 +262,7 @@ Plan makePlan(const std::string& figures_dir, const std::string& profile_name,
     j.seed = seed;
     j.config = resolve(*j.recipe, seed, {"run.duration_s=0"});
     j.config_toml = toToml(j.config);
-    j.hash = hashText(std::to_string(kEngineRevision) + "\n" + j.config_toml);
+    j.hash = hashText(std::to_string(kEngineRevision) + "\n" + hashableConfig(j.config_toml));
     j.cost_particle_steps = estimateCost(j.config, true, j.config.grains.count + 200);
     plan.jobs.push_back(std::move(j));
     return index[name] = static_cast<int>(plan.jobs.size() - 1);
@@ -294,8 +304,8 @@ Plan makePlan(const std::string& figures_dir, const std::string& profile_name,
   // Hashes chain through the packing: a new packing invalidates its runs.
   for (Job& j : plan.jobs) {
     if (j.packing_job >= 0)
-      j.hash = hashText(std::to_string(kEngineRevision) + "\n" + j.config_toml + "\nfrom " +
-                        plan.jobs[j.packing_job].hash);
+      j.hash = hashText(std::to_string(kEngineRevision) + "\n" + hashableConfig(j.config_toml) +
+                        "\nfrom " + plan.jobs[j.packing_job].hash);
     j.trajectory = cache_dir + "/" + j.name + "-" + j.hash + ".h5";
     if (j.recipe->kind == "run" && !j.recipe->pair.empty()) {
       const std::string pair = j.recipe->pair + "@s" + std::to_string(j.seed);

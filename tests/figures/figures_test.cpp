@@ -153,5 +153,17 @@ TEST(FiguresPlan, CacheKeysFollowConfigAndPacking) {
   }
 }
 
+TEST(FiguresPlan, CacheKeysDoNotDependOnWhereTheCheckoutIs) {
+  const std::string copy = testing::outputDir() + "/figures-copy";
+  fs::remove_all(copy);
+  fs::create_directories(copy);
+  fs::copy(kFigures + "/recipes", copy + "/recipes", fs::copy_options::recursive);
+  fs::copy(kFigures + "/profiles", copy + "/profiles", fs::copy_options::recursive);
+  const Plan here = makePlan(kFigures, "quick", "/tmp/cache");
+  const Plan there = makePlan(copy, "quick", "/tmp/cache");
+  ASSERT_EQ(here.jobs.size(), there.jobs.size());
+  for (std::size_t k = 0; k < here.jobs.size(); ++k) EXPECT_EQ(here.jobs[k].hash, there.jobs[k].hash);
+}
+
 }  // namespace
 }  // namespace shakebox::figures
