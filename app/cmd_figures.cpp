@@ -1,8 +1,8 @@
 // shakebox figures [--profile quick|paper] [-o DIR] [--jobs N] [--only fig3,...]
 // The main job: recipes -> runs (cached) -> analyses -> figures -> report.md.
 #include <chrono>
-#include <filesystem>
 #include <cstdio>
+#include <filesystem>
 #include <map>
 #include <mutex>
 #include <set>
@@ -32,15 +32,17 @@ struct FiguresArgs {
 // The runs each figure needs; --only also takes recipe names themselves.
 const std::map<std::string, std::vector<std::string>>& figureRecipes() {
   static const std::map<std::string, std::vector<std::string>> m = {
-      {"fig1", {"window_f2.6_none", "window_f2.6_r4.0", "window_f2.8_none", "window_f2.8_r4.0",
-                "window_f3.0_none", "window_f3.0_r4.0"}},
+      {"fig1",
+       {"window_f2.6_none", "window_f2.6_r4.0", "window_f2.8_none", "window_f2.8_r4.0",
+        "window_f3.0_none", "window_f3.0_r4.0"}},
       {"fig2", {"window_f2.8_none"}},
-      {"fig3", {"window_f2.6_none", "window_f2.6_r4.0", "window_f2.8_none", "window_f2.8_r4.0",
-                "window_f3.0_none", "window_f3.0_r4.0"}},
+      {"fig3",
+       {"window_f2.6_none", "window_f2.6_r4.0", "window_f2.8_none", "window_f2.8_r4.0",
+        "window_f3.0_none", "window_f3.0_r4.0"}},
       {"fig4", {"rise_r2.0", "rise_r3.0"}},
       {"ring", {"window_f2.6_r4.0", "window_f2.8_r4.0"}},
       {"waiting", {"rise_r2.0", "rise_r2.5", "rise_r3.0", "rise_r3.5", "rise_r4.0"}},
-      {"ramp", {"ramp_none"}},
+      {"ramp", {"ramp_none", "ramp_none_disk"}},
       {"onset", {"onset_r4.0", "onset_r4.0_low"}},
       {"width", {"scan_w40", "rise_r4.0", "scan_w80"}},
   };
@@ -62,8 +64,9 @@ void execute(const FiguresArgs& args) {
       }
     }
   }
-  const int workers =
-      args.jobs > 0 ? args.jobs : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  const int workers = args.jobs > 0
+                          ? args.jobs
+                          : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   figures::Plan plan;
   try {
     plan = figures::makePlan(args.recipes_dir, args.profile, args.output + "/cache", recipes);
@@ -74,9 +77,11 @@ void execute(const FiguresArgs& args) {
   std::filesystem::create_directories(args.output + "/cache");
   std::size_t runs = 0;
   for (const auto& j : plan.jobs) runs += j.recipe->kind == "run";
-  std::fprintf(stderr, "shakebox figures: profile %s, %zu jobs (%zu packings, %zu runs), %d at a time -> %s\n",
-               args.profile.c_str(), plan.jobs.size(), plan.jobs.size() - runs, runs, workers,
-               args.output.c_str());
+  std::fprintf(
+      stderr,
+      "shakebox figures: profile %s, %zu jobs (%zu packings, %zu runs), %d at a time -> %s\n",
+      args.profile.c_str(), plan.jobs.size(), plan.jobs.size() - runs, runs, workers,
+      args.output.c_str());
   std::mutex log_mutex;
   auto log = [&](const std::string& line) {
     std::lock_guard<std::mutex> lock(log_mutex);
@@ -88,21 +93,25 @@ void execute(const FiguresArgs& args) {
   log("drawing...");
   const auto drawn = figures::drawFigures(study, args.output);
   for (const auto& f : drawn)
-    log(f.drawn ? "  " + args.output + "/" + f.file : "  not drawn: " + f.file + " (" + f.why_not + ")");
+    log(f.drawn ? "  " + args.output + "/" + f.file
+                : "  not drawn: " + f.file + " (" + f.why_not + ")");
   figures::ReportContext ctx;
   ctx.figures_dir = args.recipes_dir;
-  ctx.command = "shakebox figures --profile " + args.profile + " -o " + args.output +
-                " --jobs " + std::to_string(workers);
+  ctx.command = "shakebox figures --profile " + args.profile + " -o " + args.output + " --jobs " +
+                std::to_string(workers);
   ctx.workers = workers;
-  ctx.total_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  ctx.total_wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   figures::writeReport(args.output + "/report.md", study, drawn, ctx);
   std::size_t failed = 0;
   for (const auto& o : outcomes) failed += !o.ok;
   for (const auto& c : figures::evaluateClaims(study))
-    log("  claim " + std::to_string(c.number) + ": " + figures::verdictName(c.verdict) + " (" + c.why + ")");
-  std::fprintf(stderr, "shakebox figures: %s/report.md written in %.0f s%s\n", args.output.c_str(),
-               ctx.total_wall_s,
-               failed ? (", " + std::to_string(failed) + " job(s) failed: see the report").c_str() : "");
+    log("  claim " + std::to_string(c.number) + ": " + figures::verdictName(c.verdict) + " (" +
+        c.why + ")");
+  std::fprintf(
+      stderr, "shakebox figures: %s/report.md written in %.0f s%s\n", args.output.c_str(),
+      ctx.total_wall_s,
+      failed ? (", " + std::to_string(failed) + " job(s) failed: see the report").c_str() : "");
   if (failed) throw CommandExit{3};
 }
 
@@ -111,8 +120,10 @@ void execute(const FiguresArgs& args) {
 void addFiguresCommand(CLI::App& app) {
   auto args = std::make_shared<FiguresArgs>();
   auto* cmd = app.add_subcommand("figures", "Recompute the paper's figures and write a report");
-  cmd->add_option("--profile", args->profile, "quick (default, minutes) or paper (the paper's statistics)");
-  cmd->add_option("-o,--output", args->output, "Output folder (figures, report.md, cache/, analysis/)");
+  cmd->add_option("--profile", args->profile,
+                  "quick (default, minutes) or paper (the paper's statistics)");
+  cmd->add_option("-o,--output", args->output,
+                  "Output folder (figures, report.md, cache/, analysis/)");
   cmd->add_option("--jobs", args->jobs, "Runs in parallel (default: the core count)")
       ->check(CLI::Range(1, 256));
   cmd->add_option("--only", args->only,

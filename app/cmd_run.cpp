@@ -52,7 +52,8 @@ void execute(const RunArgs& args) {
   }
   line.finish();
   const double steps = static_cast<double>(s.settle_steps + s.shake_steps);
-  const double rate = s.wall_seconds > 0 ? steps * static_cast<double>(s.particles) / s.wall_seconds : 0;
+  const double rate =
+      s.wall_seconds > 0 ? steps * static_cast<double>(s.particles) / s.wall_seconds : 0;
   std::string settle = "no settling";
   if (!args.from_path.empty()) {
     settle = "started from " + args.from_path;
@@ -62,15 +63,15 @@ void execute(const RunArgs& args) {
                   s.settled ? "settled" : "NOT settled", s.settle_s, s.settle_ke_per_grain_erg);
     settle = text;
   }
-  std::fprintf(stderr,
-               "shakebox run: %zu particles (%zu grains, %s, %zu wall); %s; shook %.3g s in %lld "
-               "steps (largest overlap %.2g R); %zu frames -> %s; %.1f s wall, %.3g particle-steps/s on %d "
-               "thread%s\n",
-               s.particles, s.grains, s.intruder ? "1 intruder" : "no intruder", s.walls,
-               settle.c_str(), static_cast<double>(s.shake_steps) * request.config.run.dt_s,
-               static_cast<long long>(s.shake_steps), s.max_overlap_ratio, s.frames,
-               args.output_path.c_str(),
-               s.wall_seconds, rate, args.threads, args.threads == 1 ? "" : "s");
+  std::fprintf(
+      stderr,
+      "shakebox run: %zu particles (%zu grains, %s, %zu wall); %s; shook %.3g s in %lld "
+      "steps (largest overlap %.2g R); %zu frames -> %s; %.1f s wall, %.3g particle-steps/s on %d "
+      "thread%s\n",
+      s.particles, s.grains, s.intruder ? "1 intruder" : "no intruder", s.walls, settle.c_str(),
+      static_cast<double>(s.shake_steps) * request.config.run.dt_s,
+      static_cast<long long>(s.shake_steps), s.max_overlap_ratio, s.frames,
+      args.output_path.c_str(), s.wall_seconds, rate, args.threads, args.threads == 1 ? "" : "s");
   if (!s.failure.empty()) {
     std::fprintf(stderr,
                  "shakebox run: stopped: %s\nshakebox run: the trajectory holds the %zu frames "
@@ -92,9 +93,11 @@ void addRunCommand(CLI::App& app) {
   cmd->add_option("--from", args->from_path,
                   "Start from the last frame of this trajectory (e.g. a settled packing); "
                   "skips placement and settling");
-  cmd->add_option("--threads", args->threads, "Threads for the force loop (results do not depend on it)")
+  cmd->add_option("--threads", args->threads,
+                  "Threads for the force loop (results do not depend on it)")
       ->check(CLI::Range(1, 1024));
-  cmd->add_flag("-q,--quiet", args->quiet, "No progress line (the final summary is always printed)");
+  cmd->add_flag("-q,--quiet", args->quiet,
+                "No progress line (the final summary is always printed)");
   cmd->callback([args] { execute(*args); });
 }
 

@@ -7,8 +7,8 @@
 
 int main(int argc, char** argv) {
   CLI::App app{"shakebox: granular dynamics in a vibrated box (Poeschel & Herrmann 1995)"};
-  app.set_version_flag("--version", std::string(shakebox::kVersion) + " (" +
-                                        shakebox::kGitVersion + ")");
+  app.set_version_flag("--version",
+                       std::string(shakebox::kVersion) + " (" + shakebox::kGitVersion + ")");
   app.require_subcommand(1);
   shakebox::app::addRunCommand(app);
   shakebox::app::addBenchCommand(app);

@@ -7,7 +7,9 @@ namespace shakebox::app {
 ProgressLine::ProgressLine(std::string prefix, bool enabled)
     : prefix_(std::move(prefix)), enabled_(enabled) {}
 
-ProgressLine::~ProgressLine() { finish(); }
+ProgressLine::~ProgressLine() {
+  finish();
+}
 
 void ProgressLine::update(const char* stage, double done_s, double total_s, long long steps,
                           double wall_s) {

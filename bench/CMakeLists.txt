@@ -1,2 +1,6 @@
-# Google Benchmark micro-benchmarks arrive with the speed work; `shakebox bench`
-# measures whole steps.
+# Micro-benchmarks of the engine's kernels; `shakebox bench` measures whole
+# steps of the paper scenario. Run: build/bench/shakebox_micro
+find_package(benchmark REQUIRED)
+add_executable(shakebox_micro micro.cpp)
+target_link_libraries(shakebox_micro PRIVATE shakebox::core benchmark::benchmark)
+shakebox_warnings(shakebox_micro)

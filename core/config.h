@@ -17,7 +17,7 @@ class ConfigError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-enum class MassRule { Paper, Disk };       // m = 2πR²ρ (as printed) or πR²ρ
+enum class MassRule { Paper, Disk };         // m = 2πR²ρ (as printed) or πR²ρ
 enum class WallMass { Particle, Infinite };  // m_eff with a wall particle
 
 struct BoxConfig {
@@ -25,12 +25,12 @@ struct BoxConfig {
   // Height of the side walls above the floor line; absent = 3x the estimated
   // packing height (SPEC §4).
   std::optional<double> wall_height_cm;
-  double amplitude_cm = 2.0;   // A in y_box = A sin φ(t)
-  double frequency_hz = 2.8;   // f at t = 0
-  double ramp_to_hz = 0.0;     // with ramp_s > 0: f rises (or falls) linearly to this
-  double ramp_s = 0.0;         // duration of the linear ramp; 0 = constant f
-  bool ramp_back = false;      // after the ramp, ramp back to frequency_hz over ramp_s
-  bool walls = true;           // floor and side walls made of particles
+  double amplitude_cm = 2.0;  // A in y_box = A sin φ(t)
+  double frequency_hz = 2.8;  // f at t = 0
+  double ramp_to_hz = 0.0;    // with ramp_s > 0: f rises (or falls) linearly to this
+  double ramp_s = 0.0;        // duration of the linear ramp; 0 = constant f
+  bool ramp_back = false;     // after the ramp, ramp back to frequency_hz over ramp_s
+  bool walls = true;          // floor and side walls made of particles
   double wall_radius_cm = 1.0;
   WallMass wall_mass = WallMass::Particle;
 };
@@ -44,9 +44,10 @@ struct GrainsConfig {
 };
 
 struct IntruderConfig {
-  double radius_cm = 0.0;        // 0 = no intruder
-  std::optional<double> x_cm;    // absent = W/2
-  std::optional<double> y_cm;    // centre above the floor line; absent = R1 + 2.2 r_max (on one row of grains)
+  double radius_cm = 0.0;      // 0 = no intruder
+  std::optional<double> x_cm;  // absent = W/2
+  std::optional<double>
+      y_cm;  // centre above the floor line; absent = R1 + 2.2 r_max (on one row of grains)
 };
 
 struct ContactConfig {
@@ -63,18 +64,18 @@ struct GravityConfig {
 
 struct RunConfig {
   double dt_s = 5.0e-5;
-  double settle_s = 10.0;               // longest settling time; stops earlier when at rest
+  double settle_s = 10.0;                 // longest settling time; stops earlier when at rest
   double settle_ke_per_grain_erg = 1e-3;  // "at rest": mean kinetic energy per grain below this
-  double duration_s = 20.0;             // shaken time after settling
+  double duration_s = 20.0;               // shaken time after settling
   std::uint64_t seed = 1;
-  double max_overlap_ratio = 0.5;       // stop when ξ exceeds this fraction of the smaller radius
+  double max_overlap_ratio = 0.5;  // stop when ξ exceeds this fraction of the smaller radius
 };
 
 struct OutputConfig {
-  int frames_per_period = 1;         // phase-locked frames, the first at φ = 0
-  double frame_interval_s = 0.1;     // used when amplitude_cm = 0
-  bool forces = false;               // write the total contact force per particle
-  double track_interval_s = 0.01;    // intruder track and energies
+  int frames_per_period = 1;       // phase-locked frames, the first at φ = 0
+  double frame_interval_s = 0.1;   // used when amplitude_cm = 0
+  bool forces = false;             // write the total contact force per particle
+  double track_interval_s = 0.01;  // intruder track and energies
 };
 
 struct InitialConfig {

@@ -31,8 +31,8 @@ struct ContactForce {
 
 // Force between i and j; m_eff_g = m_i m_j / (m_i + m_j) (a wall of infinite
 // mass gives m_i). Returns zeros when the disks do not touch.
-inline ContactForce contactForce(const ContactLaw& law, const ContactBody& i,
-                                 const ContactBody& j, double m_eff_g) {
+inline ContactForce contactForce(const ContactLaw& law, const ContactBody& i, const ContactBody& j,
+                                 double m_eff_g) {
   ContactForce f;
   const double dx = i.x_cm - j.x_cm;
   const double dy = i.y_cm - j.y_cm;
@@ -71,8 +71,7 @@ inline ContactForce contactForce(const ContactLaw& law, const ContactBody& i,
 // Binary-collision contact time of the unclamped law, t_c = π/√(Y/m_eff − γ_N²/4)
 // (../shared/VALIDATION.md); +inf for an overdamped pair.
 inline double contactTime_s(const ContactLaw& law, double m_eff_g) {
-  const double w2 = law.stiffness_g_per_s2 / m_eff_g -
-                    0.25 * law.gamma_n_per_s * law.gamma_n_per_s;
+  const double w2 = law.stiffness_g_per_s2 / m_eff_g - 0.25 * law.gamma_n_per_s * law.gamma_n_per_s;
   return w2 > 0.0 ? M_PI / std::sqrt(w2) : INFINITY;
 }
 

@@ -8,7 +8,7 @@ struct DriveSpec {
   double amplitude_cm = 0.0;
   double frequency_hz = 0.0;  // f at t = 0
   double ramp_to_hz = 0.0;
-  double ramp_s = 0.0;        // 0 = constant f
+  double ramp_s = 0.0;  // 0 = constant f
   bool ramp_back = false;
 };
 

@@ -21,8 +21,8 @@ DriveSpec driveSpec(const Config& c) {
 
 SimulationOptions simulationOptions(const Config& c, int threads) {
   SimulationOptions o;
-  o.law = ContactLaw{c.contact.stiffness_g_per_s2, c.contact.gamma_n_per_s,
-                     c.contact.gamma_s_per_s, c.contact.mu, c.contact.clamp_normal};
+  o.law = ContactLaw{c.contact.stiffness_g_per_s2, c.contact.gamma_n_per_s, c.contact.gamma_s_per_s,
+                     c.contact.mu, c.contact.clamp_normal};
   o.g_cm_per_s2 = c.gravity.g_cm_per_s2;
   o.dt_s = c.run.dt_s;
   o.drive = driveSpec(c);
@@ -181,7 +181,8 @@ RunSummary runSimulation(const RunRequest& request) {
     // Shaking, t from 0 with φ(0) = 0.
     sim.restartClock(driveSpec(c));
     const auto shake_steps = static_cast<std::int64_t>(std::llround(c.run.duration_s / c.run.dt_s));
-    Schedule frames{driven ? 2.0 * M_PI / c.output.frames_per_period : c.output.frame_interval_s, 0};
+    Schedule frames{driven ? 2.0 * M_PI / c.output.frames_per_period : c.output.frame_interval_s,
+                    0};
     Schedule track{c.output.track_interval_s, 0};
     std::vector<double> buffers[5];
     for (;;) {
@@ -203,8 +204,8 @@ RunSummary runSimulation(const RunRequest& request) {
       ++total_steps;
       summary.max_overlap_ratio = std::max(summary.max_overlap_ratio, sim.maxOverlapRatio());
       if (request.progress && sim.stepCount() % 1000 == 0)
-        request.progress({"shaking", sim.time_s(), c.run.duration_s, total_steps,
-                          writer->framesWritten()});
+        request.progress(
+            {"shaking", sim.time_s(), c.run.duration_s, total_steps, writer->framesWritten()});
     }
     summary.shake_steps = sim.stepCount();
   } catch (const RunFailure& failure) {

@@ -16,10 +16,10 @@ namespace shakebox {
 inline constexpr int kEngineRevision = 2;
 
 struct RunProgress {
-  const char* stage;  // "settling" or "shaking"
-  double time_s;      // simulated time within the stage
-  double total_s;     // the stage's length (settling may end earlier)
-  std::int64_t steps; // steps in this run so far, both stages
+  const char* stage;   // "settling" or "shaking"
+  double time_s;       // simulated time within the stage
+  double total_s;      // the stage's length (settling may end earlier)
+  std::int64_t steps;  // steps in this run so far, both stages
   std::size_t frames;
 };
 
@@ -43,7 +43,7 @@ struct RunSummary {
   std::size_t neighbor_builds = 0;
   double max_overlap_ratio = 0.0;  // largest ξ / min(R_i, R_j) while shaking
   double wall_seconds = 0.0;
-  std::string failure;    // empty on success; the RunFailure message otherwise
+  std::string failure;  // empty on success; the RunFailure message otherwise
 };
 
 // Throws ConfigError for bad input before anything is written. A RunFailure

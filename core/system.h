@@ -11,8 +11,8 @@
 namespace shakebox {
 
 struct Container {
-  bool present = false;     // false: free particles, nothing to leave
-  double width_cm = 0.0;    // inner width (0 when absent)
+  bool present = false;   // false: free particles, nothing to leave
+  double width_cm = 0.0;  // inner width (0 when absent)
   double wall_height_cm = 0.0;
   // A dynamic particle whose centre leaves this rectangle (box frame) has
   // escaped and stops the run.

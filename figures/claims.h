@@ -13,10 +13,10 @@ const char* verdictName(Verdict v);
 
 struct Claim {
   int number = 0;
-  std::string paper;    // what the paper says
-  std::string ours;     // what we measured, with uncertainties (markdown)
+  std::string paper;  // what the paper says
+  std::string ours;   // what we measured, with uncertainties (markdown)
   Verdict verdict = Verdict::Inconclusive;
-  std::string why;      // one line
+  std::string why;  // one line
 };
 
 std::vector<Claim> evaluateClaims(const Study& study);
@@ -37,6 +37,16 @@ struct WidthScan {
   std::string why;
 };
 WidthScan evaluateWidthScan(const Study& study);
+
+// SPEC §1: which mass rule puts the onset (the rising transition of the
+// frequency ramp) nearer the paper's, which lies between 2.6 Hz (no rolls)
+// and 2.8 Hz (rolls).
+struct MassRuleComparison {
+  bool paper_found = false, disk_found = false;
+  double paper_onset_hz = 0.0, disk_onset_hz = 0.0, resolution_hz = 0.0;
+  std::string verdict;  // one line
+};
+MassRuleComparison compareMassRules(const Study& study);
 
 // Peak of Φ(D) and the lowest height down to which Φ stays above half of it.
 struct FluxPeak {

@@ -66,7 +66,11 @@ std::string windowRecipe(double f, bool intruder) {
 }
 
 DrawnFigure fig1(const Study& s, const std::string& dir) {
-  DrawnFigure out{"fig1.png", "Fig. 1: period-averaged velocity fields without (left) and with (right) the intruder, f = 2.6, 2.8, 3.0 Hz", false, {}};
+  DrawnFigure out{"fig1.png",
+                  "Fig. 1: period-averaged velocity fields without (left) and with (right) the "
+                  "intruder, f = 2.6, 2.8, 3.0 Hz",
+                  false,
+                  {}};
   std::vector<const RunResult*> runs;
   for (double f : kFrequencies)
     for (bool with : {false, true}) {
@@ -86,7 +90,8 @@ DrawnFigure fig1(const Study& s, const std::string& dir) {
     for (int col = 0; col < 2; ++col) {
       const RunResult* r = runs[static_cast<std::size_t>(2 * row + col)];
       Axes& ax = fig.panel(row, col);
-      ax.title = "f = " + fixed(r->frequency_hz, 1) + " Hz, " + (col == 0 ? "no intruder" : "R_1 = 4 cm");
+      ax.title =
+          "f = " + fixed(r->frequency_hz, 1) + " Hz, " + (col == 0 ? "no intruder" : "R_1 = 4 cm");
       ax.x.label = row == 2 ? "x (cm)" : "";
       ax.y.label = col == 0 ? "y (cm)" : "";
       render::FieldOptions o;
@@ -95,7 +100,8 @@ DrawnFigure fig1(const Study& s, const std::string& dir) {
       o.intruder = intruderDuringWindow(r->results);
       render::addVectorField(ax, fieldData(r->results.velocity_field), o);
     }
-  fig.title = "Convection rolls, averaged over " + std::to_string(runs[0]->results.window.periods) + " periods";
+  fig.title = "Convection rolls, averaged over " + std::to_string(runs[0]->results.window.periods) +
+              " periods";
   render::Canvas canvas(1000, 1300);
   fig.draw(canvas);
   save(canvas, dir + "/" + out.file, out.title, runs[0]->trajectory);
@@ -104,7 +110,10 @@ DrawnFigure fig1(const Study& s, const std::string& dir) {
 }
 
 DrawnFigure fig2(const Study& s, const std::string& dir) {
-  DrawnFigure out{"fig2.png", "Fig. 2: the central band and the wall bands, and the flows j_centre and j_walls", false, {}};
+  DrawnFigure out{"fig2.png",
+                  "Fig. 2: the central band and the wall bands, and the flows j_centre and j_walls",
+                  false,
+                  {}};
   render::SchematicSpec spec;
   if (const RunResult* r = s.first("window_f2.8_none"); r != nullptr && r->results.has_flux) {
     spec.box_width_cm = r->results.flux.box_width_cm;
@@ -128,7 +137,10 @@ void addFlux(Axes& ax, const RunResult& r, const std::string& name, std::size_t 
 }
 
 DrawnFigure fig3(const Study& s, const std::string& dir) {
-  DrawnFigure out{"fig3.png", "Fig. 3: convective flux Φ(D) against the height D, f = 2.6, 2.8, 3.0 Hz", false, {}};
+  DrawnFigure out{"fig3.png",
+                  "Fig. 3: convective flux Φ(D) against the height D, f = 2.6, 2.8, 3.0 Hz",
+                  false,
+                  {}};
   Figure fig(3, 1);
   for (int row = 0; row < 3; ++row) {
     const double f = kFrequencies[row];
@@ -161,7 +173,11 @@ void addHeight(Axes& ax, const RunResult& r, const std::string& name, std::size_
 }
 
 DrawnFigure fig4(const Study& s, const std::string& dir) {
-  DrawnFigure out{"fig4.png", "Fig. 4: height of the intruder against time at f = 3.2 Hz, (a) R_1 = 2.0, (b) R_1 = 3.0", false, {}};
+  DrawnFigure out{
+      "fig4.png",
+      "Fig. 4: height of the intruder against time at f = 3.2 Hz, (a) R_1 = 2.0, (b) R_1 = 3.0",
+      false,
+      {}};
   const RunResult* a = s.first("rise_r2.0");
   const RunResult* b = s.first("rise_r3.0");
   if (a == nullptr || b == nullptr || !a->results.has_intruder || !b->results.has_intruder) {
@@ -188,7 +204,11 @@ DrawnFigure fig4(const Study& s, const std::string& dir) {
 }
 
 DrawnFigure forceRing(const Study& s, const std::string& dir) {
-  DrawnFigure out{"force_ring.png", "Force ring: mean |F| of small grains 4.5–8 cm around the intruder (1 whole, 2 lower half, 3 upper half), with and without the intruder", false, {}};
+  DrawnFigure out{"force_ring.png",
+                  "Force ring: mean |F| of small grains 4.5–8 cm around the intruder (1 whole, 2 "
+                  "lower half, 3 upper half), with and without the intruder",
+                  false,
+                  {}};
   Figure fig(1, 2);
   const double fs[] = {2.6, 2.8};
   for (int col = 0; col < 2; ++col) {
@@ -206,8 +226,10 @@ DrawnFigure forceRing(const Study& s, const std::string& dir) {
     ax.x.max = 3.5;
     ax.y.label = col == 0 ? "mean |F| (dyn)" : "";
     auto series = [&](const analysis::RingValues& w, const analysis::RingValues& l,
-                      const analysis::RingValues& u, const std::string& name, std::size_t c, double dx) {
-      render::Series& sr = ax.plot({1 + dx, 2 + dx, 3 + dx}, {w.mean_force_dyn, l.mean_force_dyn, u.mean_force_dyn}, name);
+                      const analysis::RingValues& u, const std::string& name, std::size_t c,
+                      double dx) {
+      render::Series& sr = ax.plot({1 + dx, 2 + dx, 3 + dx},
+                                   {w.mean_force_dyn, l.mean_force_dyn, u.mean_force_dyn}, name);
       sr.y_err = {w.mean_force_stderr_dyn, l.mean_force_stderr_dyn, u.mean_force_stderr_dyn};
       sr.error_style = render::ErrorStyle::Bars;
       sr.line = false;
@@ -225,7 +247,11 @@ DrawnFigure forceRing(const Study& s, const std::string& dir) {
 }
 
 DrawnFigure waitingTimes(const Study& s, const std::string& dir) {
-  DrawnFigure out{"waiting_time.png", "Waiting time of the intruder at f = 3.2 Hz against its radius (open squares: did not rise within the run)", false, {}};
+  DrawnFigure out{"waiting_time.png",
+                  "Waiting time of the intruder at f = 3.2 Hz against its radius (open squares: "
+                  "did not rise within the run)",
+                  false,
+                  {}};
   std::vector<double> r_rose, w_rose, r_not, w_not;
   for (const char* R : {"2.0", "2.5", "3.0", "3.5", "4.0"})
     for (const RunResult* r : s.all(std::string("rise_r") + R)) {
@@ -266,7 +292,11 @@ DrawnFigure waitingTimes(const Study& s, const std::string& dir) {
 }
 
 DrawnFigure ramp(const Study& s, const std::string& dir) {
-  DrawnFigure out{"ramp.png", "Frequency ramp: flux through the plane at half the surface height per period, against f, rising and falling", false, {}};
+  DrawnFigure out{"ramp.png",
+                  "Frequency ramp: flux through the plane at half the surface height per period, "
+                  "against f, rising and falling",
+                  false,
+                  {}};
   const RunResult* r = s.first("ramp_none");
   if (r == nullptr || !r->results.has_ramp) {
     out.why_not = "missing ramp run";
@@ -285,8 +315,16 @@ DrawnFigure ramp(const Study& s, const std::string& dir) {
   ax.y.label = "flux through the plane (particles/period)";
   if (!fu.empty()) ax.plot(fu, qu, "rising f").line_width_px = 1.0;
   if (!fd.empty()) ax.plot(fd, qd, "falling f").line_width_px = 1.0;
-  if (rp.rising.found) ax.ref_lines.push_back({false, rp.rising.frequency_hz, {render::seriesColor(0), 1.5, render::Dash::dashed(1.5), render::LineCap::Butt}});
-  if (rp.falling.found) ax.ref_lines.push_back({false, rp.falling.frequency_hz, {render::seriesColor(1), 1.5, render::Dash::dotted(1.5), render::LineCap::Butt}});
+  if (rp.rising.found)
+    ax.ref_lines.push_back(
+        {false,
+         rp.rising.frequency_hz,
+         {render::seriesColor(0), 1.5, render::Dash::dashed(1.5), render::LineCap::Butt}});
+  if (rp.falling.found)
+    ax.ref_lines.push_back(
+        {false,
+         rp.falling.frequency_hz,
+         {render::seriesColor(1), 1.5, render::Dash::dotted(1.5), render::LineCap::Butt}});
   render::Canvas canvas(900, 560);
   fig.draw(canvas);
   save(canvas, dir + "/" + out.file, out.title, r->trajectory);
@@ -309,7 +347,8 @@ std::optional<Snapshot> loadSnapshot(const std::string& path, bool last) {
   std::vector<double> xy;
   reader.position_cm(frame, xy);
   double offset = 0.0;
-  if (reader.has(traj::path::kBoxOffset)) offset = reader.observable(traj::path::kBoxOffset).value.at(frame);
+  if (reader.has(traj::path::kBoxOffset))
+    offset = reader.observable(traj::path::kBoxOffset).value.at(frame);
   Snapshot s;
   for (std::size_t p = 0; p < reader.particleCount(); ++p) {
     s.x.push_back(xy[2 * p]);
@@ -322,7 +361,11 @@ std::optional<Snapshot> loadSnapshot(const std::string& path, bool last) {
 }
 
 DrawnFigure packings(const Study& s, const std::string& dir) {
-  DrawnFigure out{"packings.png", "Settled packings: (a) small grains only, (b) R_1 = 4 cm, (c) R_1 = 4 cm one row lower", false, {}};
+  DrawnFigure out{
+      "packings.png",
+      "Settled packings: (a) small grains only, (b) R_1 = 4 cm, (c) R_1 = 4 cm one row lower",
+      false,
+      {}};
   const char* recipes[] = {"window_f2.8_none", "window_f2.8_r4.0", "onset_r4.0_low"};
   std::vector<Snapshot> snaps;
   for (const char* recipe : recipes) {
@@ -338,20 +381,26 @@ DrawnFigure packings(const Study& s, const std::string& dir) {
   const double w = canvas.width() / 3.0;
   const char* titles[] = {"(a) no intruder", "(b) R_1 = 4 cm", "(c) R_1 = 4 cm, one row lower"};
   for (std::size_t k = 0; k < snaps.size(); ++k)
-    render::drawSnapshot(canvas, {w * double(k), 0.0, w, double(canvas.height())}, snaps[k].data(), {}, titles[k]);
+    render::drawSnapshot(canvas, {w * double(k), 0.0, w, double(canvas.height())}, snaps[k].data(),
+                         {}, titles[k]);
   save(canvas, dir + "/" + out.file, out.title, "");
   out.drawn = true;
   return out;
 }
 
 DrawnFigure widthScan(const Study& s, const std::string& dir) {
-  DrawnFigure out{"width_scan.png", "Box-width scan: height of the R_1 = 4 cm intruder at f = 3.2 Hz for W = 40, 60, 80 cm", false, {}};
+  DrawnFigure out{
+      "width_scan.png",
+      "Box-width scan: height of the R_1 = 4 cm intruder at f = 3.2 Hz for W = 40, 60, 80 cm",
+      false,
+      {}};
   Figure fig(1, 1);
   fig.panel_letters = false;
   Axes& ax = fig.panel(0, 0);
   ax.x.label = "t (s)";
   ax.y.label = "height of the intruder (cm)";
-  const std::pair<const char*, const char*> cases[] = {{"scan_w40", "W = 40 cm"}, {"rise_r4.0", "W = 60 cm"}, {"scan_w80", "W = 80 cm"}};
+  const std::pair<const char*, const char*> cases[] = {
+      {"scan_w40", "W = 40 cm"}, {"rise_r4.0", "W = 60 cm"}, {"scan_w80", "W = 80 cm"}};
   std::size_t c = 0, drawn = 0;
   for (const auto& [recipe, name] : cases) {
     if (const RunResult* r = s.first(recipe); r != nullptr && r->results.has_intruder) {
@@ -372,7 +421,10 @@ DrawnFigure widthScan(const Study& s, const std::string& dir) {
 }
 
 DrawnFigure intruderPaths(const Study& s, const std::string& dir) {
-  DrawnFigure out{"intruder_paths.png", "Paths of the intruders at f = 3.2 Hz in the box (x against height)", false, {}};
+  DrawnFigure out{"intruder_paths.png",
+                  "Paths of the intruders at f = 3.2 Hz in the box (x against height)",
+                  false,
+                  {}};
   Figure fig(1, 1);
   fig.panel_letters = false;
   Axes& ax = fig.panel(0, 0);
@@ -381,8 +433,10 @@ DrawnFigure intruderPaths(const Study& s, const std::string& dir) {
   ax.equal_aspect = true;
   std::size_t c = 0, drawn = 0;
   for (const char* R : {"2.0", "3.0", "4.0"}) {
-    if (const RunResult* r = s.first(std::string("rise_r") + R); r != nullptr && r->results.has_intruder) {
-      render::Series& sr = ax.plot(r->results.intruder.x_cm, r->results.intruder.height_cm, std::string("R_1 = ") + R + " cm");
+    if (const RunResult* r = s.first(std::string("rise_r") + R);
+        r != nullptr && r->results.has_intruder) {
+      render::Series& sr = ax.plot(r->results.intruder.x_cm, r->results.intruder.height_cm,
+                                   std::string("R_1 = ") + R + " cm");
       sr.color = render::seriesColor(c);
       sr.line_width_px = 1.0;
       ++drawn;
@@ -405,7 +459,8 @@ DrawnFigure intruderPaths(const Study& s, const std::string& dir) {
 std::vector<DrawnFigure> drawFigures(const Study& study, const std::string& out_dir) {
   std::filesystem::create_directories(out_dir);
   using Draw = DrawnFigure (*)(const Study&, const std::string&);
-  const Draw all[] = {fig1, fig2, fig3, fig4, forceRing, waitingTimes, ramp, packings, widthScan, intruderPaths};
+  const Draw all[] = {fig1,         fig2, fig3,     fig4,      forceRing,
+                      waitingTimes, ramp, packings, widthScan, intruderPaths};
   std::vector<DrawnFigure> out;
   for (Draw d : all) out.push_back(d(study, out_dir));
   return out;

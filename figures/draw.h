@@ -12,8 +12,8 @@
 namespace shakebox::figures {
 
 struct DrawnFigure {
-  std::string file;     // file name inside the output folder, e.g. "fig1.png"
-  std::string title;    // one line: what it shows
+  std::string file;   // file name inside the output folder, e.g. "fig1.png"
+  std::string title;  // one line: what it shows
   bool drawn = false;
   std::string why_not;  // when not drawn: which runs are missing
 };

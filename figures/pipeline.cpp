@@ -114,8 +114,9 @@ std::vector<JobOutcome> runPlan(const Plan& plan, int workers,
             result.failure = s.failure;
           }
           char line[200];
-          std::snprintf(line, sizeof line, "%zu particles, %lld steps, %zu frames, %.3g particle-steps/s",
-                        s.particles, static_cast<long long>(s.settle_steps + s.shake_steps), s.frames,
+          std::snprintf(line, sizeof line,
+                        "%zu particles, %lld steps, %zu frames, %.3g particle-steps/s", s.particles,
+                        static_cast<long long>(s.settle_steps + s.shake_steps), s.frames,
                         static_cast<double>(s.settle_steps + s.shake_steps) *
                             static_cast<double>(s.particles) / std::max(1e-9, s.wall_seconds));
           result.summary = line;

@@ -11,11 +11,11 @@
 namespace shakebox::figures {
 
 struct JobOutcome {
-  bool cached = false;   // the trajectory was already there
-  bool ok = false;       // the trajectory exists and the run did not go bad
-  double wall_s = 0.0;   // time this call spent on it
-  std::string failure;   // why not ok
-  std::string summary;   // one line: particles, steps, frames
+  bool cached = false;  // the trajectory was already there
+  bool ok = false;      // the trajectory exists and the run did not go bad
+  double wall_s = 0.0;  // time this call spent on it
+  std::string failure;  // why not ok
+  std::string summary;  // one line: particles, steps, frames
   double max_overlap_ratio = 0.0;
 };
 

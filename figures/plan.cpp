@@ -40,14 +40,16 @@ std::string leadingComment(const std::string& path) {
   return text;
 }
 
-std::vector<std::uint64_t> seedList(const toml::table& t, const char* key, const std::string& path) {
+std::vector<std::uint64_t> seedList(const toml::table& t, const char* key,
+                                    const std::string& path) {
   std::vector<std::uint64_t> seeds;
   const toml::array* a = t[key].as_array();
   if (a == nullptr || a->empty())
     throw ConfigError(path + ": '" + key + "' must be a non-empty array of seeds, e.g. [1, 2, 3]");
   for (const auto& v : *a) {
     const auto s = v.value<std::int64_t>();
-    if (!s || *s < 0) throw ConfigError(path + ": '" + key + "' holds a value that is not a seed >= 0");
+    if (!s || *s < 0)
+      throw ConfigError(path + ": '" + key + "' holds a value that is not a seed >= 0");
     seeds.push_back(static_cast<std::uint64_t>(*s));
   }
   return seeds;
@@ -61,8 +63,8 @@ T number(const toml::table& t, const char* section, const char* key, T low, T hi
   if (!v) throw ConfigError(path + ": missing or mistyped " + section + "." + key);
   if (*v < low || *v > high) {
     std::ostringstream m;
-    m << path << ": " << section << "." << key << " = " << *v << " is out of range: allowed "
-      << low << ".." << high;
+    m << path << ": " << section << "." << key << " = " << *v << " is out of range: allowed " << low
+      << ".." << high;
     throw ConfigError(m.str());
   }
   return *v;
@@ -123,7 +125,8 @@ Recipe loadRecipe(const fs::path& file) {
   for (const auto& [section, node] : t) {
     if (section.str() == "recipe") continue;
     const toml::table* keys = node.as_table();
-    if (keys == nullptr) throw ConfigError(path + ": '" + std::string(section.str()) + "' must be a table");
+    if (keys == nullptr)
+      throw ConfigError(path + ": '" + std::string(section.str()) + "' must be a table");
     for (const auto& [key, value] : *keys) {
       const std::string name = std::string(section.str()) + "." + std::string(key.str());
       r.overrides.push_back(name + "=" + overrideText(value, path + ": " + name));
@@ -171,7 +174,8 @@ Profile loadProfile(const std::string& figures_dir, const std::string& name) {
   if (!fs::exists(path)) {
     std::string known;
     for (const auto& e : fs::directory_iterator(figures_dir + "/profiles"))
-      if (e.path().extension() == ".toml") known += (known.empty() ? "" : ", ") + e.path().stem().string();
+      if (e.path().extension() == ".toml")
+        known += (known.empty() ? "" : ", ") + e.path().stem().string();
     throw ConfigError("unknown profile '" + name + "' (no " + path + "); known: " + known);
   }
   const toml::table t = parseFile(path);
@@ -179,7 +183,8 @@ Profile loadProfile(const std::string& figures_dir, const std::string& name) {
   p.name = name;
   p.seeds = seedList(t, "seeds", path);
   p.onset_seeds = seedList(t, "onset_seeds", path);
-  p.skip_periods = static_cast<int>(number<std::int64_t>(t, "window", "skip_periods", 0, 100000, path));
+  p.skip_periods =
+      static_cast<int>(number<std::int64_t>(t, "window", "skip_periods", 0, 100000, path));
   p.average_periods =
       static_cast<int>(number<std::int64_t>(t, "window", "average_periods", 1, 100000, path));
   p.rise_s = number<double>(t, "rise", "duration_s", 0.1, 1e6, path);
@@ -270,7 +275,8 @@ Plan makePlan(const std::string& figures_dir, const std::string& profile_name,
   std::vector<std::pair<std::string, std::uint64_t>> runs;
   for (const auto& name : wanted) {
     const Recipe& r = plan.recipes.at(name);
-    for (std::uint64_t seed : r.onset ? prof.onset_seeds : prof.seeds) runs.emplace_back(name, seed);
+    for (std::uint64_t seed : r.onset ? prof.onset_seeds : prof.seeds)
+      runs.emplace_back(name, seed);
   }
   for (const auto& [name, seed] : runs) {
     const Recipe& r = plan.recipes.at(name);
@@ -317,7 +323,8 @@ Plan makePlan(const std::string& figures_dir, const std::string& profile_name,
                         [](const Job& j) { return j.recipe->kind == "packing"; });
   // Re-link indices after the reorder.
   std::map<std::string, int> final_index;
-  for (std::size_t k = 0; k < plan.jobs.size(); ++k) final_index[plan.jobs[k].name] = static_cast<int>(k);
+  for (std::size_t k = 0; k < plan.jobs.size(); ++k)
+    final_index[plan.jobs[k].name] = static_cast<int>(k);
   for (Job& j : plan.jobs) {
     if (j.recipe->kind != "run") continue;
     j.packing_job = final_index.at(j.recipe->packing + "@s" + std::to_string(j.seed));

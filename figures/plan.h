@@ -26,14 +26,14 @@ struct Profile {
 };
 
 struct Recipe {
-  std::string name;     // file stem
+  std::string name;  // file stem
   std::string path;
-  std::string kind;     // "packing" or "run"
-  std::string packing;  // run: the packing recipe it starts from
-  std::string length;   // run: "window", "rise" or "ramp"
-  std::string pair;     // run: the run without the intruder, for the force ring
-  bool onset = false;   // near the onset: the profile's onset_seeds
-  std::string comment;  // the recipe's leading comment lines
+  std::string kind;                    // "packing" or "run"
+  std::string packing;                 // run: the packing recipe it starts from
+  std::string length;                  // run: "window", "rise" or "ramp"
+  std::string pair;                    // run: the run without the intruder, for the force ring
+  bool onset = false;                  // near the onset: the profile's onset_seeds
+  std::string comment;                 // the recipe's leading comment lines
   std::vector<std::string> overrides;  // section.key=value, in file order
 };
 
@@ -42,11 +42,11 @@ struct Job {
   const Recipe* recipe = nullptr;
   std::uint64_t seed = 0;
   Config config;
-  std::string config_toml;  // toToml(config)
-  int packing_job = -1;     // run: index of the job whose last frame it starts from
-  int pair_job = -1;        // run: the paired run (force ring)
-  std::string hash;         // 16 hex digits: engine revision, config, packing's hash
-  std::string trajectory;   // cache file of the finished job
+  std::string config_toml;           // toToml(config)
+  int packing_job = -1;              // run: index of the job whose last frame it starts from
+  int pair_job = -1;                 // run: the paired run (force ring)
+  std::string hash;                  // 16 hex digits: engine revision, config, packing's hash
+  std::string trajectory;            // cache file of the finished job
   double cost_particle_steps = 0.0;  // estimate, for the ETA
 };
 

@@ -31,16 +31,18 @@ std::string num(double v, int digits = 3) {
 std::string cell(const std::string& text) {
   std::string out;
   for (char ch : text) {
-    if (ch == '|') out += "\\|";
-    else out += ch == '\n' ? ' ' : ch;
+    if (ch == '|')
+      out += "\\|";
+    else
+      out += ch == '\n' ? ' ' : ch;
   }
   return out;
 }
 
 }  // namespace
 
-void writeReport(const std::string& path, const Study& study, const std::vector<DrawnFigure>& figures,
-                 const ReportContext& ctx) {
+void writeReport(const std::string& path, const Study& study,
+                 const std::vector<DrawnFigure>& figures, const ReportContext& ctx) {
   std::ostringstream md;
   const std::time_t now = std::time(nullptr);
   char date[64];
@@ -66,14 +68,16 @@ void writeReport(const std::string& path, const Study& study, const std::vector<
 
   const WidthScan scan = evaluateWidthScan(study);
   md << "## Box width (SPEC §4)\n\nR₁ = 4 cm at f = 3.2 Hz, 950 grains:\n\n"
-     << "| W (cm) | intruder | peak Φ (particles/period) | surface height (cm) |\n|---|---|---|---|\n";
+     << "| W (cm) | intruder | peak Φ (particles/period) | surface height (cm) "
+        "|\n|---|---|---|---|\n";
   for (const auto& row : scan.rows) {
     md << "| " << num(row.width_cm) << " | ";
     if (!row.measured) {
       md << "not measured | | |\n";
       continue;
     }
-    md << (row.rose ? "rose after " + num(row.waiting_s) + " s" : "did not rise in " + num(row.waiting_s) + " s")
+    md << (row.rose ? "rose after " + num(row.waiting_s) + " s"
+                    : "did not rise in " + num(row.waiting_s) + " s")
        << " | " << num(row.peak_phi) << " | " << num(row.surface_cm) << " |\n";
   }
   if (scan.best_width_cm > 0) {
@@ -86,6 +90,14 @@ void writeReport(const std::string& path, const Study& study, const std::vector<
     md << "\nNo width decided: " << scan.why << ". The engine keeps W = 60 cm.\n\n";
   }
 
+  const MassRuleComparison mass = compareMassRules(study);
+  md << "## Mass rule (SPEC §1)\n\nOnset = rising transition of the frequency ramp: printed rule "
+        "m = 2πR²ρ "
+     << (mass.paper_found ? num(mass.paper_onset_hz) + " Hz" : std::string("not found"))
+     << ", disk rule m = πR²ρ "
+     << (mass.disk_found ? num(mass.disk_onset_hz) + " Hz" : std::string("not found"))
+     << "; the paper's onset lies between 2.6 and 2.8 Hz. Verdict: " << mass.verdict << ".\n\n";
+
   md << "## Figures\n\n";
   for (const DrawnFigure& f : figures) {
     if (f.drawn) {
@@ -95,7 +107,8 @@ void writeReport(const std::string& path, const Study& study, const std::vector<
     }
   }
 
-  md << "## Runs\n\n| run | seed | f (Hz) | R₁ (cm) | W (cm) | simulated | largest overlap (of R) | status |\n|---|---|---|---|---|---|---|---|\n";
+  md << "## Runs\n\n| run | seed | f (Hz) | R₁ (cm) | W (cm) | simulated | largest overlap (of R) "
+        "| status |\n|---|---|---|---|---|---|---|---|\n";
   for (const RunResult& r : study.runs)
     md << "| " << r.recipe << " | " << r.seed << " | " << num(r.frequency_hz) << " | "
        << num(r.intruder_radius_cm) << " | " << num(r.width_cm) << " | "
@@ -111,9 +124,8 @@ void writeReport(const std::string& path, const Study& study, const std::vector<
     }
 
   md << "\n## Not measured yet\n\n"
-     << "- Which mass rule (m = 2πR²ρ as printed, or πR²ρ) reproduces the onset better: SPEC asks "
-        "for a measurement; no recipe runs the disk rule yet.\n"
-     << "- Run-to-run spread of the onset from several ramp runs (one seed per profile so far).\n\n";
+     << "- Run-to-run spread of the onset from several ramp runs (one seed per profile so "
+        "far).\n\n";
 
   {
     std::ifstream decisions(ctx.figures_dir + "/decisions.md");

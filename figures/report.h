@@ -18,7 +18,7 @@ struct ReportContext {
   std::string gl_renderer;
 };
 
-void writeReport(const std::string& path, const Study& study, const std::vector<DrawnFigure>& figures,
-                 const ReportContext& context);
+void writeReport(const std::string& path, const Study& study,
+                 const std::vector<DrawnFigure>& figures, const ReportContext& context);
 
 }  // namespace shakebox::figures

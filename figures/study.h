@@ -5,20 +5,20 @@
 #include <vector>
 
 #include "analysis/results.h"
-#include "figures/plan.h"
 #include "figures/pipeline.h"
+#include "figures/plan.h"
 
 namespace shakebox::figures {
 
 struct RunResult {
   std::string recipe;
-  std::string comment;     // the recipe's description
+  std::string comment;  // the recipe's description
   std::uint64_t seed = 0;
-  std::string trajectory;  // the run's trajectory (cache)
-  std::string packing;     // the trajectory of the packing it started from
-  bool ok = false;         // simulated and analysed
-  std::string failure;     // why not
-  double wall_s = 0.0;     // simulation time of this call (0 when cached)
+  std::string trajectory;          // the run's trajectory (cache)
+  std::string packing;             // the trajectory of the packing it started from
+  bool ok = false;                 // simulated and analysed
+  std::string failure;             // why not
+  double wall_s = 0.0;             // simulation time of this call (0 when cached)
   double max_overlap_ratio = 0.0;  // largest ξ / min(R) while shaking (0 when cached)
   bool cached = false;
   double frequency_hz = 0.0;        // at t = 0

@@ -2,8 +2,8 @@
 // Names and units of the shakebox trajectory, an H5MD 1.1 file in two
 // dimensions. Writer and reader share these so that the layout is stated once.
 //
-//   /h5md                         attrs version = [1,1]; groups author (name), creator (name, version)
-//   /particles/all/box            attrs dimension = 2, boundary = ["none","none"];
+//   /h5md                         attrs version = [1,1]; groups author (name), creator (name,
+//   version) /particles/all/box            attrs dimension = 2, boundary = ["none","none"];
 //                                 dataset edges [2] = inner width, wall height (cm)
 //   /particles/all/position       step [n] int64, time [n] s, value [n][N][2] cm   (lab frame)
 //   /particles/all/velocity       ... value [n][N][2] cm s-1

@@ -47,8 +47,7 @@ struct Reader::Impl {
   double height = std::numeric_limits<double>::quiet_NaN();
 
   Handle open(const std::string& object) const {
-    if (!h5::exists(file.get(), object))
-      throw Error(path + ": missing dataset " + object);
+    if (!h5::exists(file.get(), object)) throw Error(path + ": missing dataset " + object);
     Handle set(H5Dopen2(file.get(), object.c_str(), H5P_DEFAULT));
     if (!set.valid()) throw Error(path + ": cannot open dataset " + object);
     return set;
@@ -60,15 +59,14 @@ struct Reader::Impl {
     std::size_t total = 1;
     for (hsize_t d : dimsOf(set.get())) total *= d;
     std::vector<T> out(total);
-    if (total > 0 &&
-        H5Dread(set.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
+    if (total > 0 && H5Dread(set.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
       throw Error(path + ": cannot read dataset " + object + " (file damaged?)");
     return out;
   }
 
   // Reads `count` leading samples of a time series' value: [count][rest...].
-  std::vector<double> readLeading(const std::string& object, std::size_t first,
-                                  std::size_t count, std::size_t per_sample) const {
+  std::vector<double> readLeading(const std::string& object, std::size_t first, std::size_t count,
+                                  std::size_t per_sample) const {
     Handle set = open(object);
     std::vector<hsize_t> dims = dimsOf(set.get());
     if (dims.empty() || dims[0] < first + count)
@@ -140,7 +138,8 @@ Reader::Reader(const std::string& path) : impl_(new Impl) {
   if (r.species.size() != r.particles)
     throw Error(path + ": " + path::kSpecies + " has " + std::to_string(r.species.size()) +
                 " entries but " + path::kRadius + " has " + std::to_string(r.particles));
-  if (h5::exists(r.file.get(), path::kMass)) r.mass = r.readAll<double>(path::kMass, H5T_NATIVE_DOUBLE);
+  if (h5::exists(r.file.get(), path::kMass))
+    r.mass = r.readAll<double>(path::kMass, H5T_NATIVE_DOUBLE);
   if (h5::exists(r.file.get(), path::kId)) {
     r.id = r.readAll<std::int64_t>(path::kId, H5T_NATIVE_INT64);
   } else {
@@ -164,9 +163,9 @@ Reader::Reader(const std::string& path) : impl_(new Impl) {
                   std::to_string(r.particles) + "][2]");
     frames = std::min<std::size_t>(frames, dims[0]);
   }
-  for (const char* group : {path::kVelocity, path::kAngle, path::kOmega, path::kForce,
-                            path::kBoxOffset, path::kBoxVelocity, path::kDrivePhase,
-                            path::kDriveFrequency}) {
+  for (const char* group :
+       {path::kVelocity, path::kAngle, path::kOmega, path::kForce, path::kBoxOffset,
+        path::kBoxVelocity, path::kDrivePhase, path::kDriveFrequency}) {
     if (!h5::exists(r.file.get(), std::string(group) + "/step")) continue;
     frames = std::min(frames, r.samples(group));
     Handle value = r.open(std::string(group) + "/value");
@@ -190,17 +189,39 @@ Reader::~Reader() = default;
 Reader::Reader(Reader&&) noexcept = default;
 Reader& Reader::operator=(Reader&&) noexcept = default;
 
-const std::string& Reader::path() const { return impl_->path; }
-std::size_t Reader::particleCount() const { return impl_->particles; }
-std::size_t Reader::frameCount() const { return impl_->frames; }
-const std::vector<std::int64_t>& Reader::frameStep() const { return impl_->frame_step; }
-const std::vector<double>& Reader::frameTime_s() const { return impl_->frame_time; }
-const std::vector<double>& Reader::radius_cm() const { return impl_->radius; }
-const std::vector<double>& Reader::mass_g() const { return impl_->mass; }
-const std::vector<std::int32_t>& Reader::species() const { return impl_->species; }
-const std::vector<std::int64_t>& Reader::id() const { return impl_->id; }
-double Reader::boxWidth_cm() const { return impl_->width; }
-double Reader::wallHeight_cm() const { return impl_->height; }
+const std::string& Reader::path() const {
+  return impl_->path;
+}
+std::size_t Reader::particleCount() const {
+  return impl_->particles;
+}
+std::size_t Reader::frameCount() const {
+  return impl_->frames;
+}
+const std::vector<std::int64_t>& Reader::frameStep() const {
+  return impl_->frame_step;
+}
+const std::vector<double>& Reader::frameTime_s() const {
+  return impl_->frame_time;
+}
+const std::vector<double>& Reader::radius_cm() const {
+  return impl_->radius;
+}
+const std::vector<double>& Reader::mass_g() const {
+  return impl_->mass;
+}
+const std::vector<std::int32_t>& Reader::species() const {
+  return impl_->species;
+}
+const std::vector<std::int64_t>& Reader::id() const {
+  return impl_->id;
+}
+double Reader::boxWidth_cm() const {
+  return impl_->width;
+}
+double Reader::wallHeight_cm() const {
+  return impl_->height;
+}
 
 bool Reader::has(const std::string& object_path) const {
   h5::QuietErrors quiet;
@@ -282,14 +303,13 @@ std::uint64_t Reader::seed() const {
 }
 std::string Reader::buildFlags() const {
   h5::QuietErrors quiet;
-  return h5::readScalarString(impl_->file.get(),
-                          std::string(path::kParameters) + "/build_flags");
+  return h5::readScalarString(impl_->file.get(), std::string(path::kParameters) + "/build_flags");
 }
 int Reader::framesPerPeriod() const {
   h5::QuietErrors quiet;
   return static_cast<int>(readScalar<std::int64_t>(
-      impl_->file.get(), std::string(path::kParameters) + "/frames_per_period",
-      H5T_NATIVE_INT64, 0));
+      impl_->file.get(), std::string(path::kParameters) + "/frames_per_period", H5T_NATIVE_INT64,
+      0));
 }
 double Reader::dt_s() const {
   h5::QuietErrors quiet;

@@ -45,8 +45,8 @@ class Reader {
   const std::vector<double>& mass_g() const;  // empty when the file has no mass
   const std::vector<std::int32_t>& species() const;
   const std::vector<std::int64_t>& id() const;
-  double boxWidth_cm() const;   // from /particles/all/box/edges; NaN when absent
-  double wallHeight_cm() const; // idem
+  double boxWidth_cm() const;    // from /particles/all/box/edges; NaN when absent
+  double wallHeight_cm() const;  // idem
 
   // True when an object (group or dataset) exists at the absolute path.
   bool has(const std::string& object_path) const;

@@ -90,9 +90,9 @@ void writeArray(hid_t parent, const char* name, hid_t type, std::span<const T> v
                 const char* unit, const std::string& file_path) {
   hsize_t n = values.size();
   Handle space(H5Screate_simple(1, &n, nullptr));
-  Handle set(h5::check(
-      H5Dcreate2(parent, name, type, space.get(), H5P_DEFAULT, h5::datasetProps().get(), H5P_DEFAULT),
-      file_path, std::string("cannot create dataset ") + name));
+  Handle set(h5::check(H5Dcreate2(parent, name, type, space.get(), H5P_DEFAULT,
+                                  h5::datasetProps().get(), H5P_DEFAULT),
+                       file_path, std::string("cannot create dataset ") + name));
   if (n > 0) H5Dwrite(set.get(), type, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data());
   if (unit != nullptr) h5::writeStringAttribute(set.get(), "unit", unit);
 }
@@ -159,8 +159,8 @@ Writer::Writer(const std::string& path, const WriterSetup& setup) : impl_(new Im
     writeArray<double>(box.get(), "edges", H5T_NATIVE_DOUBLE, edges, "cm", path);
     writeArray<double>(particles.get(), "radius", H5T_NATIVE_DOUBLE, setup.radius_cm, "cm", path);
     writeArray<double>(particles.get(), "mass", H5T_NATIVE_DOUBLE, setup.mass_g, "g", path);
-    writeArray<std::int32_t>(particles.get(), "species", H5T_NATIVE_INT32, setup.species,
-                             nullptr, path);
+    writeArray<std::int32_t>(particles.get(), "species", H5T_NATIVE_INT32, setup.species, nullptr,
+                             path);
     std::vector<std::int64_t> ids(w.particles);
     for (std::size_t i = 0; i < ids.size(); ++i) ids[i] = static_cast<std::int64_t>(i);
     writeArray<std::int64_t>(particles.get(), "id", H5T_NATIVE_INT64, ids, nullptr, path);
@@ -236,7 +236,9 @@ void Writer::appendTrack(const TrackSample& sample) {
   w.potential.append(sample.step, sample.time_s, potential);
 }
 
-std::size_t Writer::framesWritten() const { return impl_->frames; }
+std::size_t Writer::framesWritten() const {
+  return impl_->frames;
+}
 
 void Writer::close() {
   Impl& w = *impl_;

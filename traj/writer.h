@@ -19,11 +19,11 @@ struct WriterSetup {
   std::span<const std::int32_t> species;
   double box_width_cm = 0.0;
   double wall_height_cm = 0.0;
-  bool forces = false;            // create /particles/all/force
-  bool intruder_track = false;    // create /observables/intruder_*
-  std::string config_toml;        // the resolved config
+  bool forces = false;          // create /particles/all/force
+  bool intruder_track = false;  // create /observables/intruder_*
+  std::string config_toml;      // the resolved config
   std::uint64_t seed = 0;
-  int frames_per_period = 0;      // 0 = fixed interval frames
+  int frames_per_period = 0;  // 0 = fixed interval frames
   double frame_interval_s = 0.0;
   double dt_s = 0.0;
   std::string author = "shakebox user";
@@ -32,11 +32,11 @@ struct WriterSetup {
 struct Frame {
   std::int64_t step = 0;
   double time_s = 0.0;
-  std::span<const double> position_cm;      // [N][2]
+  std::span<const double> position_cm;        // [N][2]
   std::span<const double> velocity_cm_per_s;  // [N][2]
-  std::span<const double> angle_rad;        // [N]
-  std::span<const double> omega_rad_per_s;  // [N]
-  std::span<const double> force_dyn;        // [N][2], only with setup.forces
+  std::span<const double> angle_rad;          // [N]
+  std::span<const double> omega_rad_per_s;    // [N]
+  std::span<const double> force_dyn;          // [N][2], only with setup.forces
   double box_offset_cm = 0.0;
   double box_velocity_cm_per_s = 0.0;
   double drive_phase_rad = 0.0;

@@ -19,13 +19,18 @@ inline CommandResult runCommand(const std::string& command) {
   if (pipe == nullptr) return result;
   std::array<char, 4096> buffer;
   std::size_t n;
-  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) result.output.append(buffer.data(), n);
+  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0)
+    result.output.append(buffer.data(), n);
   const int status = pclose(pipe);
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return result;
 }
 
-inline std::string shakebox() { return SHAKEBOX_BINARY; }
-inline std::string outputDir() { return SHAKEBOX_TEST_OUTPUT_DIR; }
+inline std::string shakebox() {
+  return SHAKEBOX_BINARY;
+}
+inline std::string outputDir() {
+  return SHAKEBOX_TEST_OUTPUT_DIR;
+}
 
 }  // namespace shakebox::testing

@@ -65,7 +65,8 @@ TEST(Collision, NormalRestitutionMatchesAnalyticClamped) {
   // tan ωt = −2βω / (ω0² − 2β²) (Schwager & Pöschel 2007).
   const double meff = M_PI, beta = 50.0, w0sq = 3.0e6 / meff, w = std::sqrt(w0sq - beta * beta);
   const double tc = (M_PI - std::atan(2.0 * beta * w / (w0sq - 2.0 * beta * beta))) / w;
-  const double e = std::exp(-beta * tc) * std::fabs(w * std::cos(w * tc) - beta * std::sin(w * tc)) / w;
+  const double e =
+      std::exp(-beta * tc) * std::fabs(w * std::cos(w * tc) - beta * std::sin(w * tc)) / w;
   const Measured m = headOn(true, 1e-6);
   EXPECT_NEAR(m.contact_time_s, tc, 0.005 * tc);
   EXPECT_NEAR(m.restitution, e, 0.005 * e);
@@ -142,9 +143,9 @@ TEST(Collision, ObliqueCollisionWithSpinConservesAngularMomentum) {
     sim.positions(x);
     sim.velocities(v);
     sim.spins(w);
-    const ContactForce f = contactForce(
-        o.law, {x[0], x[1], v[0], v[1], w[0], 1.0}, {x[2], x[3], v[2], v[3], w[1], 1.1},
-        1.0 / (s.inv_mass_per_g[0] + s.inv_mass_per_g[1]));
+    const ContactForce f = contactForce(o.law, {x[0], x[1], v[0], v[1], w[0], 1.0},
+                                        {x[2], x[3], v[2], v[3], w[1], 1.1},
+                                        1.0 / (s.inv_mass_per_g[0] + s.inv_mass_per_g[1]));
     predicted -= f.overlap_cm * f.shear_dyn * o.dt_s;
     lever += 1.0 * std::fabs(f.shear_dyn) * o.dt_s;
     sim.step();

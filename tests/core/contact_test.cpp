@@ -34,8 +34,7 @@ TEST(Contact, ShearOpposesSlipAndTorquesShareSign) {
   // spins Ω_i = 1, Ω_j = 0.5 rad/s with R = 1: v_t = 4 − (1 + 0.5) = 2.5.
   // ξ = 0.05, F_N = 3e6·0.05 = 150000; viscous γ_S m_eff |v_t| = 1·3·2.5 = 7.5
   // < μ F_N, so F_S = −7.5 dyn; force on i = F_S t = (7.5, 0) plus F_N n.
-  const ContactForce f =
-      contactForce(kPaper, {0, 1.95, -4, 0, 1.0, 1}, {0, 0, 0, 0, 0.5, 1}, 3.0);
+  const ContactForce f = contactForce(kPaper, {0, 1.95, -4, 0, 1.0, 1}, {0, 0, 0, 0, 0.5, 1}, 3.0);
   EXPECT_NEAR(f.slip_cm_per_s, 2.5, 1e-12);
   EXPECT_NEAR(f.shear_dyn, -7.5, 1e-12);
   EXPECT_NEAR(f.fx_dyn, 7.5, 1e-9);
@@ -46,8 +45,7 @@ TEST(Contact, ShearOpposesSlipAndTorquesShareSign) {
 
 TEST(Contact, CoulombCapBindsAtLargeSlip) {
   // F_N = 3e6·0.001 = 3000 dyn, μ F_N = 1500; viscous 1·1·5000 = 5000 → capped.
-  const ContactForce f =
-      contactForce(kPaper, {0, 1.999, 5000, 0, 0, 1}, {0, 0, 0, 0, 0, 1}, 1.0);
+  const ContactForce f = contactForce(kPaper, {0, 1.999, 5000, 0, 0, 1}, {0, 0, 0, 0, 0, 1}, 1.0);
   // v·t = 5000·(−1) = −5000 → slip negative → F_S = +1500.
   EXPECT_NEAR(f.slip_cm_per_s, -5000.0, 1e-9);
   EXPECT_NEAR(f.shear_dyn, 1500.0, 1e-6);
@@ -76,8 +74,7 @@ TEST(Contact, NewtonsThirdLaw) {
 
 TEST(Contact, ShearNeverDoesPositiveWork) {
   for (double vt : {-300.0, -1.0, 0.5, 20.0, 800.0}) {
-    const ContactForce f =
-        contactForce(kPaper, {0, 1.98, -vt, 0, 0, 1}, {0, 0, 0, 0, 0, 1}, 3.0);
+    const ContactForce f = contactForce(kPaper, {0, 1.98, -vt, 0, 0, 1}, {0, 0, 0, 0, 0, 1}, 3.0);
     EXPECT_LE(f.shear_dyn * f.slip_cm_per_s, 0.0) << "v_t = " << vt;
   }
 }

@@ -58,15 +58,19 @@ TEST(RunCommand, SameConfigAndSeedGiveIdenticalBytes) {
 TEST(RunCommand, OneAndTwoThreadsGiveIdenticalBytes) {
   const std::string config = writeFile("small_threads.toml", kSmall);
   const std::string a = outputDir() + "/thr_1.h5", b = outputDir() + "/thr_2.h5";
-  ASSERT_EQ(runCommand(shakebox() + " run " + config + " -o " + a + " -q --threads 1").exit_code, 0);
-  ASSERT_EQ(runCommand(shakebox() + " run " + config + " -o " + b + " -q --threads 2").exit_code, 0);
+  ASSERT_EQ(runCommand(shakebox() + " run " + config + " -o " + a + " -q --threads 1").exit_code,
+            0);
+  ASSERT_EQ(runCommand(shakebox() + " run " + config + " -o " + b + " -q --threads 2").exit_code,
+            0);
   EXPECT_TRUE(sameBytes(a, b));
 }
 
 TEST(RunCommand, SeedChangesThePacking) {
   const std::string config = writeFile("small_seed.toml", kSmall);
   const std::string a = outputDir() + "/seed_a.h5", b = outputDir() + "/seed_b.h5";
-  ASSERT_EQ(runCommand(shakebox() + " run " + config + " -o " + a + " -q --set run.duration_s=0").exit_code, 0);
+  ASSERT_EQ(runCommand(shakebox() + " run " + config + " -o " + a + " -q --set run.duration_s=0")
+                .exit_code,
+            0);
   ASSERT_EQ(runCommand(shakebox() + " run " + config + " -o " + b +
                        " -q --set run.duration_s=0 --set run.seed=8")
                 .exit_code,
@@ -76,11 +80,14 @@ TEST(RunCommand, SeedChangesThePacking) {
 
 TEST(RunCommand, StartsFromASavedPacking) {
   const std::string config = writeFile("small_from.toml", kSmall);
-  const std::string settled = outputDir() + "/from_settled.h5", shaken = outputDir() + "/from_run.h5";
-  ASSERT_EQ(runCommand(shakebox() + " run " + config + " -o " + settled + " -q --set run.duration_s=0")
-                .exit_code,
-            0);
-  const auto r = runCommand(shakebox() + " run " + config + " -o " + shaken + " -q --from " + settled);
+  const std::string settled = outputDir() + "/from_settled.h5",
+                    shaken = outputDir() + "/from_run.h5";
+  ASSERT_EQ(
+      runCommand(shakebox() + " run " + config + " -o " + settled + " -q --set run.duration_s=0")
+          .exit_code,
+      0);
+  const auto r =
+      runCommand(shakebox() + " run " + config + " -o " + shaken + " -q --from " + settled);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("started from"), std::string::npos) << r.output;
   traj::Reader a(settled), b(shaken);
@@ -130,9 +137,10 @@ TEST(RunCommand, KilledRunReadsBackUpToItsLastFrame) {
 TEST(RunCommand, FromAPackingThatTheConfigDoesNotDescribeIsRefused) {
   const std::string config = writeFile("small_mismatch.toml", kSmall);
   const std::string settled = outputDir() + "/mismatch_settled.h5";
-  ASSERT_EQ(runCommand(shakebox() + " run " + config + " -o " + settled + " -q --set run.duration_s=0")
-                .exit_code,
-            0);
+  ASSERT_EQ(
+      runCommand(shakebox() + " run " + config + " -o " + settled + " -q --set run.duration_s=0")
+          .exit_code,
+      0);
   auto r = runCommand(shakebox() + " run " + config + " -o " + outputDir() + "/mm.h5 -q --from " +
                       settled + " --set intruder.radius_cm=0");
   EXPECT_EQ(r.exit_code, 2);
@@ -171,13 +179,15 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"bad_override", "", "--set box.width_cm=-3", 2, "box.width_cm"},
         BadInput{"dt_too_large", "[run]\ndt_s = 0.001\n", "", 2, "contact time"},
         BadInput{"does_not_fit", "[box]\nwall_height_cm = 10.0\n", "", 2, "do not fit"},
-        BadInput{"unreadable_from", "", "--from /nonexistent/settled.h5", 2, "/nonexistent/settled.h5"},
+        BadInput{"unreadable_from", "", "--from /nonexistent/settled.h5", 2,
+                 "/nonexistent/settled.h5"},
         BadInput{"not_hdf5_from", "", "--from /etc/hostname", 2, "not an HDF5 file"},
         BadInput{"outside_box", "[box]\nwidth_cm = 10.0\n[initial]\ncsv = \"outside.csv\"\n", "", 2,
                  "lies outside the box"}));
 
 TEST(RunCommand, MissingConfigFileIsNamed) {
-  const auto r = runCommand(shakebox() + " run /nonexistent/config.toml -o " + outputDir() + "/x.h5");
+  const auto r =
+      runCommand(shakebox() + " run /nonexistent/config.toml -o " + outputDir() + "/x.h5");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.output.find("/nonexistent/config.toml"), std::string::npos) << r.output;
 }
@@ -217,15 +227,13 @@ TEST_P(RunThatGoesBad, StopsWithAMessageAndAReadableTrajectory) {
 INSTANTIATE_TEST_SUITE_P(
     BadRuns, RunThatGoesBad,
     ::testing::Values(
-        BadRun{"runaway_overlap",
-               "-1.5,0,3000,0,0,1.0,grain\n1.5,0,-3000,0,0,1.0,grain\n",
+        BadRun{"runaway_overlap", "-1.5,0,3000,0,0,1.0,grain\n1.5,0,-3000,0,0,1.0,grain\n",
                "[box]\namplitude_cm = 0.0\nwalls = false\n[gravity]\ng_cm_per_s2 = 0.0\n"
                "[run]\nsettle_s = 0.0\nduration_s = 0.01\n[output]\nframe_interval_s = 1e-4\n",
                "runaway overlap"},
         // 2e5 cm/s covers 10 cm a step: the grain jumps over the wall.
         BadRun{"escaped_grain", "5,5,0,0,0,1.0,grain\n7,5,200000,0,0,1.0,grain\n",
-               "[box]\nwidth_cm = 10.0\n[run]\nsettle_s = 0.0\nduration_s = 0.1\n",
-               "left the box"},
+               "[box]\nwidth_cm = 10.0\n[run]\nsettle_s = 0.0\nduration_s = 0.1\n", "left the box"},
         BadRun{"infinite_state", "0,0,1e308,0,0,1.0,grain\n",
                "[box]\namplitude_cm = 0.0\nwalls = false\n[gravity]\ng_cm_per_s2 = 0.0\n"
                "[run]\nsettle_s = 0.0\nduration_s = 2.0\n",

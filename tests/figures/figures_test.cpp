@@ -65,7 +65,8 @@ TEST(FigureRegression, ClaimsAreEvaluatedOnTheFixtures) {
   for (const Claim& c : claims) {
     EXPECT_FALSE(c.ours.empty()) << "claim " << c.number;
     EXPECT_FALSE(c.why.empty()) << "claim " << c.number;
-    EXPECT_EQ(c.why.find("runs missing"), std::string::npos) << "claim " << c.number << ": " << c.why;
+    EXPECT_EQ(c.why.find("runs missing"), std::string::npos)
+        << "claim " << c.number << ": " << c.why;
   }
 }
 
@@ -78,10 +79,12 @@ TEST(FigureRegression, ClaimsAreEvaluatedOnTheFixtures) {
 TEST(NumericRegression, SmallestScenarioMatchesReferenceNumbers) {
   const std::string out = testing::outputDir() + "/numeric";
   fs::remove_all(out);
-  const auto r = testing::runCommand(testing::shakebox() +
-                                     " figures --profile fixture --only window_f3.0_none --jobs 1 -o " + out);
+  const auto r =
+      testing::runCommand(testing::shakebox() +
+                          " figures --profile fixture --only window_f3.0_none --jobs 1 -o " + out);
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  const analysis::AnalysisResults a = analysis::readAnalysis(out + "/analysis/window_f3.0_none@s1.h5");
+  const analysis::AnalysisResults a =
+      analysis::readAnalysis(out + "/analysis/window_f3.0_none@s1.h5");
   ASSERT_TRUE(a.has_flux);
   ASSERT_TRUE(a.has_velocity_field);
   std::map<std::string, double> measured;
@@ -126,7 +129,8 @@ TEST(FiguresCommand, UnknownProfileAndRecipeAreClearErrors) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.output.find("unknown profile 'nope'"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("quick"), std::string::npos) << r.output;
-  r = testing::runCommand(testing::shakebox() + " figures --only fig9 -o " + testing::outputDir() + "/nope");
+  r = testing::runCommand(testing::shakebox() + " figures --only fig9 -o " + testing::outputDir() +
+                          "/nope");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.output.find("no recipe named 'fig9'"), std::string::npos) << r.output;
 }
@@ -162,7 +166,8 @@ TEST(FiguresPlan, CacheKeysDoNotDependOnWhereTheCheckoutIs) {
   const Plan here = makePlan(kFigures, "quick", "/tmp/cache");
   const Plan there = makePlan(copy, "quick", "/tmp/cache");
   ASSERT_EQ(here.jobs.size(), there.jobs.size());
-  for (std::size_t k = 0; k < here.jobs.size(); ++k) EXPECT_EQ(here.jobs[k].hash, there.jobs[k].hash);
+  for (std::size_t k = 0; k < here.jobs.size(); ++k)
+    EXPECT_EQ(here.jobs[k].hash, there.jobs[k].hash);
 }
 
 }  // namespace

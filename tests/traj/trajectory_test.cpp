@@ -14,7 +14,9 @@
 namespace shakebox::traj {
 namespace {
 
-std::string out(const std::string& name) { return std::string(SHAKEBOX_TEST_OUTPUT_DIR) + "/" + name; }
+std::string out(const std::string& name) {
+  return std::string(SHAKEBOX_TEST_OUTPUT_DIR) + "/" + name;
+}
 
 // Three particles (grain, intruder, wall), `frames` frames with values that
 // encode particle, frame and component.
@@ -114,10 +116,10 @@ TEST(Trajectory, LayoutIsH5md) {
   const std::string path = out("layout.h5");
   writeSample(path, 2, false);
   Reader r(path);
-  for (const char* object : {"/h5md", "/h5md/author", "/h5md/creator", path::kBox,
-                             "/particles/all/position/step", "/particles/all/position/time",
-                             "/particles/all/position/value", path::kRadius, path::kMass,
-                             path::kSpecies, path::kId, path::kBoxOffset, "/parameters/config"})
+  for (const char* object :
+       {"/h5md", "/h5md/author", "/h5md/creator", path::kBox, "/particles/all/position/step",
+        "/particles/all/position/time", "/particles/all/position/value", path::kRadius, path::kMass,
+        path::kSpecies, path::kId, path::kBoxOffset, "/parameters/config"})
     EXPECT_TRUE(r.has(object)) << object;
   EXPECT_FALSE(r.has(path::kForce));
   std::vector<double> v;

@@ -1,0 +1,99 @@
+// Micro-benchmarks of the engine's kernels (Google Benchmark): the pair
+// kernel, the neighbour rebuild, the Gear predictor and corrector, and a whole
+// step, on the paper's packing (950 grains, walls, R1 = 4 cm intruder).
+// Counters are per particle (or pair) per second.
+#include <benchmark/benchmark.h>
+
+#include "core/config.h"
+#include "core/contact.h"
+#include "core/gear.h"
+#include "core/neighbor.h"
+#include "core/packing.h"
+#include "core/run.h"
+#include "core/simulation.h"
+
+namespace shakebox {
+namespace {
+
+// A settled paper packing, made once.
+const System& paperPacking() {
+  static const System settled = [] {
+    Config c;
+    c.intruder.radius_cm = 4.0;
+    System s = buildSystem(c);
+    Simulation sim(s, simulationOptions(c, 1));
+    sim.restartClock(DriveSpec{});
+    c.run.settle_s = 3.0;
+    settle(sim, c.run, {});
+    std::vector<double> xy, v;
+    sim.positions(xy);
+    sim.velocities(v);
+    for (std::size_t p = 0; p < s.dynamic; ++p) {
+      s.x_cm[p] = xy[2 * p];
+      s.y_cm[p] = xy[2 * p + 1];
+      s.vx_cm_per_s[p] = v[2 * p];
+      s.vy_cm_per_s[p] = v[2 * p + 1];
+    }
+    return s;
+  }();
+  return settled;
+}
+
+void BM_PairKernel(benchmark::State& state) {
+  const ContactLaw law;
+  const ContactBody a{0.0, 0.0, 3.0, -2.0, 1.0, 1.0}, b{1.95, 0.1, -1.0, 0.5, -2.0, 0.95};
+  for (auto _ : state) {
+    ContactForce f = contactForce(law, a, b, 3.0);
+    benchmark::DoNotOptimize(f);
+  }
+  state.counters["pairs_per_s"] = benchmark::Counter(double(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_PairKernel);
+
+void BM_NeighborRebuild(benchmark::State& state) {
+  const System& s = paperPacking();
+  std::vector<std::uint8_t> fixed(s.size(), 0);
+  for (std::size_t p = s.dynamic; p < s.size(); ++p) fixed[p] = 1;
+  NeighborList list;
+  list.configure(s.radius_cm, fixed, 0.2);
+  for (auto _ : state) {
+    list.build(s.x_cm.data(), s.y_cm.data());
+    benchmark::DoNotOptimize(list.pairCount());
+  }
+  state.counters["particles_per_s"] =
+      benchmark::Counter(double(state.iterations() * s.size()), benchmark::Counter::kIsRate);
+  state.counters["pairs"] = double(list.pairCount());
+}
+BENCHMARK(BM_NeighborRebuild);
+
+void BM_GearPredictCorrect(benchmark::State& state) {
+  const std::size_t n = 951;
+  GearState g;
+  g.resize(n);
+  std::vector<double> a(n, -981.0);
+  const auto c = GearCoefficients::velocityDependent();
+  for (auto _ : state) {
+    gearPredict(g);
+    gearCorrect(g, a.data(), 5e-5, c);
+    benchmark::DoNotOptimize(g.r[0].data());
+  }
+  state.counters["dof_per_s"] =
+      benchmark::Counter(double(state.iterations() * n), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_GearPredictCorrect);
+
+void BM_Step(benchmark::State& state) {
+  Config c;
+  c.intruder.radius_cm = 4.0;
+  Simulation sim(paperPacking(), simulationOptions(c, static_cast<int>(state.range(0))));
+  for (int k = 0; k < 500; ++k) sim.step();
+  for (auto _ : state) sim.step();
+  state.counters["particle_steps_per_s"] =
+      benchmark::Counter(double(state.iterations() * sim.size()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_Step)->Arg(1)->Arg(2)->UseRealTime();
+
+}  // namespace
+}  // namespace shakebox
+
+BENCHMARK_MAIN();
