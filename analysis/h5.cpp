@@ -4,53 +4,7 @@
 
 namespace shakebox::analysis::h5 {
 
-void Handle::reset() {
-  if (id_ < 0) return;
-  switch (H5Iget_type(id_)) {
-    case H5I_FILE:
-      H5Fclose(id_);
-      break;
-    case H5I_GROUP:
-      H5Gclose(id_);
-      break;
-    case H5I_DATASET:
-      H5Dclose(id_);
-      break;
-    case H5I_DATASPACE:
-      H5Sclose(id_);
-      break;
-    case H5I_DATATYPE:
-      H5Tclose(id_);
-      break;
-    case H5I_ATTR:
-      H5Aclose(id_);
-      break;
-    case H5I_GENPROP_LST:
-      H5Pclose(id_);
-      break;
-    default:
-      break;
-  }
-  id_ = H5I_INVALID_HID;
-}
-
-QuietErrors::QuietErrors() {
-  H5Eget_auto2(H5E_DEFAULT, &func_, &data_);
-  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-}
-QuietErrors::~QuietErrors() {
-  H5Eset_auto2(H5E_DEFAULT, func_, data_);
-}
-
 namespace {
-
-// Creation properties without modification times: the same analysis writes
-// the same bytes.
-Handle untimed(hid_t property_class) {
-  Handle p(H5Pcreate(property_class));
-  H5Pset_obj_track_times(p.get(), 0);
-  return p;
-}
 
 hid_t check(hid_t id, const std::string& file, const std::string& what) {
   if (id < 0) throw Error(file + ": " + what);
@@ -140,7 +94,7 @@ T readScalarAttribute(const Location& object, const std::string& name, hid_t typ
 
 Handle createFile(const std::string& path) {
   QuietErrors quiet;
-  Handle f(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, untimed(H5P_FILE_CREATE).get(), H5P_DEFAULT));
+  Handle f(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, traj::h5::fileProps().get(), H5P_DEFAULT));
   if (f.get() < 0)
     throw Error(path + ": cannot create the analysis file (is the folder writable?)");
   return f;
@@ -157,9 +111,9 @@ Handle openFileReadOnly(const std::string& path) {
 }
 
 Handle createGroup(const Location& parent, const std::string& name) {
-  return Handle(check(H5Gcreate2(parent.id, name.c_str(), H5P_DEFAULT,
-                                 untimed(H5P_GROUP_CREATE).get(), H5P_DEFAULT),
-                      parent.file, "cannot create group " + parent.child(name)));
+  return Handle(check(
+      H5Gcreate2(parent.id, name.c_str(), H5P_DEFAULT, traj::h5::groupProps().get(), H5P_DEFAULT),
+      parent.file, "cannot create group " + parent.child(name)));
 }
 
 Handle openGroup(const Location& parent, const std::string& name) {
@@ -185,7 +139,7 @@ void writeRaw(const Location& parent, const std::string& name, hid_t type, const
   }
   Handle space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr));
   Handle set(check(H5Dcreate2(parent.id, name.c_str(), type, space.get(), H5P_DEFAULT,
-                              untimed(H5P_DATASET_CREATE).get(), H5P_DEFAULT),
+                              traj::h5::datasetProps().get(), H5P_DEFAULT),
                    parent.file, "cannot create dataset " + parent.child(name)));
   if (count > 0) {
     check(H5Dwrite(set.get(), type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), parent.file,
@@ -224,7 +178,7 @@ void writeScalarString(const Location& parent, const std::string& name, const st
   Handle type = stringType(value.size());
   Handle space(H5Screate(H5S_SCALAR));
   Handle set(check(H5Dcreate2(parent.id, name.c_str(), type.get(), space.get(), H5P_DEFAULT,
-                              untimed(H5P_DATASET_CREATE).get(), H5P_DEFAULT),
+                              traj::h5::datasetProps().get(), H5P_DEFAULT),
                    parent.file, "cannot create dataset " + parent.child(name)));
   std::vector<char> buffer(std::max<std::size_t>(1, value.size()), '\0');
   std::copy(value.begin(), value.end(), buffer.begin());

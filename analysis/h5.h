@@ -1,5 +1,5 @@
 #pragma once
-// Small RAII helpers over the HDF5 C API, private to the analysis target
+// Small helpers over the HDF5 C API, private to the analysis target
 // (results_io.cpp). Every failure throws analysis::Error naming the file and
 // the object.
 #include <hdf5.h>
@@ -10,45 +10,13 @@
 #include <vector>
 
 #include "analysis/error.h"
+#include "traj/hdf5_util.h"
 
 namespace shakebox::analysis::h5 {
 
-// Owns one HDF5 identifier and closes it with the matching H5*close.
-class Handle {
- public:
-  Handle() = default;
-  explicit Handle(hid_t id) : id_(id) {}
-  ~Handle() { reset(); }
-  Handle(const Handle&) = delete;
-  Handle& operator=(const Handle&) = delete;
-  Handle(Handle&& other) noexcept : id_(other.id_) { other.id_ = H5I_INVALID_HID; }
-  Handle& operator=(Handle&& other) noexcept {
-    if (this != &other) {
-      reset();
-      id_ = other.id_;
-      other.id_ = H5I_INVALID_HID;
-    }
-    return *this;
-  }
-  hid_t get() const { return id_; }
-  void reset();
-
- private:
-  hid_t id_ = H5I_INVALID_HID;
-};
-
-// Silences HDF5's own error stack printing while alive.
-class QuietErrors {
- public:
-  QuietErrors();
-  ~QuietErrors();
-  QuietErrors(const QuietErrors&) = delete;
-  QuietErrors& operator=(const QuietErrors&) = delete;
-
- private:
-  H5E_auto2_t func_ = nullptr;
-  void* data_ = nullptr;
-};
+// The RAII handle and error silencer of the trajectory format's HDF5 layer.
+using traj::h5::Handle;
+using traj::h5::QuietErrors;
 
 // A location inside an open file, with the file's path for messages.
 struct Location {

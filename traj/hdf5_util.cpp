@@ -77,6 +77,12 @@ Handle groupProps() {
   return gcpl;
 }
 
+Handle fileProps() {
+  Handle fcpl(H5Pcreate(H5P_FILE_CREATE));
+  H5Pset_obj_track_times(fcpl.get(), 0);
+  return fcpl;
+}
+
 Handle createGroup(hid_t parent, const char* name) {
   Handle lcpl(H5Pcreate(H5P_LINK_CREATE));
   H5Pset_create_intermediate_group(lcpl.get(), 1);

@@ -1,5 +1,6 @@
 #pragma once
-// Small RAII helpers over the HDF5 C API, private to the traj target.
+// Small RAII helpers over the HDF5 C API, for the traj target and the
+// analysis files' writer (analysis/h5.h).
 #include <hdf5.h>
 
 #include <cstdint>
@@ -63,6 +64,7 @@ bool exists(hid_t file, const std::string& path);
 // writes the same bytes.
 Handle datasetProps();
 Handle groupProps();
+Handle fileProps();
 Handle createGroup(hid_t parent, const char* name);
 
 void writeStringAttribute(hid_t object, const char* name, const std::string& value);

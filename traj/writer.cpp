@@ -126,9 +126,7 @@ Writer::Writer(const std::string& path, const WriterSetup& setup) : impl_(new Im
   Handle fapl(H5Pcreate(H5P_FILE_ACCESS));
   H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_LATEST, H5F_LIBVER_LATEST);
   // The root group's times too: the same run must give the same bytes.
-  Handle fcpl(H5Pcreate(H5P_FILE_CREATE));
-  H5Pset_obj_track_times(fcpl.get(), 0);
-  w.file = Handle(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.get(), fapl.get()));
+  w.file = Handle(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, h5::fileProps().get(), fapl.get()));
   if (!w.file.valid())
     throw Error(path + ": cannot create the trajectory file (is the folder writable?)");
   const hid_t f = w.file.get();
