@@ -33,8 +33,9 @@ SimulationOptions simulationOptions(const Config& c, int threads) {
 
 namespace {
 
-// Drag rate of the preparation stage: terminal speed g/drag ≈ 100 cm/s.
-constexpr double kSettleDrag_per_s = 10.0;
+// Drag rate of the preparation stage: terminal speed g/drag ≈ 50 cm/s. At
+// 10/s a grain caught in a floor corner once reached an overlap of 0.5 R.
+constexpr double kSettleDrag_per_s = 20.0;
 
 // Steps at which periodic events fall: the first step at or after each
 // target, targets k·interval (time) or k·2π/fpp (phase).

@@ -13,7 +13,7 @@ namespace shakebox {
 
 // Bumped whenever a change makes the engine write different trajectories
 // for the same config: cached figure runs keyed on it are then redone.
-inline constexpr int kEngineRevision = 2;
+inline constexpr int kEngineRevision = 3;
 
 struct RunProgress {
   const char* stage;   // "settling" or "shaking"

@@ -29,7 +29,7 @@ struct SimulationOptions {
   double dt_s = 5e-5;
   DriveSpec drive;
   double max_overlap_ratio = 0.5;
-  double skin_cm = 0.2;
+  double skin_cm = 0.4;
   int threads = 1;
   // Preparation only: a drag −m·drag·v (and −I·drag·Ω) that keeps grains
   // falling into place slow enough to land without runaway overlaps. Zero in

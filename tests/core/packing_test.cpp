@@ -1,12 +1,13 @@
 // Static packings (../shared/VALIDATION.md): the stack of disks carries k·m g
 // at its k-th contact, and a settled bed rests with its whole weight on the
-// floor and none on the side walls.
+// walls and no shear force on them.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
 
 #include "core/config.h"
+#include "core/contact.h"
 #include "core/packing.h"
 #include "core/run.h"
 #include "test_systems.h"
@@ -56,6 +57,9 @@ class SettledBed : public ::testing::Test {
     c.run.settle_s = 10.0;
     c.run.duration_s = 0.0;
     c.output.forces = true;
+    // Box at rest: frame 0 is the settled state itself (with a drive, the
+    // walls of frame 0 already move up at 2πfA, the start of the shaking).
+    c.box.amplitude_cm = 0.0;
     path_ = std::string(SHAKEBOX_TEST_OUTPUT_DIR) + "/settled_bed.h5";
     RunRequest request;
     request.config = c;
@@ -116,13 +120,43 @@ TEST_F(SettledBed, WallsCarryTheWholeWeight) {
   }
   // The grains push down: the walls feel −M g in total.
   EXPECT_NEAR(-(floor_fy + side_fy), weight, 1e-3 * weight);
-  // VALIDATION.md expects no weight on the side walls at rest because the
-  // shear force is viscous; that holds for flat walls. Walls made of disks
-  // have pockets whose normal forces point partly upward, so they carry some
-  // weight through geometry alone: measured here, a few percent.
+  // Walls made of disks have pockets whose normal forces point partly
+  // upward, so the side walls carry some weight through geometry alone
+  // (measured: a few to ~15 % in this 20 cm box, depending on the packing).
   std::printf("side walls carry %.2f%% of the weight (floor %.2f%%)\n", -100 * side_fy / weight,
               -100 * floor_fy / weight);
-  EXPECT_GT(-floor_fy, 0.9 * weight);
+}
+
+TEST_F(SettledBed, WallsCarryNoShearAtRest) {
+  // VALIDATION.md: at rest the side walls carry no weight through friction,
+  // since the shear force is viscous. Recompute every grain–wall contact of
+  // the saved state and sum its shear force.
+  traj::Reader r(path_);
+  std::vector<double> xy, v, w;
+  r.position_cm(0, xy);
+  r.velocity_cm_per_s(0, v);
+  r.omega_rad_per_s(0, w);
+  const auto& R = r.radius_cm();
+  const auto& species = r.species();
+  const auto& mass = r.mass_g();
+  const ContactLaw law{config_.contact.stiffness_g_per_s2, config_.contact.gamma_n_per_s,
+                       config_.contact.gamma_s_per_s, config_.contact.mu, false};
+  double weight = 0, shear = 0, normal = 0;
+  for (std::size_t i = 0; i < R.size(); ++i) {
+    if (species[i] == 2) continue;
+    weight += mass[i] * config_.gravity.g_cm_per_s2;
+    for (std::size_t j = 0; j < R.size(); ++j) {
+      if (species[j] != 2) continue;
+      const ContactForce f =
+          contactForce(law, {xy[2 * i], xy[2 * i + 1], v[2 * i], v[2 * i + 1], w[i], R[i]},
+                       {xy[2 * j], xy[2 * j + 1], v[2 * j], v[2 * j + 1], 0.0, R[j]},
+                       mass[i] * mass[j] / (mass[i] + mass[j]));
+      shear += std::fabs(f.shear_dyn);
+      normal += std::fabs(f.normal_dyn);
+    }
+  }
+  EXPECT_GT(normal, 0.5 * weight);
+  EXPECT_LT(shear, 1e-4 * weight);
 }
 
 }  // namespace
