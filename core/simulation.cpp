@@ -266,21 +266,28 @@ void Simulation::contactForces(std::vector<double>& xy) const {
 
 double Simulation::meanKineticEnergyPerDynamic_erg() const {
   if (dynamic_ == 0) return 0.0;
-  const Energies e = energies();
+  // Kinetic part only: the settling check runs often and needs no pair pass.
+  Energies e;
+  addBodyEnergies(e);
   return (e.kinetic_translational_erg + e.kinetic_rotational_erg) / static_cast<double>(dynamic_);
 }
 
-Energies Simulation::energies() const {
-  Energies e;
+void Simulation::addBodyEnergies(Energies& e) const {
   const double inv_dt = 1.0 / options_.dt_s;
+  double rotational = 0.0;
   for (std::size_t p = 0; p < dynamic_; ++p) {
     const double vx = gx_.r[1][p] * inv_dt, vy = gy_.r[1][p] * inv_dt, w = ga_.r[1][p] * inv_dt;
     const double m = system_.mass_g[p];
     e.kinetic_translational_erg += 0.5 * m * (vx * vx + vy * vy);
-    e.kinetic_rotational_erg += w * w / system_.inv_inertia_per_g_cm2[p];
+    rotational += w * w / system_.inv_inertia_per_g_cm2[p];
     e.potential_gravitational_erg += m * options_.g_cm_per_s2 * gy_.r[0][p];
   }
-  e.kinetic_rotational_erg *= 0.5;
+  e.kinetic_rotational_erg += 0.5 * rotational;
+}
+
+Energies Simulation::energies() const {
+  Energies e;
+  addBodyEnergies(e);
   // Elastic energy of the contacts at the current (corrected) positions.
   const double offset = drive_.offset_cm(time_s());
   auto at = [&](std::uint32_t p, double& x, double& y) {

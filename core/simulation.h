@@ -79,6 +79,8 @@ class Simulation {
  private:
   void loadCurrent(double t_s);
   void computeForces();
+  // Kinetic and gravitational energy of the dynamic particles, added to e.
+  void addBodyEnergies(Energies& e) const;
   std::string describe(std::size_t p) const;
 
   System system_;

@@ -40,6 +40,23 @@ void save(const render::Canvas& canvas, const std::string& path, const std::stri
   render::writePng(path, image, render::figureText(title, source, renderer().glRenderer()), 100.0);
 }
 
+// Draws `fig` on a canvas of width × height pixels and writes it as out.file.
+DrawnFigure finish(const Figure& fig, int width, int height, const std::string& dir,
+                   DrawnFigure out, const std::string& source = "") {
+  render::Canvas canvas(width, height);
+  fig.draw(canvas);
+  save(canvas, dir + "/" + out.file, out.title, source);
+  out.drawn = true;
+  return out;
+}
+
+// One panel, no panel letter.
+Figure singlePanel() {
+  Figure fig(1, 1);
+  fig.panel_letters = false;
+  return fig;
+}
+
 // The intruder's mean box-frame position over the analysis window.
 std::optional<render::CircleCm> intruderDuringWindow(const analysis::AnalysisResults& r) {
   if (!r.has_intruder || r.intruder.time_s.empty()) return std::nullopt;
@@ -102,11 +119,7 @@ DrawnFigure fig1(const Study& s, const std::string& dir) {
     }
   fig.title = "Convection rolls, averaged over " + std::to_string(runs[0]->results.window.periods) +
               " periods";
-  render::Canvas canvas(1000, 1300);
-  fig.draw(canvas);
-  save(canvas, dir + "/" + out.file, out.title, runs[0]->trajectory);
-  out.drawn = true;
-  return out;
+  return finish(fig, 1000, 1300, dir, out, runs[0]->trajectory);
 }
 
 DrawnFigure fig2(const Study& s, const std::string& dir) {
@@ -119,14 +132,9 @@ DrawnFigure fig2(const Study& s, const std::string& dir) {
     spec.box_width_cm = r->results.flux.box_width_cm;
     spec.fill_height_cm = r->results.flux.surface.mean_cm;
   }
-  Figure fig(1, 1);
-  fig.panel_letters = false;
+  Figure fig = singlePanel();
   render::addFluxSchematic(fig.panel(0, 0), spec);
-  render::Canvas canvas(700, 700);
-  fig.draw(canvas);
-  save(canvas, dir + "/" + out.file, out.title, "");
-  out.drawn = true;
-  return out;
+  return finish(fig, 700, 700, dir, out);
 }
 
 void addFlux(Axes& ax, const RunResult& r, const std::string& name, std::size_t color) {
@@ -158,11 +166,7 @@ DrawnFigure fig3(const Study& s, const std::string& dir) {
     addFlux(ax, *with, "with intruder R_1 = 4 cm", 1);
     ax.ref_lines.push_back({true, 0.0});
   }
-  render::Canvas canvas(900, 1200);
-  fig.draw(canvas);
-  save(canvas, dir + "/" + out.file, out.title, "");
-  out.drawn = true;
-  return out;
+  return finish(fig, 900, 1200, dir, out);
 }
 
 void addHeight(Axes& ax, const RunResult& r, const std::string& name, std::size_t color) {
@@ -196,11 +200,7 @@ DrawnFigure fig4(const Study& s, const std::string& dir) {
     if (runs[col]->results.has_flux)
       ax.ref_lines.push_back({true, runs[col]->results.flux.surface.mean_cm});
   }
-  render::Canvas canvas(1200, 520);
-  fig.draw(canvas);
-  save(canvas, dir + "/" + out.file, out.title, a->trajectory);
-  out.drawn = true;
-  return out;
+  return finish(fig, 1200, 520, dir, out, a->trajectory);
 }
 
 DrawnFigure forceRing(const Study& s, const std::string& dir) {
@@ -239,11 +239,7 @@ DrawnFigure forceRing(const Study& s, const std::string& dir) {
     series(fr.whole, fr.lower, fr.upper, "with intruder", 1, 0.06);
     series(fr.pair_whole, fr.pair_lower, fr.pair_upper, "without", 0, -0.06);
   }
-  render::Canvas canvas(1100, 520);
-  fig.draw(canvas);
-  save(canvas, dir + "/" + out.file, out.title, "");
-  out.drawn = true;
-  return out;
+  return finish(fig, 1100, 520, dir, out);
 }
 
 DrawnFigure waitingTimes(const Study& s, const std::string& dir) {
@@ -265,8 +261,7 @@ DrawnFigure waitingTimes(const Study& s, const std::string& dir) {
     out.why_not = "missing rise runs";
     return out;
   }
-  Figure fig(1, 1);
-  fig.panel_letters = false;
+  Figure fig = singlePanel();
   Axes& ax = fig.panel(0, 0);
   ax.x.label = "R_1 (cm)";
   ax.y.label = "waiting time (s)";
@@ -284,11 +279,7 @@ DrawnFigure waitingTimes(const Study& s, const std::string& dir) {
     b.marker = render::Marker::Square;
     b.color = render::seriesColor(3);
   }
-  render::Canvas canvas(800, 560);
-  fig.draw(canvas);
-  save(canvas, dir + "/" + out.file, out.title, "");
-  out.drawn = true;
-  return out;
+  return finish(fig, 800, 560, dir, out);
 }
 
 DrawnFigure ramp(const Study& s, const std::string& dir) {
@@ -308,8 +299,7 @@ DrawnFigure ramp(const Study& s, const std::string& dir) {
     if (rp.branch[k] > 0) fu.push_back(rp.frequency_hz[k]), qu.push_back(rp.flux_particles[k]);
     if (rp.branch[k] < 0) fd.push_back(rp.frequency_hz[k]), qd.push_back(rp.flux_particles[k]);
   }
-  Figure fig(1, 1);
-  fig.panel_letters = false;
+  Figure fig = singlePanel();
   Axes& ax = fig.panel(0, 0);
   ax.x.label = "f (Hz)";
   ax.y.label = "flux through the plane (particles/period)";
@@ -325,11 +315,7 @@ DrawnFigure ramp(const Study& s, const std::string& dir) {
         {false,
          rp.falling.frequency_hz,
          {render::seriesColor(1), 1.5, render::Dash::dotted(1.5), render::LineCap::Butt}});
-  render::Canvas canvas(900, 560);
-  fig.draw(canvas);
-  save(canvas, dir + "/" + out.file, out.title, r->trajectory);
-  out.drawn = true;
-  return out;
+  return finish(fig, 900, 560, dir, out, r->trajectory);
 }
 
 // The first frame of a trajectory in the box frame, owning its arrays.
@@ -394,8 +380,7 @@ DrawnFigure widthScan(const Study& s, const std::string& dir) {
       "Box-width scan: height of the R_1 = 4 cm intruder at f = 3.2 Hz for W = 40, 60, 80 cm",
       false,
       {}};
-  Figure fig(1, 1);
-  fig.panel_letters = false;
+  Figure fig = singlePanel();
   Axes& ax = fig.panel(0, 0);
   ax.x.label = "t (s)";
   ax.y.label = "height of the intruder (cm)";
@@ -413,11 +398,7 @@ DrawnFigure widthScan(const Study& s, const std::string& dir) {
     out.why_not = "missing scan runs";
     return out;
   }
-  render::Canvas canvas(900, 560);
-  fig.draw(canvas);
-  save(canvas, dir + "/" + out.file, out.title, "");
-  out.drawn = true;
-  return out;
+  return finish(fig, 900, 560, dir, out);
 }
 
 DrawnFigure intruderPaths(const Study& s, const std::string& dir) {
@@ -425,8 +406,7 @@ DrawnFigure intruderPaths(const Study& s, const std::string& dir) {
                   "Paths of the intruders at f = 3.2 Hz in the box (x against height)",
                   false,
                   {}};
-  Figure fig(1, 1);
-  fig.panel_letters = false;
+  Figure fig = singlePanel();
   Axes& ax = fig.panel(0, 0);
   ax.x.label = "x (cm)";
   ax.y.label = "height (cm)";
@@ -447,11 +427,7 @@ DrawnFigure intruderPaths(const Study& s, const std::string& dir) {
     out.why_not = "missing rise runs";
     return out;
   }
-  render::Canvas canvas(800, 800);
-  fig.draw(canvas);
-  save(canvas, dir + "/" + out.file, out.title, "");
-  out.drawn = true;
-  return out;
+  return finish(fig, 800, 800, dir, out);
 }
 
 }  // namespace

@@ -278,9 +278,14 @@ Plan makePlan(const std::string& figures_dir, const std::string& profile_name,
     for (std::uint64_t seed : r.onset ? prof.onset_seeds : prof.seeds)
       runs.emplace_back(name, seed);
   }
-  for (const auto& [name, seed] : runs) {
+  // Packings first, in the order the runs need them; then the runs.
+  std::vector<int> packing_of;
+  for (const auto& [name, seed] : runs)
+    packing_of.push_back(addPacking(plan.recipes.at(name).packing, seed));
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    const auto& [name, seed] = runs[k];
     const Recipe& r = plan.recipes.at(name);
-    const int packing = addPacking(r.packing, seed);
+    const int packing = packing_of[k];
     Job j;
     j.name = name + "@s" + std::to_string(seed);
     j.recipe = &r;
@@ -316,21 +321,6 @@ Plan makePlan(const std::string& figures_dir, const std::string& profile_name,
     if (j.recipe->kind == "run" && !j.recipe->pair.empty()) {
       const std::string pair = j.recipe->pair + "@s" + std::to_string(j.seed);
       if (auto it = index.find(pair); it != index.end()) j.pair_job = it->second;
-    }
-  }
-  // Packings first: a stable order whatever the recipe names.
-  std::stable_partition(plan.jobs.begin(), plan.jobs.end(),
-                        [](const Job& j) { return j.recipe->kind == "packing"; });
-  // Re-link indices after the reorder.
-  std::map<std::string, int> final_index;
-  for (std::size_t k = 0; k < plan.jobs.size(); ++k)
-    final_index[plan.jobs[k].name] = static_cast<int>(k);
-  for (Job& j : plan.jobs) {
-    if (j.recipe->kind != "run") continue;
-    j.packing_job = final_index.at(j.recipe->packing + "@s" + std::to_string(j.seed));
-    if (!j.recipe->pair.empty()) {
-      auto it = final_index.find(j.recipe->pair + "@s" + std::to_string(j.seed));
-      j.pair_job = it == final_index.end() ? -1 : it->second;
     }
   }
   return plan;
