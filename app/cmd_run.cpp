@@ -1,8 +1,10 @@
 // shakebox run CONFIG.toml -o traj.h5 [--set section.key=value]... [--from state.h5]
-//              [--threads N] [--quiet]
+//              [--threads N] [--resume] [--quiet]
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -22,7 +24,29 @@ struct RunArgs {
   std::vector<std::string> overrides;
   std::string from_path;
   int threads = 1;
+  bool resume = false;
   bool quiet = false;
+};
+
+// SIGINT and SIGTERM ask the run to stop between two steps: it saves a
+// checkpoint, closes the trajectory, and the command exits 130.
+std::atomic<bool> g_stop{false};
+extern "C" void requestStop(int) {
+  g_stop.store(true);
+}
+
+struct StopOnSignals {
+  StopOnSignals() {
+    g_stop.store(false);
+    previous_int = std::signal(SIGINT, requestStop);
+    previous_term = std::signal(SIGTERM, requestStop);
+  }
+  ~StopOnSignals() {
+    std::signal(SIGINT, previous_int);
+    std::signal(SIGTERM, previous_term);
+  }
+  void (*previous_int)(int);
+  void (*previous_term)(int);
 };
 
 void execute(const RunArgs& args) {
@@ -36,6 +60,9 @@ void execute(const RunArgs& args) {
   request.output_path = args.output_path;
   request.from_path = args.from_path;
   request.threads = args.threads;
+  request.resume = args.resume;
+  request.stop = &g_stop;
+  const StopOnSignals signals;
   ProgressLine line("shakebox run", !args.quiet && isatty(STDERR_FILENO));
   const auto start = std::chrono::steady_clock::now();
   request.progress = [&](const RunProgress& p) {
@@ -51,6 +78,19 @@ void execute(const RunArgs& args) {
     throw CommandExit{2};
   }
   line.finish();
+  if (!s.resume_note.empty())
+    std::fprintf(stderr, "shakebox run: --resume: %s\n", s.resume_note.c_str());
+  if (s.already_complete) {
+    std::fprintf(stderr,
+                 "shakebox run: --resume: %s is complete (%lld shaking steps, %zu frames); "
+                 "nothing to do (raise run.duration_s to extend it)\n",
+                 args.output_path.c_str(), static_cast<long long>(s.shake_steps), s.frames);
+    return;
+  }
+  if (s.resumed_at_step >= 0)
+    std::fprintf(stderr, "shakebox run: resumed at shaking step %lld (t = %.6g s)\n",
+                 static_cast<long long>(s.resumed_at_step),
+                 static_cast<double>(s.resumed_at_step) * request.config.run.dt_s);
   const double steps = static_cast<double>(s.settle_steps + s.shake_steps);
   const double rate =
       s.wall_seconds > 0 ? steps * static_cast<double>(s.particles) / s.wall_seconds : 0;
@@ -72,6 +112,19 @@ void execute(const RunArgs& args) {
       static_cast<double>(s.shake_steps) * request.config.run.dt_s,
       static_cast<long long>(s.shake_steps), s.max_overlap_ratio, s.frames,
       args.output_path.c_str(), s.wall_seconds, rate, args.threads, args.threads == 1 ? "" : "s");
+  if (s.shake_steps > 0 || s.resumed_at_step >= 0)
+    std::fprintf(stderr,
+                 "shakebox run: energy audit while shaking: walls did %.6g erg of work, %.6g erg "
+                 "dissipated, energy changed by %.6g erg; balance error %.3g erg = %.2g of the "
+                 "work\n",
+                 s.wall_work_erg, s.dissipated_erg, s.energy_change_erg, s.balance_error_erg,
+                 s.relativeBalanceError());
+  if (s.interrupted) {
+    std::fprintf(stderr, "shakebox run: interrupted; the trajectory holds %zu frames%s\n", s.frames,
+                 s.checkpoints > 0 ? "; continue with the same command and --resume"
+                                   : " (stopped while settling: no checkpoint yet)");
+    throw CommandExit{130};
+  }
   if (!s.failure.empty()) {
     std::fprintf(stderr,
                  "shakebox run: stopped: %s\nshakebox run: the trajectory holds the %zu frames "
@@ -96,6 +149,9 @@ void addRunCommand(CLI::App& app) {
   cmd->add_option("--threads", args->threads,
                   "Threads for the force loop (results do not depend on it)")
       ->check(CLI::Range(1, 1024));
+  cmd->add_flag("--resume", args->resume,
+                "Continue from OUTPUT.checkpoint (written every output.checkpoint_interval_s "
+                "and on SIGINT/SIGTERM); starts from the beginning when there is none");
   cmd->add_flag("-q,--quiet", args->quiet,
                 "No progress line (the final summary is always printed)");
   cmd->callback([args] { execute(*args); });

@@ -1,4 +1,5 @@
 add_library(shakebox_core STATIC
+  checkpoint.cpp
   config.cpp
   drive.cpp
   gear.cpp

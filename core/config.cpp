@@ -284,6 +284,8 @@ constexpr auto kKeys = std::to_array<Key>({
     {"output", "forces", BoolKey{&field<&C::output, &OutputConfig::forces>}},
     {"output", "track_interval_s",
      FloatKey{&field<&C::output, &OutputConfig::track_interval_s>, aboveUpTo(0, kMaxTimeS)}},
+    {"output", "checkpoint_interval_s",
+     FloatKey{&field<&C::output, &OutputConfig::checkpoint_interval_s>, closed(0, kMaxTimeS)}},
 
     {"initial", "csv", PathKey{&field<&C::initial, &InitialConfig::csv>}},
 });

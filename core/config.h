@@ -76,6 +76,9 @@ struct OutputConfig {
   double frame_interval_s = 0.1;   // used when amplitude_cm = 0
   bool forces = false;             // write the total contact force per particle
   double track_interval_s = 0.01;  // intruder track and energies
+  // Wall-clock seconds between checkpoints (`<output>.checkpoint`) while
+  // shaking; 0 = none. Does not change the trajectory.
+  double checkpoint_interval_s = 60.0;
 };
 
 struct InitialConfig {
@@ -104,5 +107,22 @@ Config parseConfig(const std::string& toml_text, const std::string& path,
 // The fully resolved config as TOML (every key, defaults included); parsing it
 // back gives the same Config.
 std::string toToml(const Config& config);
+
+// One row of the key table, for tools and tests that must cover every key.
+struct ConfigKeyInfo {
+  enum class Type { Float, OptionalFloat, Integer, Boolean, Choice, Path };
+  std::string section;  // "box"
+  std::string name;     // "width_cm"
+  Type type = Type::Float;
+  // Float, OptionalFloat and Integer: the allowed interval (hi = +inf when
+  // unbounded); lo_open / hi_open say whether the end is excluded.
+  double lo = 0.0, hi = 0.0;
+  bool lo_open = false, hi_open = false;
+  std::vector<std::string> choices;  // Choice: the allowed strings
+  std::string allowed;               // as the error messages say it
+  std::string qualified() const { return section + "." + name; }
+};
+// Every key of the config, in the order of the README's reference.
+std::vector<ConfigKeyInfo> configKeys();
 
 }  // namespace shakebox

@@ -20,13 +20,14 @@ struct ContactBody {
 };
 
 struct ContactForce {
-  double fx_dyn = 0.0, fy_dyn = 0.0;  // force on i; j gets the negative
-  double torque_i_dyn_cm = 0.0;       // τ_i = −R_i F_S
-  double torque_j_dyn_cm = 0.0;       // τ_j = −R_j F_S (same sign: SPEC §2)
-  double normal_dyn = 0.0;            // F_N
-  double shear_dyn = 0.0;             // F_S
-  double overlap_cm = 0.0;            // ξ (0 when not in contact)
-  double slip_cm_per_s = 0.0;         // v_t
+  double fx_dyn = 0.0, fy_dyn = 0.0;      // force on i; j gets the negative
+  double torque_i_dyn_cm = 0.0;           // τ_i = −R_i F_S
+  double torque_j_dyn_cm = 0.0;           // τ_j = −R_j F_S (same sign: SPEC §2)
+  double normal_dyn = 0.0;                // F_N
+  double shear_dyn = 0.0;                 // F_S
+  double overlap_cm = 0.0;                // ξ (0 when not in contact)
+  double slip_cm_per_s = 0.0;             // v_t
+  double normal_velocity_cm_per_s = 0.0;  // v_n = (v_i − v_j)·n, > 0 separating
 };
 
 // Force between i and j; m_eff_g = m_i m_j / (m_i + m_j) (a wall of infinite
@@ -47,7 +48,8 @@ inline ContactForce contactForce(const ContactLaw& law, const ContactBody& i, co
   const double vy = i.vy_cm_per_s - j.vy_cm_per_s;
   // Eq. 2 with the signed normal velocity so that damping opposes approach
   // and separation alike.
-  double fn = law.stiffness_g_per_s2 * xi - law.gamma_n_per_s * m_eff_g * (vx * nx + vy * ny);
+  const double vn = vx * nx + vy * ny;
+  double fn = law.stiffness_g_per_s2 * xi - law.gamma_n_per_s * m_eff_g * vn;
   if (law.clamp_normal && fn < 0.0) fn = 0.0;
   // Slip of the contact point; counter-rotating equal disks roll without slip.
   const double vt =
@@ -65,7 +67,19 @@ inline ContactForce contactForce(const ContactLaw& law, const ContactBody& i, co
   f.shear_dyn = fs;
   f.overlap_cm = xi;
   f.slip_cm_per_s = vt;
+  f.normal_velocity_cm_per_s = vn;
   return f;
+}
+
+// Power the contact takes out of the pair's mechanical energy (elastic energy
+// ½Yξ² included), split as the energy audit reports it: the normal part
+// (Yξ − F_N)·v_n is γ_N m_eff v_n² unclamped, Yξ·v_n where the clamp cut F_N;
+// the shear part −F_S·v_t is never negative.
+inline double normalDissipation_erg_per_s(const ContactLaw& law, const ContactForce& f) {
+  return (law.stiffness_g_per_s2 * f.overlap_cm - f.normal_dyn) * f.normal_velocity_cm_per_s;
+}
+inline double shearDissipation_erg_per_s(const ContactForce& f) {
+  return -f.shear_dyn * f.slip_cm_per_s;
 }
 
 // Binary-collision contact time of the unclamped law, t_c = π/√(Y/m_eff − γ_N²/4)

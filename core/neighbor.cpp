@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace shakebox {
 
@@ -139,6 +140,27 @@ void NeighborList::build(const double* x, const double* y, double frame_dy) {
   for (std::size_t a = 0; a < large_.size(); ++a)
     for (std::size_t b = a + 1; b < large_.size(); ++b) addPair(large_[a], large_[b], x, y);
 
+  buildIncidence();
+}
+
+void NeighborList::restore(const State& state) {
+  const std::size_t n = radius_.size();
+  if (state.x_at_build.size() != n || state.y_at_build.size() != n ||
+      state.first.size() != state.second.size())
+    throw std::invalid_argument("NeighborList::restore: state of another system");
+  for (std::size_t k = 0; k < state.first.size(); ++k)
+    if (state.first[k] >= n || state.second[k] >= n)
+      throw std::invalid_argument("NeighborList::restore: pair index out of range");
+  x_at_build_ = state.x_at_build;
+  y_at_build_ = state.y_at_build;
+  first_ = state.first;
+  second_ = state.second;
+  builds_ = state.builds;
+  buildIncidence();
+}
+
+void NeighborList::buildIncidence() {
+  const std::size_t n = radius_.size();
   // Incidence lists in ascending pair order.
   incidence_offset_.assign(n + 1, 0);
   for (std::size_t k = 0; k < first_.size(); ++k) {

@@ -16,6 +16,16 @@ namespace shakebox {
 
 class NeighborList {
  public:
+  // What a rebuilt list depends on, for checkpoints.
+  struct State {
+    std::vector<double> x_at_build, y_at_build;
+    std::vector<std::uint32_t> first, second;
+    std::size_t builds = 0;
+  };
+  State state() const { return {x_at_build_, y_at_build_, first_, second_, builds_}; }
+  // Takes a saved list back (after configure() with the same particles).
+  void restore(const State& state);
+
   // radius: all particles; fixed: particles that never interact with each
   // other (the walls, which move rigidly together).
   void configure(const std::vector<double>& radius_cm, const std::vector<std::uint8_t>& fixed,
@@ -39,6 +49,7 @@ class NeighborList {
   double cellSize_cm() const { return cell_cm_; }
 
  private:
+  void buildIncidence();
   void addPair(std::uint32_t i, std::uint32_t j, const double* x, const double* y);
   std::vector<double> radius_;
   std::vector<std::uint8_t> fixed_;

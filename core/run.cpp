@@ -2,9 +2,14 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
 #include <memory>
+#include <sstream>
 
+#include "core/checkpoint.h"
 #include "core/packing.h"
+#include "traj/reader.h"
 #include "traj/writer.h"
 
 namespace shakebox {
@@ -72,8 +77,18 @@ void writeFrame(traj::Writer& writer, const Simulation& sim, bool forces,
   writer.appendFrame(f);
 }
 
+double totalEnergy_erg(const Energies& e) {
+  return e.kinetic_translational_erg + e.kinetic_rotational_erg + e.potential_gravitational_erg +
+         e.potential_elastic_erg;
+}
+
+double balanceError_erg(const Simulation& sim, const Energies& now, double energy_at_start_erg) {
+  const EnergyAudit& a = sim.audit();
+  return (totalEnergy_erg(now) - energy_at_start_erg) - (a.wall_work_erg - a.dissipated_erg());
+}
+
 void writeTrack(traj::Writer& writer, const Simulation& sim, long intruder,
-                std::vector<double>& pos, std::vector<double>& vel) {
+                double energy_at_start_erg, std::vector<double>& pos, std::vector<double>& vel) {
   traj::TrackSample s;
   s.step = sim.stepCount();
   s.time_s = sim.time_s();
@@ -91,13 +106,19 @@ void writeTrack(traj::Writer& writer, const Simulation& sim, long intruder,
   s.kinetic_rotational_erg = e.kinetic_rotational_erg;
   s.potential_gravitational_erg = e.potential_gravitational_erg;
   s.potential_elastic_erg = e.potential_elastic_erg;
+  const EnergyAudit& a = sim.audit();
+  s.wall_work_erg = a.wall_work_erg;
+  s.dissipated_normal_erg = a.dissipated_normal_erg;
+  s.dissipated_shear_erg = a.dissipated_shear_erg;
+  s.balance_error_erg = balanceError_erg(sim, e, energy_at_start_erg);
   writer.appendTrack(s);
 }
 
 }  // namespace
 
 SettleResult settle(Simulation& sim, const RunConfig& run,
-                    const std::function<void(const RunProgress&)>& progress) {
+                    const std::function<void(const RunProgress&)>& progress,
+                    const std::atomic<bool>* stop) {
   SettleResult result;
   const auto settle_steps = static_cast<std::int64_t>(std::llround(run.settle_s / run.dt_s));
   const std::int64_t check_every = std::max<std::int64_t>(1, std::llround(0.05 / run.dt_s));
@@ -105,6 +126,10 @@ SettleResult settle(Simulation& sim, const RunConfig& run,
   bool dragged = true;
   sim.setDrag(kSettleDrag_per_s);
   while (sim.stepCount() - first < settle_steps) {
+    if (stop != nullptr && stop->load(std::memory_order_relaxed)) {
+      result.interrupted = true;
+      break;
+    }
     sim.step();
     const std::int64_t done = sim.stepCount() - first;
     if (done % check_every == 0) {
@@ -131,24 +156,13 @@ SettleResult settle(Simulation& sim, const RunConfig& run,
   return result;
 }
 
-RunSummary runSimulation(const RunRequest& request) {
-  const Config& c = request.config;
-  const auto wall_start = std::chrono::steady_clock::now();
-  System system =
-      request.from_path.empty() ? buildSystem(c) : systemFromTrajectory(request.from_path, c);
-  checkTimeStep(system, c);
+double RunSummary::relativeBalanceError() const {
+  return wall_work_erg != 0.0 ? std::fabs(balance_error_erg) / std::fabs(wall_work_erg) : NAN;
+}
 
-  RunSummary summary;
-  summary.particles = system.size();
-  summary.walls = system.walls();
-  summary.intruder = system.intruder() >= 0;
-  summary.grains = system.dynamic - (summary.intruder ? 1 : 0);
+namespace {
 
-  DriveSpec rest;  // no drive while settling
-  Simulation sim(system, simulationOptions(c, request.threads));
-  sim.restartClock(rest);
-  const long intruder = system.intruder();
-
+traj::WriterSetup writerSetup(const Config& c, const System& system) {
   traj::WriterSetup setup;
   setup.radius_cm = system.radius_cm;
   setup.mass_g = system.mass_g;
@@ -156,37 +170,276 @@ RunSummary runSimulation(const RunRequest& request) {
   setup.box_width_cm = system.container.present ? c.box.width_cm : 0.0;
   setup.wall_height_cm = system.container.wall_height_cm;
   setup.forces = c.output.forces;
-  setup.intruder_track = intruder >= 0;
+  setup.intruder_track = system.intruder() >= 0;
   setup.config_toml = toToml(c);
   setup.seed = c.run.seed;
   const bool driven = c.box.amplitude_cm > 0.0;
   setup.frames_per_period = driven ? c.output.frames_per_period : 0;
   setup.frame_interval_s = driven ? 0.0 : c.output.frame_interval_s;
   setup.dt_s = c.run.dt_s;
-  // Opened before settling so that an unwritable path fails at once.
-  auto writer = std::make_unique<traj::Writer>(request.output_path, setup);
+  return setup;
+}
 
-  std::int64_t total_steps = 0;
-  try {
-    if (request.from_path.empty() && c.run.settle_s > 0.0) {
-      const SettleResult settled = settle(sim, c.run, request.progress);
-      summary.settle_steps = settled.steps;
-      summary.settle_s = settled.time_s;
-      summary.settled = settled.settled;
-      summary.settle_ke_per_grain_erg = settled.ke_per_grain_erg;
-      total_steps = settled.steps;
-    } else {
-      summary.settled = !request.from_path.empty();
+// A checkpoint continues only the run it was taken from: the same config,
+// except the keys that do not change what has been computed.
+void checkResumable(const Checkpoint& checkpoint, const Config& c, const std::string& path) {
+  if (checkpoint.engine_revision != kEngineRevision)
+    throw ConfigError(path + ": written by engine revision " +
+                      std::to_string(checkpoint.engine_revision) + ", this build is revision " +
+                      std::to_string(kEngineRevision) +
+                      ": it would not continue the same way; run again without --resume");
+  Config saved = parseConfig(checkpoint.config_toml, path);
+  saved.output.checkpoint_interval_s = c.output.checkpoint_interval_s;
+  saved.run.duration_s = c.run.duration_s;
+  saved.source_path = c.source_path;
+  const std::string a = toToml(saved), b = toToml(c);
+  if (a != b) {
+    std::istringstream sa(a), sb(b);
+    std::string la, lb, section, differences;
+    int shown = 0;
+    while (std::getline(sa, la) && std::getline(sb, lb)) {
+      if (!la.empty() && la.front() == '[') section = la.substr(1, la.find(']') - 1) + ".";
+      if (la != lb && shown++ < 3)
+        differences += "\n  checkpoint: " + section + la + "\n  config:     " + section + lb;
     }
+    throw ConfigError(path + ": the checkpoint belongs to a run with another config (only " +
+                      "run.duration_s and output.checkpoint_interval_s may change):" + differences);
+  }
+  const double reached_s =
+      static_cast<double>(checkpoint.simulation.step) * c.run.dt_s * (1.0 - 1e-12);
+  if (c.run.duration_s < reached_s)
+    throw ConfigError(path + ": the run already reached t = " +
+                      std::to_string(static_cast<double>(checkpoint.simulation.step) * c.run.dt_s) +
+                      " s, beyond run.duration_s = " + std::to_string(c.run.duration_s));
+}
 
-    // Shaking, t from 0 with φ(0) = 0.
-    sim.restartClock(driveSpec(c));
-    const auto shake_steps = static_cast<std::int64_t>(std::llround(c.run.duration_s / c.run.dt_s));
-    Schedule frames{driven ? 2.0 * M_PI / c.output.frames_per_period : c.output.frame_interval_s,
-                    0};
-    Schedule track{c.output.track_interval_s, 0};
+// The resumed trajectory starts as a copy of the first frames and track
+// samples the checkpoint counted; later ones are recomputed.
+void copyPrefix(const std::string& from, traj::Writer& to, const traj::WriterSetup& setup,
+                std::size_t frames, std::size_t samples) {
+  const traj::Reader in(from);
+  if (in.particleCount() != setup.radius_cm.size())
+    throw ConfigError(from + ": holds " + std::to_string(in.particleCount()) +
+                      " particles, its checkpoint " + std::to_string(setup.radius_cm.size()));
+  if (in.frameCount() < frames)
+    throw ConfigError(from + ": holds " + std::to_string(in.frameCount()) +
+                      " complete frames, its checkpoint counted " + std::to_string(frames) +
+                      " (was the trajectory replaced?)");
+  const traj::Series offset = in.observable(traj::path::kBoxOffset);
+  const traj::Series velocity = in.observable(traj::path::kBoxVelocity);
+  const traj::Series phase = in.observable(traj::path::kDrivePhase);
+  const traj::Series frequency = in.observable(traj::path::kDriveFrequency);
+  for (const traj::Series* s : {&offset, &velocity, &phase, &frequency})
+    if (s->size() < frames) throw ConfigError(from + ": frame observables are cut short");
+  std::vector<double> buffers[5];
+  for (std::size_t f = 0; f < frames; ++f) {
+    in.position_cm(f, buffers[0]);
+    in.velocity_cm_per_s(f, buffers[1]);
+    in.angle_rad(f, buffers[2]);
+    in.omega_rad_per_s(f, buffers[3]);
+    traj::Frame frame;
+    frame.step = in.frameStep()[f];
+    frame.time_s = in.frameTime_s()[f];
+    frame.position_cm = buffers[0];
+    frame.velocity_cm_per_s = buffers[1];
+    frame.angle_rad = buffers[2];
+    frame.omega_rad_per_s = buffers[3];
+    if (setup.forces) {
+      in.force_dyn(f, buffers[4]);
+      frame.force_dyn = buffers[4];
+    }
+    frame.box_offset_cm = offset.value[f];
+    frame.box_velocity_cm_per_s = velocity.value[f];
+    frame.drive_phase_rad = phase.value[f];
+    frame.drive_frequency_hz = frequency.value[f];
+    to.appendFrame(frame);
+  }
+  const traj::Series kinetic = in.observable(traj::path::kKineticEnergy);
+  const traj::Series potential = in.observable(traj::path::kPotentialEnergy);
+  const traj::Series audit = in.observable(traj::path::kEnergyAudit);
+  traj::Series position, speed;
+  if (setup.intruder_track) {
+    position = in.observable(traj::path::kIntruderPosition);
+    speed = in.observable(traj::path::kIntruderVelocity);
+  }
+  for (const traj::Series* s : {&kinetic, &potential, &audit})
+    if (s->size() < samples) throw ConfigError(from + ": track samples are cut short");
+  if (setup.intruder_track && (position.size() < samples || speed.size() < samples))
+    throw ConfigError(from + ": the intruder track is cut short");
+  for (std::size_t k = 0; k < samples; ++k) {
+    traj::TrackSample s;
+    s.step = kinetic.step[k];
+    s.time_s = kinetic.time_s[k];
+    if (setup.intruder_track)
+      for (int d = 0; d < 2; ++d) {
+        s.intruder_position_cm[d] = position.value[2 * k + d];
+        s.intruder_velocity_cm_per_s[d] = speed.value[2 * k + d];
+      }
+    s.kinetic_translational_erg = kinetic.value[2 * k];
+    s.kinetic_rotational_erg = kinetic.value[2 * k + 1];
+    s.potential_gravitational_erg = potential.value[2 * k];
+    s.potential_elastic_erg = potential.value[2 * k + 1];
+    s.wall_work_erg = audit.value[4 * k];
+    s.dissipated_normal_erg = audit.value[4 * k + 1];
+    s.dissipated_shear_erg = audit.value[4 * k + 2];
+    s.balance_error_erg = audit.value[4 * k + 3];
+    to.appendTrack(s);
+  }
+}
+
+bool stopRequested(const RunRequest& r) {
+  return r.stop != nullptr && r.stop->load(std::memory_order_relaxed);
+}
+
+}  // namespace
+
+RunSummary runSimulation(const RunRequest& request) {
+  const Config& c = request.config;
+  const auto wall_start = std::chrono::steady_clock::now();
+  const std::string checkpoint_path = checkpointPath(request.output_path);
+
+  std::unique_ptr<Checkpoint> resume;
+  RunSummary summary;
+  {
+    // Left by a run killed while it saved a checkpoint: never complete.
+    std::error_code ignored;
+    std::filesystem::remove(checkpoint_path + ".tmp", ignored);
+  }
+  if (request.resume) {
+    if (std::filesystem::exists(checkpoint_path)) {
+      try {
+        resume = std::make_unique<Checkpoint>(loadCheckpoint(checkpoint_path));
+      } catch (const traj::Error& e) {
+        throw ConfigError(std::string(e.what()) + " (delete it to start from the beginning)");
+      }
+      checkResumable(*resume, c, checkpoint_path);
+    } else {
+      summary.resume_note = "no checkpoint " + checkpoint_path + "; started from the beginning";
+    }
+  }
+
+  System system = resume                      ? resume->system
+                  : request.from_path.empty() ? buildSystem(c)
+                                              : systemFromTrajectory(request.from_path, c);
+  if (!resume) checkTimeStep(system, c);
+  summary.particles = system.size();
+  summary.walls = system.walls();
+  summary.intruder = system.intruder() >= 0;
+  summary.grains = system.dynamic - (summary.intruder ? 1 : 0);
+
+  const auto shake_steps = static_cast<std::int64_t>(std::llround(c.run.duration_s / c.run.dt_s));
+  if (resume && resume->loop.complete && resume->simulation.step >= shake_steps) {
+    summary.already_complete = true;
+    summary.resumed_at_step = resume->simulation.step;
+    summary.shake_steps = resume->simulation.step;
+    summary.frames = static_cast<std::size_t>(resume->loop.frames_written);
+    summary.max_overlap_ratio = resume->loop.max_overlap_ratio;
+    return summary;
+  }
+
+  Simulation sim(system, simulationOptions(c, request.threads));
+  sim.restartClock(DriveSpec{});  // no drive while settling
+  const long intruder = system.intruder();
+  const traj::WriterSetup setup = writerSetup(c, system);
+
+  RunLoopState loop;
+  std::unique_ptr<traj::Writer> writer;
+  if (resume) {
+    loop = resume->loop;
+    loop.complete = false;
+    // Built aside and renamed over the old file: a kill meanwhile loses nothing.
+    const std::string rebuilt = request.output_path + ".resume.tmp";
+    writer = std::make_unique<traj::Writer>(rebuilt, setup);
+    try {
+      copyPrefix(request.output_path, *writer, setup, static_cast<std::size_t>(loop.frames_written),
+                 static_cast<std::size_t>(loop.track_written));
+    } catch (const traj::Error& e) {
+      writer.reset();
+      std::error_code ignored;
+      std::filesystem::remove(rebuilt, ignored);
+      throw ConfigError(std::string(e.what()) + " (cannot resume from " + checkpoint_path + ")");
+    } catch (...) {
+      writer.reset();
+      std::error_code ignored;
+      std::filesystem::remove(rebuilt, ignored);
+      throw;
+    }
+    writer->flush();
+    if (std::rename(rebuilt.c_str(), request.output_path.c_str()) != 0)
+      throw ConfigError(request.output_path + ": cannot replace it with " + rebuilt);
+    sim.restore(resume->simulation);
+    summary.resumed_at_step = sim.stepCount();
+  } else {
+    // A checkpoint left by an earlier run of this output would not match
+    // the new trajectory.
+    std::error_code ignored;
+    std::filesystem::remove(checkpoint_path, ignored);
+    // Opened before settling so that an unwritable path fails at once.
+    writer = std::make_unique<traj::Writer>(request.output_path, setup);
+  }
+
+  const bool driven = c.box.amplitude_cm > 0.0;
+  const double checkpoint_interval_s = c.output.checkpoint_interval_s;
+  auto last_checkpoint = std::chrono::steady_clock::now();
+  Schedule frames{driven ? 2.0 * M_PI / c.output.frames_per_period : c.output.frame_interval_s,
+                  loop.frames_next};
+  Schedule track{c.output.track_interval_s, loop.track_next};
+  auto saveState = [&](bool complete) {
+    writer->flush();
+    loop.frames_next = frames.next;
+    loop.track_next = track.next;
+    loop.frames_written = static_cast<std::int64_t>(writer->framesWritten());
+    loop.track_written = static_cast<std::int64_t>(writer->trackSamplesWritten());
+    loop.max_overlap_ratio = summary.max_overlap_ratio;
+    loop.complete = complete;
+    Checkpoint checkpoint{toToml(c), kEngineRevision, system, sim.state(), loop};
+    saveCheckpoint(checkpoint_path, checkpoint);
+    ++summary.checkpoints;
+    last_checkpoint = std::chrono::steady_clock::now();
+  };
+
+  try {
+    if (!resume) {
+      if (request.from_path.empty() && c.run.settle_s > 0.0) {
+        const SettleResult settled = settle(sim, c.run, request.progress, request.stop);
+        loop.settle_steps = settled.steps;
+        loop.settle_s = settled.time_s;
+        loop.settled = settled.settled;
+        loop.settle_ke_per_grain_erg = settled.ke_per_grain_erg;
+        loop.total_steps = settled.steps;
+        summary.interrupted = settled.interrupted;
+      } else {
+        loop.settled = !request.from_path.empty();
+      }
+      // Shaking, t from 0 with φ(0) = 0.
+      sim.restartClock(driveSpec(c));
+      loop.energy_at_start_erg = totalEnergy_erg(sim.energies());
+    } else {
+      summary.max_overlap_ratio = loop.max_overlap_ratio;
+    }
+    summary.settle_steps = loop.settle_steps;
+    summary.settle_s = loop.settle_s;
+    summary.settled = loop.settled;
+    summary.settle_ke_per_grain_erg = loop.settle_ke_per_grain_erg;
+
     std::vector<double> buffers[5];
-    for (;;) {
+    bool first_iteration = true;
+    while (!summary.interrupted) {
+      // Checkpoints fall between steps, before the step's frame: a resumed
+      // run takes the loop up at exactly this point.
+      if (checkpoint_interval_s > 0.0) {
+        const bool due =
+            (first_iteration && !resume) ||
+            ((sim.stepCount() & 255) == 0 &&
+             std::chrono::duration<double>(std::chrono::steady_clock::now() - last_checkpoint)
+                     .count() >= checkpoint_interval_s);
+        if (due || stopRequested(request)) saveState(false);
+      }
+      first_iteration = false;
+      if (stopRequested(request)) {
+        summary.interrupted = true;
+        break;
+      }
       const double t = sim.time_s();
       if (frames.due(driven ? sim.drive().phase_rad(t) : t)) {
         sim.checkState();
@@ -197,21 +450,31 @@ RunSummary runSimulation(const RunRequest& request) {
         while (frames.due(driven ? sim.drive().phase_rad(t) : t)) ++frames.next;
       }
       if (track.due(t)) {
-        writeTrack(*writer, sim, intruder, buffers[0], buffers[1]);
+        writeTrack(*writer, sim, intruder, loop.energy_at_start_erg, buffers[0], buffers[1]);
         while (track.due(t)) ++track.next;
       }
-      if (sim.stepCount() >= shake_steps) break;
+      if (sim.stepCount() >= shake_steps) {
+        if (checkpoint_interval_s > 0.0) saveState(true);
+        break;
+      }
       sim.step();
-      ++total_steps;
+      ++loop.total_steps;
       summary.max_overlap_ratio = std::max(summary.max_overlap_ratio, sim.maxOverlapRatio());
       if (request.progress && sim.stepCount() % 1000 == 0)
         request.progress(
-            {"shaking", sim.time_s(), c.run.duration_s, total_steps, writer->framesWritten()});
+            {"shaking", sim.time_s(), c.run.duration_s, loop.total_steps, writer->framesWritten()});
     }
     summary.shake_steps = sim.stepCount();
   } catch (const RunFailure& failure) {
     summary.failure = failure.what();
+    summary.shake_steps = sim.stepCount();
   }
+  const Energies end = sim.energies();
+  const EnergyAudit& audit = sim.audit();
+  summary.energy_change_erg = totalEnergy_erg(end) - loop.energy_at_start_erg;
+  summary.wall_work_erg = audit.wall_work_erg;
+  summary.dissipated_erg = audit.dissipated_erg();
+  summary.balance_error_erg = balanceError_erg(sim, end, loop.energy_at_start_erg);
   summary.frames = writer->framesWritten();
   summary.neighbor_builds = sim.neighbors().builds();
   writer->close();

@@ -2,6 +2,7 @@
 // A whole run: build (or load) the particles, settle them with the box at
 // rest, shake, and write the trajectory. Frames are phase-locked to the
 // drive: frames_per_period per period, the first at φ = 0 (SPEC §5).
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -13,7 +14,7 @@ namespace shakebox {
 
 // Bumped whenever a change makes the engine write different trajectories
 // for the same config: cached figure runs keyed on it are then redone.
-inline constexpr int kEngineRevision = 3;
+inline constexpr int kEngineRevision = 4;
 
 struct RunProgress {
   const char* stage;   // "settling" or "shaking"
@@ -28,6 +29,13 @@ struct RunRequest {
   std::string output_path;
   std::string from_path;  // start from the last frame of this trajectory; skips settling
   int threads = 1;
+  // Continue from `<output_path>.checkpoint` when there is one (the config
+  // must be the run's, except run.duration_s, which may grow, and
+  // output.checkpoint_interval_s); otherwise start from the beginning.
+  bool resume = false;
+  // Checked every step: when it turns true the run saves a checkpoint (while
+  // shaking), closes the trajectory and returns with `interrupted` set.
+  const std::atomic<bool>* stop = nullptr;
   // Called about every 1000 steps; keep it cheap.
   std::function<void(const RunProgress&)> progress;
 };
@@ -43,7 +51,18 @@ struct RunSummary {
   std::size_t neighbor_builds = 0;
   double max_overlap_ratio = 0.0;  // largest ξ / min(R_i, R_j) while shaking
   double wall_seconds = 0.0;
-  std::string failure;  // empty on success; the RunFailure message otherwise
+  // Energy audit over the shaking (erg): the change of kinetic + potential
+  // energy against the walls' work less the dissipation; balance_error =
+  // ΔE − (work − dissipated).
+  double energy_change_erg = 0.0, wall_work_erg = 0.0, dissipated_erg = 0.0;
+  double balance_error_erg = 0.0;
+  double relativeBalanceError() const;  // |balance_error| / |wall work| (NaN without work)
+  std::int64_t resumed_at_step = -1;    // shaking step the run resumed from; -1: not resumed
+  bool already_complete = false;        // --resume found the run finished: nothing done
+  std::string resume_note;              // why --resume started from the beginning
+  std::size_t checkpoints = 0;          // checkpoints saved by this invocation
+  bool interrupted = false;             // stopped by RunRequest::stop
+  std::string failure;                  // empty on success; the RunFailure message otherwise
 };
 
 // Throws ConfigError for bad input before anything is written. A RunFailure
@@ -56,14 +75,17 @@ struct SettleResult {
   double time_s = 0.0;
   bool settled = false;  // reached run.settle_ke_per_grain_erg before run.settle_s
   double ke_per_grain_erg = 0.0;
+  bool interrupted = false;
 };
 // Settles `sim` with the box at rest (SPEC §4): first under a preparation
 // drag so that grains dropped from the lattice land without runaway overlaps,
 // then under the paper's law alone until the mean kinetic energy per dynamic
 // particle is below run.settle_ke_per_grain_erg, or run.settle_s has passed.
 // `progress` (may be empty) is called every 1000 steps. Throws RunFailure.
+// `stop` (may be null) ends it early, with interrupted set.
 SettleResult settle(Simulation& sim, const RunConfig& run,
-                    const std::function<void(const RunProgress&)>& progress);
+                    const std::function<void(const RunProgress&)>& progress,
+                    const std::atomic<bool>* stop = nullptr);
 
 SimulationOptions simulationOptions(const Config& config, int threads);
 DriveSpec driveSpec(const Config& config);

@@ -59,6 +59,55 @@ void Simulation::restartClock(const DriveSpec& drive) {
   step_ = 0;
   drive_ = Drive(drive);
   options_.drive = drive;
+  audit_ = {};
+  have_last_power_ = false;
+}
+
+void Simulation::accumulateAudit() {
+  // Trapezoidal rule between the force evaluations of consecutive steps; the
+  // first step after a restart has no earlier one and uses its own power.
+  const double dt = options_.dt_s;
+  const std::array<double, 4>& before = have_last_power_ ? last_power_ : power_;
+  audit_.wall_work_erg += 0.5 * dt * (before[0] + power_[0]);
+  audit_.dissipated_normal_erg += 0.5 * dt * (before[1] + power_[1]);
+  audit_.dissipated_shear_erg += 0.5 * dt * (before[2] + power_[2]);
+  audit_.dissipated_drag_erg += 0.5 * dt * (before[3] + power_[3]);
+  last_power_ = power_;
+  have_last_power_ = true;
+}
+
+SimulationState Simulation::state() const {
+  SimulationState s;
+  s.step = step_;
+  s.drive = options_.drive;
+  s.drag_per_s = options_.drag_per_s;
+  s.gear_x = gx_.r;
+  s.gear_y = gy_.r;
+  s.gear_angle = ga_.r;
+  s.neighbors = neighbors_.state();
+  s.audit = audit_;
+  s.last_power = last_power_;
+  s.have_last_power = have_last_power_;
+  return s;
+}
+
+void Simulation::restore(const SimulationState& s) {
+  for (const auto* g : {&s.gear_x, &s.gear_y, &s.gear_angle})
+    for (const auto& order : *g)
+      if (order.size() != dynamic_)
+        throw std::invalid_argument("Simulation::restore: state of another system");
+  neighbors_.restore(s.neighbors);
+  resizePairArrays();
+  step_ = s.step;
+  options_.drive = s.drive;
+  drive_ = Drive(s.drive);
+  options_.drag_per_s = s.drag_per_s;
+  gx_.r = s.gear_x;
+  gy_.r = s.gear_y;
+  ga_.r = s.gear_angle;
+  audit_ = s.audit;
+  last_power_ = s.last_power;
+  have_last_power_ = s.have_last_power;
 }
 
 void Simulation::loadCurrent(double t) {
@@ -88,9 +137,7 @@ void Simulation::computeForces() {
     // reaches the pair search.
     checkState();
     neighbors_.build(px_.data(), py_.data(), current_offset_cm_);
-    const std::size_t pairs = neighbors_.pairCount();
-    for (auto* v : {&pair_fx_, &pair_fy_, &pair_ti_, &pair_tj_, &pair_overlap_})
-      if (v->size() < pairs) v->resize(pairs);
+    resizePairArrays();
   }
   const std::size_t pairs = neighbors_.pairCount();
   const std::uint32_t* first = neighbors_.first().data();
@@ -114,6 +161,8 @@ void Simulation::computeForces() {
       pair_fy_[k] = f.fy_dyn;
       pair_ti_[k] = f.torque_i_dyn_cm;
       pair_tj_[k] = f.torque_j_dyn_cm;
+      pair_dissipation_normal_[k] = normalDissipation_erg_per_s(law, f);
+      pair_dissipation_shear_[k] = shearDissipation_erg_per_s(f);
       const double ratio = f.overlap_cm / std::min(radius[i], radius[j]);
       pair_overlap_[k] = ratio;
       worst = std::max(worst, ratio);
@@ -149,6 +198,26 @@ void Simulation::computeForces() {
       torque_[p] = t;
     }
   }
+
+  // Audit powers, summed in a fixed order. The walls move only vertically,
+  // all with the box velocity: their work on the grains is −v_box Σ F_y(wall).
+  double normal = 0.0, shear = 0.0, on_walls_y = 0.0;
+  for (std::size_t k = 0; k < pairs; ++k) {
+    normal += pair_dissipation_normal_[k];
+    shear += pair_dissipation_shear_[k];
+  }
+  for (std::size_t p = dynamic_; p < n_; ++p) on_walls_y += fy_[p];
+  const double v_box = n_ > dynamic_ ? pvy_[dynamic_] : 0.0;
+  power_[0] = -v_box * on_walls_y;
+  power_[1] = normal;
+  power_[2] = shear;
+}
+
+void Simulation::resizePairArrays() {
+  const std::size_t pairs = neighbors_.pairCount();
+  for (auto* v : {&pair_fx_, &pair_fy_, &pair_ti_, &pair_tj_, &pair_overlap_,
+                  &pair_dissipation_normal_, &pair_dissipation_shear_})
+    if (v->size() < pairs) v->resize(pairs);
 }
 
 void Simulation::step() {
@@ -166,6 +235,13 @@ void Simulation::step() {
     ay_[p] = fy_[p] * system_.inv_mass_per_g[p] - g - drag * pvy_[p];
     alpha_[p] = torque_[p] * system_.inv_inertia_per_g_cm2[p] - drag * pw_[p];
   }
+  double drag_power = 0.0;
+  if (drag != 0.0)
+    for (std::size_t p = 0; p < dynamic_; ++p)
+      drag_power += drag * (system_.mass_g[p] * (pvx_[p] * pvx_[p] + pvy_[p] * pvy_[p]) +
+                            pw_[p] * pw_[p] / system_.inv_inertia_per_g_cm2[p]);
+  power_[3] = drag_power;
+  accumulateAudit();
   gearCorrect(gx_, ax_.data(), options_.dt_s, options_.gear);
   gearCorrect(gy_, ay_.data(), options_.dt_s, options_.gear);
   gearCorrect(ga_, alpha_.data(), options_.dt_s, options_.gear);

@@ -3,6 +3,7 @@
 // angle of every dynamic particle, walls moving with the box, the contact law
 // over a Verlet pair list, gravity. No allocation inside step() once the pair
 // list has reached its working size; results are the same on any thread count.
+#include <array>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -43,6 +44,32 @@ struct Energies {
   double potential_gravitational_erg = 0, potential_elastic_erg = 0;
 };
 
+// Energy that entered and left the grains since the clock was last
+// restarted, erg. The balance: change of (kinetic + potential) energy =
+// wall_work − dissipated (normal + shear + drag); the powers are integrated
+// with the trapezoidal rule over the steps.
+struct EnergyAudit {
+  double wall_work_erg = 0;  // Σ over wall contacts of (force on the grain)·(wall velocity)
+  double dissipated_normal_erg = 0, dissipated_shear_erg = 0, dissipated_drag_erg = 0;
+  double dissipated_erg() const {
+    return dissipated_normal_erg + dissipated_shear_erg + dissipated_drag_erg;
+  }
+};
+
+// Everything that determines the future of a Simulation, for checkpoints:
+// the Gear values, the clock and the pair list (its order fixes the
+// summation order, so it is saved rather than rebuilt).
+struct SimulationState {
+  std::int64_t step = 0;
+  DriveSpec drive;
+  double drag_per_s = 0.0;
+  std::array<std::vector<double>, 6> gear_x, gear_y, gear_angle;
+  NeighborList::State neighbors;
+  EnergyAudit audit;
+  std::array<double, 4> last_power{};  // wall, normal, shear, drag at the last force evaluation
+  bool have_last_power = false;
+};
+
 class Simulation {
  public:
   Simulation(const System& system, const SimulationOptions& options);
@@ -53,6 +80,10 @@ class Simulation {
   // state is kept, the box is at its rest position at φ = 0.
   void restartClock(const DriveSpec& drive);
   void setDrag(double drag_per_s) { options_.drag_per_s = drag_per_s; }
+  SimulationState state() const;
+  // Continues from a saved state of a Simulation built on the same System and
+  // options: every later step gives the same bytes as the original would.
+  void restore(const SimulationState& state);
 
   std::int64_t stepCount() const { return step_; }
   double time_s() const { return static_cast<double>(step_) * options_.dt_s; }
@@ -69,6 +100,8 @@ class Simulation {
   // force evaluation (at the predicted state of the last step).
   void contactForces(std::vector<double>& xy) const;
   Energies energies() const;
+  // Energy budget since the last restartClock() (or construction).
+  const EnergyAudit& audit() const { return audit_; }
   double meanKineticEnergyPerDynamic_erg() const;
   // Largest ξ / min(R_i, R_j) seen in the last force evaluation.
   double maxOverlapRatio() const { return max_overlap_ratio_; }
@@ -79,6 +112,8 @@ class Simulation {
  private:
   void loadCurrent(double t_s);
   void computeForces();
+  void resizePairArrays();
+  void accumulateAudit();
   // Kinetic and gravitational energy of the dynamic particles, added to e.
   void addBodyEnergies(Energies& e) const;
   std::string describe(std::size_t p) const;
@@ -94,11 +129,15 @@ class Simulation {
   std::vector<double> fx_, fy_, torque_;
   std::vector<double> ax_, ay_, alpha_;
   std::vector<double> pair_fx_, pair_fy_, pair_ti_, pair_tj_, pair_overlap_;
+  std::vector<double> pair_dissipation_normal_, pair_dissipation_shear_;
   std::vector<double> inv_meff_wall_;
   NeighborList neighbors_;
   double current_offset_cm_ = 0.0;  // box offset of the state in px_/py_
   double max_overlap_ratio_ = 0.0;
   std::uint32_t worst_pair_ = 0;
+  EnergyAudit audit_;
+  std::array<double, 4> power_{}, last_power_{};  // wall, normal, shear, drag (erg/s)
+  bool have_last_power_ = false;
 };
 
 }  // namespace shakebox

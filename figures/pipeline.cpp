@@ -7,6 +7,7 @@
 #include <mutex>
 #include <thread>
 
+#include "core/checkpoint.h"
 #include "core/run.h"
 #include "traj/reader.h"
 #include "traj/writer.h"
@@ -102,9 +103,12 @@ std::vector<JobOutcome> runPlan(const Plan& plan, int workers,
           // final name is always a finished run.
           const std::string partial = job.trajectory + ".partial";
           request.output_path = partial;
+          // A run cut short by a killed `figures` goes on from its checkpoint.
+          request.resume = true;
           const RunSummary s = runSimulation(request);
           fs::remove(fs::path(partial).replace_extension(".xmf"));
           if (s.failure.empty()) {
+            fs::remove(checkpointPath(partial));
             fs::rename(partial, job.trajectory);
             const traj::Reader done(job.trajectory);
             traj::writeXdmfSidecar(job.trajectory, done.particleCount(), done.frameCount(),

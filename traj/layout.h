@@ -22,6 +22,9 @@
 //   /observables/intruder_velocity step, time, value [m][2] cm s-1 (optional)
 //   /observables/kinetic_energy   step, time, value [m][2] erg (translational, rotational)
 //   /observables/potential_energy step, time, value [m][2] erg (gravitational, elastic)
+//   /observables/energy_audit     step, time, value [m][4] erg, since shaking began: work of the
+//                                 walls on the grains, dissipated by normal and by shear damping,
+//                                 and the balance error ΔE − (work − dissipated)
 //   /parameters                   config (TOML text), seed, build_flags, frames_per_period,
 //                                 frame_interval_s, dt_s (scalar datasets)
 //
@@ -55,6 +58,7 @@ inline constexpr const char* kIntruderPosition = "/observables/intruder_position
 inline constexpr const char* kIntruderVelocity = "/observables/intruder_velocity";
 inline constexpr const char* kKineticEnergy = "/observables/kinetic_energy";
 inline constexpr const char* kPotentialEnergy = "/observables/potential_energy";
+inline constexpr const char* kEnergyAudit = "/observables/energy_audit";
 inline constexpr const char* kParameters = "/parameters";
 }  // namespace path
 

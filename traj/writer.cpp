@@ -106,9 +106,9 @@ struct Writer::Impl {
   Handle file;
   TimeSeries position, velocity, angle, omega, force;
   TimeSeries box_offset, box_velocity, drive_phase, drive_frequency;
-  TimeSeries intruder_position, intruder_velocity, kinetic, potential;
+  TimeSeries intruder_position, intruder_velocity, kinetic, potential, audit;
   std::vector<double> frame_times;
-  std::size_t frames = 0;
+  std::size_t frames = 0, track_samples = 0;
   bool closed = false;
 };
 
@@ -177,6 +177,7 @@ Writer::Writer(const std::string& path, const WriterSetup& setup) : impl_(new Im
   }
   w.kinetic = TimeSeries(f, path, path::kKineticEnergy, {2}, "erg");
   w.potential = TimeSeries(f, path, path::kPotentialEnergy, {2}, "erg");
+  w.audit = TimeSeries(f, path, path::kEnergyAudit, {4}, "erg");
   {
     Handle params = h5::createGroup(f, path::kParameters);
     h5::writeScalarString(params.get(), "config", setup.config_toml);
@@ -232,10 +233,24 @@ void Writer::appendTrack(const TrackSample& sample) {
   const double potential[2] = {sample.potential_gravitational_erg, sample.potential_elastic_erg};
   w.kinetic.append(sample.step, sample.time_s, kinetic);
   w.potential.append(sample.step, sample.time_s, potential);
+  const double audit[4] = {sample.wall_work_erg, sample.dissipated_normal_erg,
+                           sample.dissipated_shear_erg, sample.balance_error_erg};
+  w.audit.append(sample.step, sample.time_s, audit);
+  ++w.track_samples;
 }
 
 std::size_t Writer::framesWritten() const {
   return impl_->frames;
+}
+
+std::size_t Writer::trackSamplesWritten() const {
+  return impl_->track_samples;
+}
+
+void Writer::flush() {
+  Impl& w = *impl_;
+  if (w.closed) return;
+  h5::check(H5Fflush(w.file.get(), H5F_SCOPE_GLOBAL), w.path, "cannot flush the trajectory");
 }
 
 void Writer::close() {
@@ -256,6 +271,7 @@ void Writer::close() {
   w.intruder_velocity = {};
   w.kinetic = {};
   w.potential = {};
+  w.audit = {};
   const herr_t status = H5Fclose(w.file.release());
   if (status < 0) throw Error(w.path + ": cannot close the trajectory file");
   writeXdmfSidecar(w.path, w.particles, w.frames, w.frame_times);

@@ -52,6 +52,11 @@ struct TrackSample {
   double kinetic_rotational_erg = 0.0;
   double potential_gravitational_erg = 0.0;
   double potential_elastic_erg = 0.0;
+  // Cumulative since shaking began (path::kEnergyAudit).
+  double wall_work_erg = 0.0;
+  double dissipated_normal_erg = 0.0;
+  double dissipated_shear_erg = 0.0;
+  double balance_error_erg = 0.0;
 };
 
 class Writer {
@@ -66,6 +71,10 @@ class Writer {
   void appendFrame(const Frame& frame);
   void appendTrack(const TrackSample& sample);
   std::size_t framesWritten() const;
+  std::size_t trackSamplesWritten() const;
+  // Makes everything appended so far durable (frames are flushed as they
+  // are appended; track samples only with the next frame or here).
+  void flush();
   // Flushes and closes the file and writes the XDMF sidecar (path with .xmf).
   void close();
 

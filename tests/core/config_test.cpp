@@ -81,6 +81,7 @@ void expectSame(const Config& a, const Config& b) {
   SHAKEBOX_EXPECT_SAME_DOUBLE(output.frame_interval_s);
   EXPECT_EQ(a.output.forces, b.output.forces);
   SHAKEBOX_EXPECT_SAME_DOUBLE(output.track_interval_s);
+  SHAKEBOX_EXPECT_SAME_DOUBLE(output.checkpoint_interval_s);
   EXPECT_EQ(a.initial.csv, b.initial.csv);
   EXPECT_EQ(a.source_path, b.source_path);
 #undef SHAKEBOX_EXPECT_SAME_DOUBLE
@@ -670,6 +671,7 @@ TEST(Config, ToTomlRoundTripsChangedValuesBitForBit) {
   c.output.frame_interval_s = 1.0 / 7.0;
   c.output.forces = true;
   c.output.track_interval_s = 0.001;
+  c.output.checkpoint_interval_s = 0.1 + 0.7;
   c.initial.csv = "/data/a \"quoted\" \\ path\t.csv";
   c.source_path = "changed.toml";
   const std::string text = toToml(c);
@@ -743,6 +745,7 @@ TEST(Config, ToTomlWritesSectionsAndKeysInOrder) {
       "frame_interval_s = 0.1",
       "forces = false",
       "track_interval_s = 0.01",
+      "checkpoint_interval_s = 60.0",
       "[initial]",
       "csv = \"\"",
   };
@@ -835,10 +838,10 @@ TEST(ConfigDocs, EveryKeyIsDocumentedWithItsDefault) {
         << key << " = " << value;
     EXPECT_EQ(toToml(parsed), toToml(defaults)) << "default of " << section << "." << key;
   }
-  EXPECT_EQ(keys, 35);
+  EXPECT_EQ(keys, 36);
   std::size_t documented = 0;
   for (const auto& [s, keys_in_section] : rows) documented += keys_in_section.size();
-  EXPECT_EQ(documented, 35u) << "docs list keys that do not exist";
+  EXPECT_EQ(documented, 36u) << "docs list keys that do not exist";
 }
 
 }  // namespace

@@ -1,0 +1,45 @@
+#pragma once
+// The complete state of a run between two steps, saved next to its
+// trajectory (`<output>.checkpoint`) so that `shakebox run --resume` goes on
+// exactly where it stopped: the particles, every Gear value, the clock and
+// drive, the pair list, the energy audit and the run loop's bookkeeping.
+// The engine draws no random numbers after the packing is built, so there is
+// no generator state to keep.
+#include <cstdint>
+#include <string>
+
+#include "core/simulation.h"
+#include "core/system.h"
+
+namespace shakebox {
+
+// Where the run loop stood; see runSimulation.
+struct RunLoopState {
+  std::int64_t frames_next = 0, track_next = 0;  // indices of the next frame / track targets
+  std::int64_t frames_written = 0, track_written = 0;
+  std::int64_t total_steps = 0;  // settling and shaking
+  std::int64_t settle_steps = 0;
+  double settle_s = 0.0;
+  bool settled = false;
+  double settle_ke_per_grain_erg = 0.0;
+  double max_overlap_ratio = 0.0;
+  double energy_at_start_erg = 0.0;  // kinetic + potential when shaking began
+  bool complete = false;             // the run reached run.duration_s
+};
+
+struct Checkpoint {
+  std::string config_toml;  // the resolved config of the run (toToml)
+  std::int64_t engine_revision = 0;
+  System system;
+  SimulationState simulation;
+  RunLoopState loop;
+};
+
+std::string checkpointPath(const std::string& trajectory_path);
+// Written to a temporary file, synced and renamed: never half-written.
+// Throws traj::Error naming the path.
+void saveCheckpoint(const std::string& path, const Checkpoint& checkpoint);
+// Throws traj::Error when the file is missing, damaged or not a checkpoint.
+Checkpoint loadCheckpoint(const std::string& path);
+
+}  // namespace shakebox
