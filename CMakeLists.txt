@@ -13,6 +13,7 @@ option(SHAKEBOX_WERROR "Treat compiler warnings as errors (CI switches this on)"
 option(SHAKEBOX_SANITIZE "Build every target with -fsanitize=address,undefined" OFF)
 option(SHAKEBOX_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(SHAKEBOX_BUILD_BENCH "Build the Google Benchmark micro-benchmarks" ON)
+option(SHAKEBOX_BUILD_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only; scripts/fuzz)" OFF)
 
 # Warnings are set per target through this function, never globally, so that
 # third-party headers pulled in as SYSTEM stay quiet.
@@ -29,6 +30,17 @@ endfunction()
 add_compile_options(-ffp-contract=off)
 if(SHAKEBOX_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(SHAKEBOX_BUILD_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "SHAKEBOX_BUILD_FUZZ needs clang (CC=clang CXX=clang++): libFuzzer is "
+                        "clang's; got ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  # Every library the targets link is instrumented for coverage and checked by
+  # ASan and UBSan; the targets add libFuzzer's main (tests/fuzz).
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all -g)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -69,4 +81,8 @@ if(SHAKEBOX_BUILD_TESTS)
 endif()
 if(SHAKEBOX_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(SHAKEBOX_BUILD_FUZZ)
+  enable_testing()
+  add_subdirectory(tests/fuzz)
 endif()

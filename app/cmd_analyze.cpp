@@ -10,9 +10,11 @@
 #include <vector>
 
 #include "analysis/analyze.h"
+#include "analysis/error.h"
 #include "analysis/results_io.h"
 #include "analysis/summary.h"
 #include "app/commands.h"
+#include "traj/error.h"
 
 namespace shakebox::app {
 
@@ -38,11 +40,22 @@ std::set<analysis::Measurement> parseOnly(const std::string& list) {
 }
 
 void execute(AnalyzeArgs& args) {
-  args.options.only = parseOnly(args.only);
-  const analysis::AnalysisResults r = analysis::analyzeTrajectory(args.input, args.options);
-  analysis::writeAnalysis(args.output, r);
+  analysis::AnalysisResults r;
   std::vector<std::string> csv;
-  if (!args.csv_dir.empty()) csv = analysis::writeCsv(args.csv_dir, r);
+  // Bad input (an unreadable or foreign trajectory, a bad option, an output
+  // that cannot be written) exits with 2, as `shakebox run` does.
+  try {
+    args.options.only = parseOnly(args.only);
+    r = analysis::analyzeTrajectory(args.input, args.options);
+    analysis::writeAnalysis(args.output, r);
+    if (!args.csv_dir.empty()) csv = analysis::writeCsv(args.csv_dir, r);
+  } catch (const analysis::Error& e) {
+    std::fprintf(stderr, "shakebox analyze: error: %s\n", e.what());
+    throw CommandExit{2};
+  } catch (const traj::Error& e) {
+    std::fprintf(stderr, "shakebox analyze: error: %s\n", e.what());
+    throw CommandExit{2};
+  }
   if (!args.quiet) {
     std::printf("shakebox analyze: %s -> %s\n", args.input.c_str(), args.output.c_str());
     for (const auto& line : analysis::describe(r)) std::printf("  %s\n", line.c_str());
@@ -62,9 +75,9 @@ void addAnalyzeCommand(CLI::App& app) {
   analysis::AnalysisOptions& o = args->options;
   auto* cmd = app.add_subcommand(
       "analyze", "Measure velocity field, flux profile, intruder rise, force ring and ramp");
+  // No CLI::ExistingFile: the reader names a missing file and exits with 2.
   cmd->add_option("trajectory", args->input, "Trajectory (H5MD) written by 'shakebox run'")
-      ->required()
-      ->check(CLI::ExistingFile);
+      ->required();
   cmd->add_option("-o,--output", args->output, "Analysis file to write (HDF5)")->required();
   cmd->add_option("--pair", o.pair_path,
                   "Run without the intruder: force ring at the same positions, and the excess");

@@ -400,17 +400,24 @@ void inspectAnalysis(const InspectArgs& args) {
 void addInspectCommand(CLI::App& app) {
   auto args = std::make_shared<InspectArgs>();
   auto* cmd = app.add_subcommand("inspect", "Say what a trajectory or an analysis file holds");
-  cmd->add_option("file", args->path, "Trajectory or analysis file")
-      ->required()
-      ->check(CLI::ExistingFile);
+  // No CLI::ExistingFile: the readers name a missing file and exit with 2.
+  cmd->add_option("file", args->path, "Trajectory or analysis file")->required();
   cmd->add_option("--at", args->at, "X,Y in cm: velocity and sample count of that cell");
   cmd->add_flag("--flux", args->flux, "Print the flux table Phi(D)");
   cmd->add_flag("--json", args->json, "Print one JSON object");
   cmd->callback([args] {
-    if (analysis::isAnalysisFile(args->path)) {
-      inspectAnalysis(*args);
-    } else {
-      inspectTrajectory(*args);
+    // Every refusal here is bad input (a file that is neither kind, a bad
+    // --at): exit code 2, as `shakebox run`.
+    try {
+      if (analysis::isAnalysisFile(args->path)) {
+        inspectAnalysis(*args);
+      } else {
+        inspectTrajectory(*args);
+      }
+    } catch (const std::runtime_error& e) {
+      std::fflush(stdout);
+      std::fprintf(stderr, "shakebox inspect: error: %s\n", e.what());
+      throw CommandExit{2};
     }
   });
 }

@@ -18,6 +18,7 @@
 
 #include <unistd.h>
 
+#include "analysis/error.h"
 #include "analysis/load.h"
 #include "analysis/results_io.h"
 #include "app/commands.h"
@@ -494,18 +495,36 @@ void runPlot(const PlotArgs& a) {
   writeFigure(canvas, a.out, std::string(m.description) + " plot", sources);
 }
 
+// Bad input (an option out of range, an unwritable PNG, a file of the wrong
+// kind) exits with 2, as `shakebox run`; a failure to draw stays 1.
+template <class Args>
+void badInputExits2(void (*run)(const Args&), const Args& args) {
+  try {
+    run(args);
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "shakebox render: error: %s\n", e.what());
+    throw CommandExit{2};
+  } catch (const traj::Error& e) {
+    std::fprintf(stderr, "shakebox render: error: %s\n", e.what());
+    throw CommandExit{2};
+  } catch (const analysis::Error& e) {
+    std::fprintf(stderr, "shakebox render: error: %s\n", e.what());
+    throw CommandExit{2};
+  }
+}
+
 }  // namespace
 
 void addRenderCommand(CLI::App& app) {
   auto* render_cmd =
       app.add_subcommand("render", "Draw figures (PNG) from trajectories and analysis files");
   render_cmd->require_subcommand(1);
+  // No CLI::ExistingFile on the inputs: the readers name a missing file and
+  // exit with 2.
 
   auto snap = std::make_shared<SnapshotArgs>();
   auto* s = render_cmd->add_subcommand("snapshot", "Particles of one frame, in the box frame");
-  s->add_option("trajectory", snap->input, "Trajectory (H5MD)")
-      ->required()
-      ->check(CLI::ExistingFile);
+  s->add_option("trajectory", snap->input, "Trajectory (H5MD)")->required();
   s->add_option("--frame", snap->frame, "Frame index (negative counts from the end)")
       ->capture_default_str();
   s->add_option("--color,--colour", snap->color, "Colour grains by species, size or speed")
@@ -514,15 +533,13 @@ void addRenderCommand(CLI::App& app) {
   s->add_option("--vmin", snap->vmin, "Lower end of the colour scale (size: cm, speed: cm/s)");
   s->add_option("--vmax", snap->vmax, "Upper end of the colour scale");
   addOutputOptions(s, snap->out);
-  s->callback([snap] { runSnapshot(*snap); });
+  s->callback([snap] { badInputExits2(runSnapshot, *snap); });
 
   auto field = std::make_shared<FieldArgs>();
   auto* f = render_cmd->add_subcommand("field", "Velocity field of an analysis file (arrows)");
   f->add_option("analysis", field->input, "Analysis file written by 'shakebox analyze'")
-      ->required()
-      ->check(CLI::ExistingFile);
-  f->add_option("--over", field->over, "Draw over a faded snapshot of this trajectory")
-      ->check(CLI::ExistingFile);
+      ->required();
+  f->add_option("--over", field->over, "Draw over a faded snapshot of this trajectory");
   f->add_option("--frame", field->frame,
                 "Frame of --over (default: the first strobe frame of the averaging window)");
   f->add_option("--arrow-scale", field->arrow_scale_s,
@@ -530,13 +547,11 @@ void addRenderCommand(CLI::App& app) {
                 "cell); give the same value to figures that are compared");
   f->add_option("--reference", field->reference_cm_per_s, "Speed of the reference arrow (cm/s)");
   addOutputOptions(f, field->out);
-  f->callback([field] { runField(*field); });
+  f->callback([field] { badInputExits2(runField, *field); });
 
   auto plot = std::make_shared<PlotArgs>();
   auto* p = render_cmd->add_subcommand("plot", "Line plot of a measurement of analysis files");
-  p->add_option("analysis", plot->inputs, "Analysis file(s); several are overlaid")
-      ->required()
-      ->check(CLI::ExistingFile);
+  p->add_option("analysis", plot->inputs, "Analysis file(s); several are overlaid")->required();
   p->add_option("--what", plot->what, "flux (Φ(D)), height (intruder), ring (force), ramp")
       ->required()
       ->check(CLI::IsMember({"flux", "height", "ring", "ramp"}));
@@ -544,7 +559,7 @@ void addRenderCommand(CLI::App& app) {
   p->add_option("--xlim", plot->xlim, "x axis range: LO HI")->expected(2);
   p->add_option("--ylim", plot->ylim, "y axis range: LO HI")->expected(2);
   addOutputOptions(p, plot->out);
-  p->callback([plot] { runPlot(*plot); });
+  p->callback([plot] { badInputExits2(runPlot, *plot); });
 }
 
 }  // namespace shakebox::app

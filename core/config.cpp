@@ -97,6 +97,44 @@ std::string tomlString(std::string_view s) {
   return out + "\"";
 }
 
+// True when `s` is well-formed UTF-8 (TOML text must be; a path taken from a
+// bare --set value might not be, and toToml could not write it back).
+bool validUtf8(std::string_view s) {
+  std::size_t i = 0;
+  while (i < s.size()) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    std::size_t n = 0;
+    std::uint32_t cp = 0;
+    if (c < 0x80) {
+      ++i;
+      continue;
+    } else if ((c & 0xE0) == 0xC0) {
+      n = 1;
+      cp = c & 0x1Fu;
+    } else if ((c & 0xF0) == 0xE0) {
+      n = 2;
+      cp = c & 0x0Fu;
+    } else if ((c & 0xF8) == 0xF0) {
+      n = 3;
+      cp = c & 0x07u;
+    } else {
+      return false;
+    }
+    if (i + n >= s.size()) return false;  // cut short
+    for (std::size_t k = 1; k <= n; ++k) {
+      const auto d = static_cast<unsigned char>(s[i + k]);
+      if ((d & 0xC0) != 0x80) return false;
+      cp = (cp << 6) | (d & 0x3Fu);
+    }
+    // Overlong forms, surrogates and values past U+10FFFF are not UTF-8.
+    if ((n == 1 && cp < 0x80) || (n == 2 && cp < 0x800) || (n == 3 && cp < 0x10000) ||
+        (cp >= 0xD800 && cp <= 0xDFFF) || cp > 0x10FFFF)
+      return false;
+    i += n + 1;
+  }
+  return true;
+}
+
 std::string_view trim(std::string_view s) {
   const auto space = [](char c) { return std::isspace(static_cast<unsigned char>(c)) != 0; };
   while (!s.empty() && space(s.front())) s.remove_prefix(1);
@@ -211,6 +249,10 @@ constexpr double kMaxTimeS = 1e7;
 constexpr double kMaxDensity = 1e6;
 constexpr std::int64_t kMaxGrains = 10'000'000;
 constexpr std::int64_t kMaxFramesPerPeriod = 10'000;
+// Most steps one phase of a run (settling, shaking) may ask for: a tiny dt_s
+// with a long time would otherwise overflow the step counter or run for ever
+// (10^14 steps: centuries at the engine's speed).
+constexpr double kMaxSteps = 1e14;
 
 using C = Config;
 constexpr auto kKeys = std::to_array<Key>({
@@ -519,6 +561,22 @@ class Parser {
            tomlFloat(b.ramp_to_hz),
            "> 0 when box.ramp_s > 0 (here " + displayNumber(b.ramp_s) + ")");
     }
+    const RunConfig& r = c_.run;
+    for (const auto& [qualified, time_s] :
+         {std::pair<const char*, double>{"run.settle_s", r.settle_s},
+          std::pair<const char*, double>{"run.duration_s", r.duration_s}}) {
+      const double steps = time_s / r.dt_s;
+      if (steps <= kMaxSteps) continue;
+      // Blame whichever of the two was set last.
+      const std::string key = order("run.dt_s") > order(qualified) ? "run.dt_s" : qualified;
+      const std::string value = key == "run.dt_s" ? tomlFloat(r.dt_s) : tomlFloat(time_s);
+      const std::string note = order(key) < 0 ? " (default)" : "";
+      throw ConfigError(
+          where(key) + ": " + key + " = " + value + note + " asks for too many steps: " +
+          qualified + " / run.dt_s = " + displayNumber(time_s) + " / " + shortestDouble(r.dt_s) +
+          " = " + shortestDouble(steps) + " steps; allowed at most " + displayNumber(kMaxSteps) +
+          " (run.dt_s >= " + shortestDouble(time_s / kMaxSteps) + " for this " + qualified + ")");
+    }
   }
 
  private:
@@ -612,6 +670,11 @@ class Parser {
     if (s->empty()) {
       k.ref(c_).clear();
       return;
+    }
+    if (!validUtf8(*s)) {
+      throw ConfigError(where + ": " + key.qualified() + " = " + tomlString(*s) +
+                        " is not valid UTF-8: a path must be UTF-8 text to be stored in the "
+                        "trajectory's config");
     }
     std::filesystem::path p(*s);
     if (p.is_relative()) p = base_dir / p;  // an empty base_dir: the working directory
@@ -827,6 +890,52 @@ std::string toToml(const Config& config) {
           }
         },
         key.type);
+  }
+  return out;
+}
+
+std::vector<ConfigKeyInfo> configKeys() {
+  std::vector<ConfigKeyInfo> out;
+  for (const Key& key : kKeys) {
+    ConfigKeyInfo info;
+    info.section = std::string(key.section);
+    info.name = std::string(key.name);
+    std::visit(
+        [&](const auto& k) {
+          using K = std::decay_t<decltype(k)>;
+          if constexpr (std::is_same_v<K, FloatKey> || std::is_same_v<K, OptionalFloatKey>) {
+            info.type = std::is_same_v<K, FloatKey> ? ConfigKeyInfo::Type::Float
+                                                    : ConfigKeyInfo::Type::OptionalFloat;
+            info.lo = k.range.lo;
+            info.hi = k.range.hi;
+            info.lo_open = k.range.lo_open;
+            info.hi_open = k.range.hi_open;
+            info.allowed = k.range.describe();
+          } else if constexpr (std::is_same_v<K, IntKey>) {
+            info.type = ConfigKeyInfo::Type::Integer;
+            info.lo = static_cast<double>(k.lo);
+            info.hi = static_cast<double>(k.hi);
+            info.allowed = std::to_string(k.lo) + ".." + std::to_string(k.hi);
+          } else if constexpr (std::is_same_v<K, SeedKey>) {
+            info.type = ConfigKeyInfo::Type::Integer;
+            constexpr std::int64_t kMax = std::numeric_limits<std::int64_t>::max();
+            info.lo = 0.0;
+            info.hi = static_cast<double>(kMax);
+            info.allowed = "0.." + std::to_string(kMax);
+          } else if constexpr (std::is_same_v<K, BoolKey>) {
+            info.type = ConfigKeyInfo::Type::Boolean;
+            info.allowed = "true or false";
+          } else if constexpr (std::is_same_v<K, EnumKey>) {
+            info.type = ConfigKeyInfo::Type::Choice;
+            for (const std::string_view n : k.names) info.choices.emplace_back(n);
+            info.allowed = "\"" + info.choices[0] + "\" or \"" + info.choices[1] + "\"";
+          } else {
+            info.type = ConfigKeyInfo::Type::Path;
+            info.allowed = "a file path, or \"\"";
+          }
+        },
+        key.type);
+    out.push_back(std::move(info));
   }
   return out;
 }

@@ -84,16 +84,27 @@ void partition(System& s) {
       std::count_if(s.species.begin(), s.species.end(), [](std::int32_t k) { return k != kWall; }));
 }
 
+// More wall particles than any run can afford: refused before allocating them.
+constexpr double kMaxWallParticles = 1e7;
+
 void addWalls(System& s, double width, double height, double r) {
   const double spacing = 2.0 * r;
   // Floor from corner to corner; the spacing is at most 2r so that no grain
   // slips between wall particles.
   const double span = width + 2.0 * r;
-  const auto floor_gaps = static_cast<std::size_t>(std::ceil(span / spacing - 1e-9));
+  const double floor_count = std::ceil(span / spacing - 1e-9) + 1.0;
+  const double side_count = std::ceil((height + r) / spacing - 1e-9);
+  if (!(floor_count + 2.0 * side_count <= kMaxWallParticles))
+    throw ConfigError("box.wall_radius_cm = " + fmt(r) + " with box.width_cm = " + fmt(width) +
+                      " and a wall height of " + fmt(height) + " cm (box.wall_height_cm) makes " +
+                      fmt(floor_count + 2.0 * side_count) + " wall particles: allowed at most " +
+                      fmt(kMaxWallParticles) +
+                      "; raise box.wall_radius_cm, or lower box.width_cm or box.wall_height_cm");
+  const auto floor_gaps = static_cast<std::size_t>(floor_count - 1.0);
   for (std::size_t k = 0; k <= floor_gaps; ++k)
     addParticle(s, -r + span * static_cast<double>(k) / static_cast<double>(floor_gaps), -r, 0, 0,
                 0, r, kWall);
-  const auto side = static_cast<std::size_t>(std::ceil((height + r) / spacing - 1e-9));
+  const auto side = static_cast<std::size_t>(side_count);
   for (std::size_t k = 1; k <= side; ++k) {
     addParticle(s, -r, -r + spacing * static_cast<double>(k), 0, 0, 0, r, kWall);
     addParticle(s, width + r, -r + spacing * static_cast<double>(k), 0, 0, 0, r, kWall);

@@ -31,6 +31,53 @@ std::vector<hsize_t> dimsOf(hid_t set) {
   return dims;
 }
 
+std::string dimsText(const std::vector<hsize_t>& dims) {
+  std::string s = "[";
+  for (std::size_t k = 0; k < dims.size(); ++k)
+    s += (k ? "][" : "") + std::to_string(static_cast<unsigned long long>(dims[k]));
+  return s + "]";
+}
+
+// Most values one read may hold: far more than any shakebox run writes in one
+// dataset (10^7 grains, or 10^8 frames of a scalar), few enough that a damaged
+// or foreign file with absurd dimensions is refused instead of exhausting
+// memory (or overflowing the count).
+constexpr std::size_t kMaxValues = std::size_t(1) << 28;
+
+// The number of values in `dims`, refusing absurd sizes.
+std::size_t valueCount(const std::vector<hsize_t>& dims, const std::string& path,
+                       const std::string& object) {
+  std::size_t total = 1;
+  for (hsize_t d : dims) {
+    if (d != 0 && total > kMaxValues / d)
+      throw Error(path + ": dataset " + object + " is " + dimsText(dims) +
+                  ": too large to be a shakebox trajectory (at most " + std::to_string(kMaxValues) +
+                  " values; file damaged?)");
+    total *= static_cast<std::size_t>(d);
+  }
+  return total;
+}
+
+// True when the dataset holds exactly one value (a scalar, or [1]): the
+// string and scalar readers read exactly one.
+bool holdsOneValue(hid_t file, const std::string& object) {
+  if (!h5::exists(file, object)) return false;
+  Handle set(H5Dopen2(file, object.c_str(), H5P_DEFAULT));
+  if (!set.valid()) return false;
+  Handle space(H5Dget_space(set.get()));
+  return space.valid() && H5Sget_simple_extent_npoints(space.get()) == 1;
+}
+
+// The "unit" attribute when it is one string, else "".
+std::string unitOf(hid_t object) {
+  if (H5Aexists(object, "unit") <= 0) return {};
+  Handle attr(H5Aopen(object, "unit", H5P_DEFAULT));
+  if (!attr.valid()) return {};
+  Handle space(H5Aget_space(attr.get()));
+  if (!space.valid() || H5Sget_simple_extent_npoints(space.get()) != 1) return {};
+  return h5::readStringAttribute(object, "unit");
+}
+
 }  // namespace
 
 struct Reader::Impl {
@@ -56,8 +103,7 @@ struct Reader::Impl {
   template <typename T>
   std::vector<T> readAll(const std::string& object, hid_t mem_type) const {
     Handle set = open(object);
-    std::size_t total = 1;
-    for (hsize_t d : dimsOf(set.get())) total *= d;
+    const std::size_t total = valueCount(dimsOf(set.get()), path, object);
     std::vector<T> out(total);
     if (total > 0 && H5Dread(set.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
       throw Error(path + ": cannot read dataset " + object + " (file damaged?)");
@@ -71,14 +117,15 @@ struct Reader::Impl {
     std::vector<hsize_t> dims = dimsOf(set.get());
     if (dims.empty() || dims[0] < first + count)
       throw Error(path + ": dataset " + object + " is shorter than expected");
-    std::size_t rest = 1;
-    for (std::size_t d = 1; d < dims.size(); ++d) rest *= dims[d];
+    const std::size_t rest =
+        valueCount(std::vector<hsize_t>(dims.begin() + 1, dims.end()), path, object);
     if (rest != per_sample)
       throw Error(path + ": dataset " + object + " has " + std::to_string(rest) +
                   " values per sample, expected " + std::to_string(per_sample));
     std::vector<hsize_t> start(dims.size(), 0), size = dims;
     start[0] = first;
     size[0] = count;
+    valueCount(size, path, object);
     Handle file_space(H5Dget_space(set.get()));
     H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start.data(), nullptr, size.data(),
                         nullptr);
@@ -169,7 +216,10 @@ Reader::Reader(const std::string& path) : impl_(new Impl) {
     if (!h5::exists(r.file.get(), std::string(group) + "/step")) continue;
     frames = std::min(frames, r.samples(group));
     Handle value = r.open(std::string(group) + "/value");
-    frames = std::min<std::size_t>(frames, dimsOf(value.get()).at(0));
+    const auto dims = dimsOf(value.get());
+    if (dims.empty())
+      throw Error(path + ": dataset " + group + "/value is a scalar, expected one sample a frame");
+    frames = std::min<std::size_t>(frames, dims[0]);
   }
   r.frames = frames;
   auto steps = r.readAll<std::int64_t>(std::string(path::kPosition) + "/step", H5T_NATIVE_INT64);
@@ -257,12 +307,14 @@ Series Reader::observable(const std::string& group_path) const {
   Handle value = r.open(value_path);
   const auto dims = dimsOf(value.get());
   std::size_t n = dims.empty() ? 1 : dims[0];
-  std::size_t width = 1;
-  for (std::size_t d = 1; d < dims.size(); ++d) width *= dims[d];
+  const std::size_t width =
+      dims.size() < 2
+          ? 1
+          : valueCount(std::vector<hsize_t>(dims.begin() + 1, dims.end()), r.path, value_path);
   const bool has_step = h5::exists(r.file.get(), group_path + "/step");
   if (has_step) n = std::min(n, r.samples(group_path));
   series.width = width;
-  series.unit = h5::readStringAttribute(value.get(), "unit");
+  series.unit = unitOf(value.get());
   series.value = r.readLeading(value_path, 0, n, width);
   if (has_step) {
     series.step = r.readAll<std::int64_t>(group_path + "/step", H5T_NATIVE_INT64);
@@ -283,7 +335,8 @@ namespace {
 
 template <typename T>
 T readScalar(hid_t file, const std::string& object, hid_t type, T fallback) {
-  if (!h5::exists(file, object)) return fallback;
+  // One value only: H5Dread of a larger dataset into `value` would overrun it.
+  if (!holdsOneValue(file, object)) return fallback;
   Handle set(H5Dopen2(file, object.c_str(), H5P_DEFAULT));
   T value = fallback;
   if (H5Dread(set.get(), type, H5S_ALL, H5S_ALL, H5P_DEFAULT, &value) < 0) return fallback;
@@ -294,7 +347,10 @@ T readScalar(hid_t file, const std::string& object, hid_t type, T fallback) {
 
 std::string Reader::configToml() const {
   h5::QuietErrors quiet;
-  return h5::readScalarString(impl_->file.get(), std::string(path::kParameters) + "/config");
+  // h5::readScalarString reads exactly one string.
+  const std::string object = std::string(path::kParameters) + "/config";
+  if (!holdsOneValue(impl_->file.get(), object)) return {};
+  return h5::readScalarString(impl_->file.get(), object);
 }
 std::uint64_t Reader::seed() const {
   h5::QuietErrors quiet;
@@ -303,7 +359,9 @@ std::uint64_t Reader::seed() const {
 }
 std::string Reader::buildFlags() const {
   h5::QuietErrors quiet;
-  return h5::readScalarString(impl_->file.get(), std::string(path::kParameters) + "/build_flags");
+  const std::string object = std::string(path::kParameters) + "/build_flags";
+  if (!holdsOneValue(impl_->file.get(), object)) return {};
+  return h5::readScalarString(impl_->file.get(), object);
 }
 int Reader::framesPerPeriod() const {
   h5::QuietErrors quiet;

@@ -384,10 +384,10 @@ TEST(AnalyzeCli, BrokenInputsGiveAClearErrorNotACrash) {
                         Case{foreign, "not an H5MD particle trajectory"}}) {
     const CommandResult a =
         shakebox("analyze \"" + c.path + "\" -o \"" + outPath("x.h5") + "\"", "cli_broken");
-    EXPECT_EQ(a.exit_code, 1) << c.path << ": " << a.err;
+    EXPECT_EQ(a.exit_code, 2) << c.path << ": " << a.err;
     EXPECT_NE(a.err.find(c.expect), std::string::npos) << a.err;
     const CommandResult i = shakebox("inspect \"" + c.path + "\"", "cli_broken_inspect");
-    EXPECT_EQ(i.exit_code, 1) << c.path << ": " << i.err;
+    EXPECT_EQ(i.exit_code, 2) << c.path << ": " << i.err;
     EXPECT_NE(i.err.find(c.expect), std::string::npos) << i.err;
   }
 }
@@ -396,12 +396,12 @@ TEST(AnalyzeCli, AskingForAMeasurementTheFileCannotGiveFails) {
   const CommandResult a = shakebox(
       "analyze \"" + risingFile() + "\" -o \"" + outPath("only_ring.h5") + "\" --only ring",
       "cli_only_ring");
-  EXPECT_EQ(a.exit_code, 1);
+  EXPECT_EQ(a.exit_code, 2);
   EXPECT_NE(a.err.find("/particles/all/force"), std::string::npos) << a.err;
   const CommandResult bad = shakebox(
       "analyze \"" + risingFile() + "\" -o \"" + outPath("only_bad.h5") + "\" --only vortex",
       "cli_only_bad");
-  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.err.find("unknown measurement"), std::string::npos) << bad.err;
 }
 

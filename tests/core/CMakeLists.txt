@@ -3,3 +3,10 @@ shakebox_test(core_tests
           config_test.cpp initial_csv_test.cpp
           run_cli_test.cpp energy_audit_test.cpp resume_test.cpp
   LIBS shakebox::core shakebox::traj)
+
+# Bad inputs of every kind through the executable; writes foreign HDF5 files.
+shakebox_test(bad_input_tests
+  SOURCES bad_input_catalogue_test.cpp
+  LIBS shakebox::core ${HDF5_C_LIBRARIES})
+target_include_directories(bad_input_tests SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
+target_compile_definitions(bad_input_tests PRIVATE ${HDF5_DEFINITIONS})
