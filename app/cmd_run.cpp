@@ -13,6 +13,7 @@
 #include "app/progress.h"
 #include "core/config.h"
 #include "core/run.h"
+#include "traj/error.h"
 
 namespace shakebox::app {
 
@@ -73,6 +74,12 @@ void execute(const RunArgs& args) {
   try {
     s = runSimulation(request);
   } catch (const ConfigError& e) {
+    line.finish();
+    std::fprintf(stderr, "shakebox run: error: %s\n", e.what());
+    throw CommandExit{2};
+  } catch (const traj::Error& e) {
+    // An output that cannot be written (or a --from file that cannot be
+    // read) is bad input too.
     line.finish();
     std::fprintf(stderr, "shakebox run: error: %s\n", e.what());
     throw CommandExit{2};

@@ -32,26 +32,29 @@ void NeighborList::configure(const std::vector<double>& radius_cm,
   x_at_build_.clear();
 }
 
-bool NeighborList::needsRebuild(const double* x, const double* y, double frame_dy) const {
+bool NeighborList::needsRebuild(const double* x, const double* y, double frame_dy,
+                                std::size_t begin, std::size_t end) const {
   if (x_at_build_.size() != radius_.size()) return true;
   const double limit2 = 0.25 * skin_cm_ * skin_cm_;
-  for (std::size_t p = 0; p < radius_.size(); ++p) {
+  for (std::size_t p = begin; p < end; ++p) {
     const double dx = x[p] - x_at_build_[p], dy = (y[p] - frame_dy) - y_at_build_[p];
     if (dx * dx + dy * dy > limit2) return true;
   }
   return false;
 }
 
-void NeighborList::addPair(std::uint32_t i, std::uint32_t j, const double* x, const double* y) {
+void NeighborList::addPair(std::uint32_t i, std::uint32_t j, const double* x, const double* y,
+                           std::vector<std::uint32_t>& first,
+                           std::vector<std::uint32_t>& second) const {
   if (fixed_[i] && fixed_[j]) return;
   const double reach = radius_[i] + radius_[j] + skin_cm_;
   const double dx = x[i] - x[j], dy = y[i] - y[j];
   if (dx * dx + dy * dy >= reach * reach) return;
-  first_.push_back(i);
-  second_.push_back(j);
+  first.push_back(i);
+  second.push_back(j);
 }
 
-void NeighborList::build(const double* x, const double* y, double frame_dy) {
+void NeighborList::build(const double* x, const double* y, double frame_dy, int threads) {
   const std::size_t n = radius_.size();
   ++builds_;
   x_at_build_.assign(x, x + n);
@@ -110,18 +113,41 @@ void NeighborList::build(const double* x, const double* y, double frame_dy) {
     for (std::uint32_t p : ordinary_) cell_items_[fill[cell_of_[p]]++] = p;
   }
 
-  // Ordinary–ordinary pairs from the 3x3 block of cells around each particle.
-  for (std::uint32_t i : ordinary_) {
-    const std::size_t c = cell_of_[i];
-    const std::size_t cx = c % nx, cy = c / nx;
-    for (std::size_t yy = cy > 0 ? cy - 1 : 0; yy <= std::min(cy + 1, ny - 1); ++yy)
-      for (std::size_t xx = cx > 0 ? cx - 1 : 0; xx <= std::min(cx + 1, nx - 1); ++xx) {
-        const std::size_t other = yy * nx + xx;
-        for (std::uint32_t k = cell_start_[other]; k < cell_start_[other + 1]; ++k) {
-          const std::uint32_t j = cell_items_[k];
-          if (j > i) addPair(i, j, x, y);
+  // Ordinary–ordinary pairs from the 3x3 block of cells around each
+  // particle. Threads take contiguous runs of i and their pairs are joined in
+  // run order: the list is the one a single thread makes.
+  const int chunks = std::max(1, threads);
+  if (chunk_first_.size() < static_cast<std::size_t>(chunks)) {
+    chunk_first_.resize(chunks);
+    chunk_second_.resize(chunks);
+  }
+  const std::size_t ordinary_count = ordinary_.size();
+#pragma omp parallel for num_threads(chunks) schedule(static, 1) if (chunks > 1)
+  for (int chunk = 0; chunk < chunks; ++chunk) {
+    // One thread writes the list itself; more write runs that are joined.
+    std::vector<std::uint32_t>& out_first = chunks == 1 ? first_ : chunk_first_[chunk];
+    std::vector<std::uint32_t>& out_second = chunks == 1 ? second_ : chunk_second_[chunk];
+    out_first.clear();
+    out_second.clear();
+    const std::size_t lo = ordinary_count * chunk / chunks;
+    const std::size_t hi = ordinary_count * (chunk + 1) / chunks;
+    for (std::size_t a = lo; a < hi; ++a) {
+      const std::uint32_t i = ordinary_[a];
+      const std::size_t c = cell_of_[i];
+      const std::size_t cx = c % nx, cy = c / nx;
+      for (std::size_t yy = cy > 0 ? cy - 1 : 0; yy <= std::min(cy + 1, ny - 1); ++yy)
+        for (std::size_t xx = cx > 0 ? cx - 1 : 0; xx <= std::min(cx + 1, nx - 1); ++xx) {
+          const std::size_t other = yy * nx + xx;
+          for (std::uint32_t k = cell_start_[other]; k < cell_start_[other + 1]; ++k) {
+            const std::uint32_t j = cell_items_[k];
+            if (j > i) addPair(i, j, x, y, out_first, out_second);
+          }
         }
-      }
+    }
+  }
+  for (int chunk = 0; chunk < chunks && chunks > 1; ++chunk) {
+    first_.insert(first_.end(), chunk_first_[chunk].begin(), chunk_first_[chunk].end());
+    second_.insert(second_.end(), chunk_second_[chunk].begin(), chunk_second_[chunk].end());
   }
   // Large particles search every cell within their reach, then each other.
   for (std::uint32_t big : large_) {

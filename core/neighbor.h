@@ -33,8 +33,14 @@ class NeighborList {
   // `frame_dy_cm` is a vertical shift common to all particles (the box
   // offset): distances do not depend on it, so displacements are measured
   // after removing it, and a bed that moves with the box needs no rebuild.
-  bool needsRebuild(const double* x_cm, const double* y_cm, double frame_dy_cm = 0.0) const;
-  void build(const double* x_cm, const double* y_cm, double frame_dy_cm = 0.0);
+  bool needsRebuild(const double* x_cm, const double* y_cm, double frame_dy_cm = 0.0) const {
+    return needsRebuild(x_cm, y_cm, frame_dy_cm, 0, radius_.size());
+  }
+  // The same test for the particles [begin, end) only.
+  bool needsRebuild(const double* x_cm, const double* y_cm, double frame_dy_cm, std::size_t begin,
+                    std::size_t end) const;
+  // `threads` share the pair search; the list is the same for any count.
+  void build(const double* x_cm, const double* y_cm, double frame_dy_cm = 0.0, int threads = 1);
 
   std::size_t pairCount() const { return first_.size(); }
   const std::vector<std::uint32_t>& first() const { return first_; }
@@ -50,7 +56,11 @@ class NeighborList {
 
  private:
   void buildIncidence();
-  void addPair(std::uint32_t i, std::uint32_t j, const double* x, const double* y);
+  void addPair(std::uint32_t i, std::uint32_t j, const double* x, const double* y) {
+    addPair(i, j, x, y, first_, second_);
+  }
+  void addPair(std::uint32_t i, std::uint32_t j, const double* x, const double* y,
+               std::vector<std::uint32_t>& first, std::vector<std::uint32_t>& second) const;
   std::vector<double> radius_;
   std::vector<std::uint8_t> fixed_;
   std::vector<std::uint32_t> ordinary_, large_;
@@ -59,6 +69,7 @@ class NeighborList {
   std::vector<std::uint32_t> cell_start_, cell_items_, cell_of_;
   std::vector<std::uint32_t> first_, second_;
   std::vector<std::uint32_t> incidence_offset_, incidence_;
+  std::vector<std::vector<std::uint32_t>> chunk_first_, chunk_second_;  // per thread
   std::size_t builds_ = 0;
 };
 

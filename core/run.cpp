@@ -52,6 +52,16 @@ struct Schedule {
     // not pushed to the next one by rounding.
     return value >= static_cast<double>(next) * interval * (1.0 - 1e-12) - 1e-12;
   }
+  // After an event at `value`: the first target still ahead. Computed, not
+  // counted up, so that a tiny interval cannot stall the run.
+  void passed(double value) {
+    const double estimate = std::floor((value + 1e-12) / (interval * (1.0 - 1e-12)));
+    if (std::isfinite(estimate) && estimate - 1.0 > static_cast<double>(next + 1))
+      next = static_cast<std::int64_t>(estimate) - 1;
+    else
+      ++next;
+    while (due(value)) ++next;
+  }
 };
 
 void writeFrame(traj::Writer& writer, const Simulation& sim, bool forces,
@@ -444,14 +454,13 @@ RunSummary runSimulation(const RunRequest& request) {
       if (frames.due(driven ? sim.drive().phase_rad(t) : t)) {
         sim.checkState();
         writeFrame(*writer, sim, c.output.forces, buffers);
-        ++frames.next;
         // A fast drive with few steps per frame could owe several frames at
         // once; skip to the next future target instead of writing duplicates.
-        while (frames.due(driven ? sim.drive().phase_rad(t) : t)) ++frames.next;
+        frames.passed(driven ? sim.drive().phase_rad(t) : t);
       }
       if (track.due(t)) {
         writeTrack(*writer, sim, intruder, loop.energy_at_start_erg, buffers[0], buffers[1]);
-        while (track.due(t)) ++track.next;
+        track.passed(t);
       }
       if (sim.stepCount() >= shake_steps) {
         if (checkpoint_interval_s > 0.0) saveState(true);

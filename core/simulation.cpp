@@ -2,6 +2,8 @@
 
 #include "core/fpu.h"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -111,14 +113,22 @@ void Simulation::restore(const SimulationState& s) {
 }
 
 void Simulation::loadCurrent(double t) {
+  loadDynamic(0, dynamic_);
+  loadWalls(t);
+}
+
+void Simulation::loadDynamic(std::size_t begin, std::size_t end) {
   const double inv_dt = 1.0 / options_.dt_s;
-  for (std::size_t p = 0; p < dynamic_; ++p) {
+  for (std::size_t p = begin; p < end; ++p) {
     px_[p] = gx_.r[0][p];
     py_[p] = gy_.r[0][p];
     pvx_[p] = gx_.r[1][p] * inv_dt;
     pvy_[p] = gy_.r[1][p] * inv_dt;
     pw_[p] = ga_.r[1][p] * inv_dt;
   }
+}
+
+void Simulation::loadWalls(double t) {
   const double offset = drive_.offset_cm(t);
   const double velocity = drive_.velocity_cm_per_s(t);
   current_offset_cm_ = offset;
@@ -131,80 +141,145 @@ void Simulation::loadCurrent(double t) {
   }
 }
 
+namespace {
+// Pairs are summed in blocks of this many, block sums then in block order:
+// the same sums on any thread count, without a serial pass over all pairs.
+constexpr std::size_t kPairBlock = 1024;
+}  // namespace
+
 void Simulation::computeForces() {
-  if (neighbors_.needsRebuild(px_.data(), py_.data(), current_offset_cm_)) {
+  const int threads = options_.threads;
+  bool rebuild = false;
+  if (threads > 1) {
+    const double* x = px_.data();
+    const double* y = py_.data();
+    const double dy = current_offset_cm_;
+    const std::size_t n = n_;
+#pragma omp parallel for num_threads(threads) schedule(static) reduction(|| : rebuild)
+    for (std::size_t lo = 0; lo < n; lo += 4096)
+      rebuild = rebuild || neighbors_.needsRebuild(x, y, dy, lo, std::min(n, lo + 4096));
+  } else {
+    rebuild = neighbors_.needsRebuild(px_.data(), py_.data(), current_offset_cm_);
+  }
+  if (rebuild) {
     // A state gone NaN or a grain gone far must stop the run before it
     // reaches the pair search.
     checkState();
-    neighbors_.build(px_.data(), py_.data(), current_offset_cm_);
+    neighbors_.build(px_.data(), py_.data(), current_offset_cm_, threads);
     resizePairArrays();
   }
   const std::size_t pairs = neighbors_.pairCount();
+  const std::size_t blocks = (pairs + kPairBlock - 1) / kPairBlock;
   const std::uint32_t* first = neighbors_.first().data();
   const std::uint32_t* second = neighbors_.second().data();
   const double* radius = system_.radius_cm.data();
   const double* inv_mass = system_.inv_mass_per_g.data();
   const ContactLaw law = options_.law;
   double worst = 0.0;
-  const int threads = options_.threads;
-#pragma omp parallel num_threads(threads) if (threads > 1) reduction(max : worst)
-  {
-    const FlushSubnormals flush_here;  // each thread, so results match any thread count
+  auto evaluate = [&](std::size_t k, double& ratio) {
+    const std::uint32_t i = first[k], j = second[k];
+    const ContactBody bi{px_[i], py_[i], pvx_[i], pvy_[i], pw_[i], radius[i]};
+    const ContactBody bj{px_[j], py_[j], pvx_[j], pvy_[j], pw_[j], radius[j]};
+    const double m_eff = 1.0 / (inv_mass[i] + inv_mass[j]);
+    const ContactForce f = contactForce(law, bi, bj, m_eff);
+    ratio = f.overlap_cm / std::min(radius[i], radius[j]);
+    return f;
+  };
+
+  if (threads <= 1) {
+    // One thread: forces go straight to the particles, in ascending pair
+    // order, which is exactly the order of the gather below; the bytes are
+    // the same as with any number of threads.
+    std::fill(fx_.begin(), fx_.end(), 0.0);
+    std::fill(fy_.begin(), fy_.end(), 0.0);
+    std::fill(torque_.begin(), torque_.end(), 0.0);
+    std::size_t worst_pair = 0;
+    for (std::size_t b = 0; b < blocks; ++b) {
+      double normal = 0.0, shear = 0.0;
+      const std::size_t end = std::min(pairs, (b + 1) * kPairBlock);
+      for (std::size_t k = b * kPairBlock; k < end; ++k) {
+        double ratio;
+        const ContactForce f = evaluate(k, ratio);
+        const std::uint32_t i = first[k], j = second[k];
+        fx_[i] += f.fx_dyn;
+        fy_[i] += f.fy_dyn;
+        torque_[i] += f.torque_i_dyn_cm;
+        fx_[j] -= f.fx_dyn;
+        fy_[j] -= f.fy_dyn;
+        torque_[j] += f.torque_j_dyn_cm;
+        normal += normalDissipation_erg_per_s(law, f);
+        shear += shearDissipation_erg_per_s(f);
+        if (ratio > worst) {
+          worst = ratio;
+          worst_pair = k;
+        }
+      }
+      block_normal_[b] = normal;
+      block_shear_[b] = shear;
+    }
+    worst_pair_ = static_cast<std::uint32_t>(worst_pair);
+  } else {
+#pragma omp parallel num_threads(threads) reduction(max : worst)
+    {
+      const FlushSubnormals flush_here;  // each thread, so results match any thread count
 #pragma omp for schedule(static)
-    for (std::size_t k = 0; k < pairs; ++k) {
-      const std::uint32_t i = first[k], j = second[k];
-      const ContactBody bi{px_[i], py_[i], pvx_[i], pvy_[i], pw_[i], radius[i]};
-      const ContactBody bj{px_[j], py_[j], pvx_[j], pvy_[j], pw_[j], radius[j]};
-      const double m_eff = 1.0 / (inv_mass[i] + inv_mass[j]);
-      const ContactForce f = contactForce(law, bi, bj, m_eff);
-      pair_fx_[k] = f.fx_dyn;
-      pair_fy_[k] = f.fy_dyn;
-      pair_ti_[k] = f.torque_i_dyn_cm;
-      pair_tj_[k] = f.torque_j_dyn_cm;
-      pair_dissipation_normal_[k] = normalDissipation_erg_per_s(law, f);
-      pair_dissipation_shear_[k] = shearDissipation_erg_per_s(f);
-      const double ratio = f.overlap_cm / std::min(radius[i], radius[j]);
-      pair_overlap_[k] = ratio;
-      worst = std::max(worst, ratio);
+      for (std::size_t b = 0; b < blocks; ++b) {
+        double normal = 0.0, shear = 0.0;
+        const std::size_t end = std::min(pairs, (b + 1) * kPairBlock);
+        for (std::size_t k = b * kPairBlock; k < end; ++k) {
+          double ratio;
+          const ContactForce f = evaluate(k, ratio);
+          pair_fx_[k] = f.fx_dyn;
+          pair_fy_[k] = f.fy_dyn;
+          pair_ti_[k] = f.torque_i_dyn_cm;
+          pair_tj_[k] = f.torque_j_dyn_cm;
+          pair_overlap_[k] = ratio;
+          normal += normalDissipation_erg_per_s(law, f);
+          shear += shearDissipation_erg_per_s(f);
+          worst = std::max(worst, ratio);
+        }
+        block_normal_[b] = normal;
+        block_shear_[b] = shear;
+      }
+
+      // Gather in ascending pair order per particle: the same sums whatever
+      // the thread count.
+      const std::uint32_t* offset = neighbors_.incidenceOffset().data();
+      const std::uint32_t* incidence = neighbors_.incidence().data();
+#pragma omp for schedule(static)
+      for (std::size_t p = 0; p < n_; ++p) {
+        double fx = 0.0, fy = 0.0, t = 0.0;
+        for (std::uint32_t e = offset[p]; e < offset[p + 1]; ++e) {
+          const std::uint32_t k = incidence[e] >> 1;
+          if ((incidence[e] & 1u) == 0) {
+            fx += pair_fx_[k];
+            fy += pair_fy_[k];
+            t += pair_ti_[k];
+          } else {
+            fx -= pair_fx_[k];
+            fy -= pair_fy_[k];
+            t += pair_tj_[k];
+          }
+        }
+        fx_[p] = fx;
+        fy_[p] = fy;
+        torque_[p] = t;
+      }
+    }
+    if (worst > options_.max_overlap_ratio) {
+      std::size_t k = 0;
+      while (pair_overlap_[k] != worst) ++k;
+      worst_pair_ = static_cast<std::uint32_t>(k);
     }
   }
   max_overlap_ratio_ = worst;
 
-  // Gather in ascending pair order per particle: the same sums whatever the
-  // thread count.
-  const std::uint32_t* offset = neighbors_.incidenceOffset().data();
-  const std::uint32_t* incidence = neighbors_.incidence().data();
-  const std::size_t n = n_;
-#pragma omp parallel num_threads(threads) if (threads > 1)
-  {
-    const FlushSubnormals flush_here;
-#pragma omp for schedule(static)
-    for (std::size_t p = 0; p < n; ++p) {
-      double fx = 0.0, fy = 0.0, t = 0.0;
-      for (std::uint32_t e = offset[p]; e < offset[p + 1]; ++e) {
-        const std::uint32_t k = incidence[e] >> 1;
-        if ((incidence[e] & 1u) == 0) {
-          fx += pair_fx_[k];
-          fy += pair_fy_[k];
-          t += pair_ti_[k];
-        } else {
-          fx -= pair_fx_[k];
-          fy -= pair_fy_[k];
-          t += pair_tj_[k];
-        }
-      }
-      fx_[p] = fx;
-      fy_[p] = fy;
-      torque_[p] = t;
-    }
-  }
-
-  // Audit powers, summed in a fixed order. The walls move only vertically,
-  // all with the box velocity: their work on the grains is −v_box Σ F_y(wall).
+  // Audit powers. The walls move only vertically, all with the box
+  // velocity: their work on the grains is −v_box Σ F_y(wall).
   double normal = 0.0, shear = 0.0, on_walls_y = 0.0;
-  for (std::size_t k = 0; k < pairs; ++k) {
-    normal += pair_dissipation_normal_[k];
-    shear += pair_dissipation_shear_[k];
+  for (std::size_t b = 0; b < blocks; ++b) {
+    normal += block_normal_[b];
+    shear += block_shear_[b];
   }
   for (std::size_t p = dynamic_; p < n_; ++p) on_walls_y += fy_[p];
   const double v_box = n_ > dynamic_ ? pvy_[dynamic_] : 0.0;
@@ -215,42 +290,81 @@ void Simulation::computeForces() {
 
 void Simulation::resizePairArrays() {
   const std::size_t pairs = neighbors_.pairCount();
-  for (auto* v : {&pair_fx_, &pair_fy_, &pair_ti_, &pair_tj_, &pair_overlap_,
-                  &pair_dissipation_normal_, &pair_dissipation_shear_})
-    if (v->size() < pairs) v->resize(pairs);
+  if (options_.threads > 1)
+    for (auto* v : {&pair_fx_, &pair_fy_, &pair_ti_, &pair_tj_, &pair_overlap_})
+      if (v->size() < pairs) v->resize(pairs);
+  const std::size_t blocks = (pairs + kPairBlock - 1) / kPairBlock;
+  for (auto* v : {&block_normal_, &block_shear_})
+    if (v->size() < blocks) v->resize(blocks);
 }
 
 void Simulation::step() {
   const FlushSubnormals flush;
-  gearPredict(gx_);
-  gearPredict(gy_);
-  gearPredict(ga_);
+  const int threads = options_.threads;
+  const std::size_t dynamic = dynamic_;
+  // Threads take contiguous ranges of the dynamic particles; every operation
+  // here is per particle, so the partition cannot change a result.
+  auto range = [dynamic](int part, int parts, std::size_t& begin, std::size_t& end) {
+    begin = dynamic * static_cast<std::size_t>(part) / static_cast<std::size_t>(parts);
+    end = dynamic * static_cast<std::size_t>(part + 1) / static_cast<std::size_t>(parts);
+  };
   const double t = static_cast<double>(step_ + 1) * options_.dt_s;
-  loadCurrent(t);
-  computeForces();
-  const double g = options_.g_cm_per_s2;
-  const double drag = options_.drag_per_s;
-  for (std::size_t p = 0; p < dynamic_; ++p) {
-    ax_[p] = fx_[p] * system_.inv_mass_per_g[p] - drag * pvx_[p];
-    ay_[p] = fy_[p] * system_.inv_mass_per_g[p] - g - drag * pvy_[p];
-    alpha_[p] = torque_[p] * system_.inv_inertia_per_g_cm2[p] - drag * pw_[p];
+  if (threads > 1) {
+#pragma omp parallel num_threads(threads)
+    {
+      const FlushSubnormals flush_here;
+      std::size_t begin, end;
+      range(omp_get_thread_num(), omp_get_num_threads(), begin, end);
+      gearPredict(gx_, begin, end);
+      gearPredict(gy_, begin, end);
+      gearPredict(ga_, begin, end);
+      loadDynamic(begin, end);
+    }
+  } else {
+    gearPredict(gx_);
+    gearPredict(gy_);
+    gearPredict(ga_);
+    loadDynamic(0, dynamic);
   }
+  loadWalls(t);
+  computeForces();
+  auto accelerateAndCorrect = [&](std::size_t begin, std::size_t end) {
+    const double g = options_.g_cm_per_s2;
+    const double drag = options_.drag_per_s;
+    for (std::size_t p = begin; p < end; ++p) {
+      ax_[p] = fx_[p] * system_.inv_mass_per_g[p] - drag * pvx_[p];
+      ay_[p] = fy_[p] * system_.inv_mass_per_g[p] - g - drag * pvy_[p];
+      alpha_[p] = torque_[p] * system_.inv_inertia_per_g_cm2[p] - drag * pw_[p];
+    }
+    gearCorrect(gx_, ax_.data(), options_.dt_s, options_.gear, begin, end);
+    gearCorrect(gy_, ay_.data(), options_.dt_s, options_.gear, begin, end);
+    gearCorrect(ga_, alpha_.data(), options_.dt_s, options_.gear, begin, end);
+  };
+  // The drag's power (preparation only) from the predicted velocities,
+  // before the corrector changes them.
+  const double drag = options_.drag_per_s;
   double drag_power = 0.0;
   if (drag != 0.0)
-    for (std::size_t p = 0; p < dynamic_; ++p)
+    for (std::size_t p = 0; p < dynamic; ++p)
       drag_power += drag * (system_.mass_g[p] * (pvx_[p] * pvx_[p] + pvy_[p] * pvy_[p]) +
                             pw_[p] * pw_[p] / system_.inv_inertia_per_g_cm2[p]);
   power_[3] = drag_power;
+  if (threads > 1) {
+#pragma omp parallel num_threads(threads)
+    {
+      const FlushSubnormals flush_here;
+      std::size_t begin, end;
+      range(omp_get_thread_num(), omp_get_num_threads(), begin, end);
+      accelerateAndCorrect(begin, end);
+    }
+  } else {
+    accelerateAndCorrect(0, dynamic);
+  }
   accumulateAudit();
-  gearCorrect(gx_, ax_.data(), options_.dt_s, options_.gear);
-  gearCorrect(gy_, ay_.data(), options_.dt_s, options_.gear);
-  gearCorrect(ga_, alpha_.data(), options_.dt_s, options_.gear);
   ++step_;
 
   if (max_overlap_ratio_ > options_.max_overlap_ratio) {
-    std::size_t k = 0;
-    while (pair_overlap_[k] != max_overlap_ratio_) ++k;
-    const std::uint32_t i = neighbors_.first()[k], j = neighbors_.second()[k];
+    const std::uint32_t i = neighbors_.first()[worst_pair_], j = neighbors_.second()[worst_pair_];
     std::ostringstream m;
     m << "runaway overlap at t = " << time_s() << " s (step " << step_ << "): " << describe(i)
       << " and " << describe(j) << " overlap by " << max_overlap_ratio_

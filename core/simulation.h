@@ -111,6 +111,8 @@ class Simulation {
 
  private:
   void loadCurrent(double t_s);
+  void loadDynamic(std::size_t begin, std::size_t end);
+  void loadWalls(double t_s);
   void computeForces();
   void resizePairArrays();
   void accumulateAudit();
@@ -129,7 +131,7 @@ class Simulation {
   std::vector<double> fx_, fy_, torque_;
   std::vector<double> ax_, ay_, alpha_;
   std::vector<double> pair_fx_, pair_fy_, pair_ti_, pair_tj_, pair_overlap_;
-  std::vector<double> pair_dissipation_normal_, pair_dissipation_shear_;
+  std::vector<double> block_normal_, block_shear_;  // dissipation per block of pairs
   std::vector<double> inv_meff_wall_;
   NeighborList neighbors_;
   double current_offset_cm_ = 0.0;  // box offset of the state in px_/py_

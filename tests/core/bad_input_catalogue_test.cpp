@@ -384,7 +384,7 @@ const Made& made() {
 }
 
 TEST(BadInputCatalogue, UnwritableOutputsAreNamed) {
-  const std::string config = writeFile("unwritable.toml", "");
+  const std::string config = writeFile("catalogue_unwritable.toml", "");
   const std::string plain_file = writeFile("plain_file", "x\n");
   // Tests run as root, whom file modes do not stop: a path under a regular
   // file, under /proc, in a folder that does not exist, or a folder itself.
@@ -392,12 +392,7 @@ TEST(BadInputCatalogue, UnwritableOutputsAreNamed) {
                                          "/nonexistent-dir/out", dir()};
   for (const std::string& o : outputs) {
     const std::string h5 = o == dir() ? o : o + ".h5", png = o == dir() ? o : o + ".png";
-    // KNOWN BUG (app/cmd_run.cpp, not in this change): `run` exits with 1, not
-    // 2, when the trajectory cannot be created (traj::Error from the writer
-    // reaches main). Asserted as a failure that names the path until fixed.
-    const CommandResult r = shakebox("run " + config + " -o " + h5 + kTinyRun);
-    EXPECT_NE(r.exit_code, 0) << r.output;
-    EXPECT_NE(r.output.find(h5), std::string::npos) << r.output;
+    expectRefused(shakebox("run " + config + " -o " + h5 + kTinyRun), {h5}, "run -o " + h5);
     expectRefused(shakebox("analyze " + made().trajectory + " -o " + h5 + " -q"), {h5},
                   "analyze -o " + h5);
     expectRefused(shakebox("render snapshot " + made().trajectory + " -o " + png), {png},

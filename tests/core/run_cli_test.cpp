@@ -192,10 +192,22 @@ TEST(RunCommand, MissingConfigFileIsNamed) {
   EXPECT_NE(r.output.find("/nonexistent/config.toml"), std::string::npos) << r.output;
 }
 
+TEST(RunCommand, ATinyTrackIntervalSamplesEveryStepWithoutStalling) {
+  const std::string config =
+      writeFile("tiny_track.toml",
+                std::string(kSmall) + "checkpoint_interval_s = 0\ntrack_interval_s = 1e-12\n");
+  const std::string out = outputDir() + "/tiny_track.h5";
+  const auto r = runCommand(shakebox() + " run " + config + " -o " + out +
+                            " -q --set run.settle_s=0 --set run.duration_s=0.01");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  // 200 steps: one sample at each step and one at t = 0.
+  EXPECT_EQ(traj::Reader(out).observable(traj::path::kKineticEnergy).size(), 201u);
+}
+
 TEST(RunCommand, UnwritableOutputIsNamed) {
   const std::string config = writeFile("unwritable.toml", kSmall);
   const auto r = runCommand(shakebox() + " run " + config + " -o /nonexistent/out.h5");
-  EXPECT_NE(r.exit_code, 0);
+  EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.output.find("/nonexistent/out.h5"), std::string::npos) << r.output;
 }
 
