@@ -1,8 +1,15 @@
-// shakebox bench [--threads N] [--json] [--steps S] [--from settled.h5]
+// shakebox bench [--threads N] [--json] [--steps S] [--from settled.h5] [--grains N]
 // Whole-step throughput on the paper scenario: 950 grains, walls, intruder
-// R1 = 4 cm, f = 2.8 Hz, Δt = 5e-5 s, from a settled packing.
+// R1 = 4 cm, f = 2.8 Hz, Δt = 5e-5 s, from a settled packing. With --grains
+// the settled box is repeated side by side (same layer height, width grown)
+// for the scaling study.
+#include <unistd.h>
+
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <string>
 #include <thread>
 
@@ -19,10 +26,71 @@ namespace {
 struct BenchArgs {
   int threads = 1;
   bool json = false;
-  long steps = 20000;
+  long steps = 0;  // 0: about 2.4e8 particle-steps, at least 100 steps
   std::string from_path;
   double settle_s = 5.0;
+  long grains = 0;  // 0: the paper box itself
 };
+
+double residentBytes() {
+  std::ifstream statm("/proc/self/statm");
+  double pages = 0, resident = 0;
+  statm >> pages >> resident;
+  return resident * static_cast<double>(sysconf(_SC_PAGESIZE));
+}
+
+// The settled box `copies` times side by side: its grains shifted by the
+// box width plus the side walls' thickness (grains poke into the pockets
+// between wall particles), the intruder of the first copy only, one floor
+// under all and side walls at the two ends. Grains that leaned on an inner
+// side wall settle a little further when the run starts; the bed keeps its
+// height.
+System repeatSideBySide(const System& box, int copies, double box_width_cm) {
+  double wall_r = 0.0;
+  for (std::size_t p = box.dynamic; p < box.size(); ++p)
+    wall_r = std::max(wall_r, box.radius_cm[p]);
+  const double width_cm = box_width_cm + 2.0 * wall_r;
+  System s;
+  auto add = [&s, &box](std::size_t p, double x, double y) {
+    s.radius_cm.push_back(box.radius_cm[p]);
+    s.mass_g.push_back(box.mass_g[p]);
+    s.inv_mass_per_g.push_back(box.inv_mass_per_g[p]);
+    s.inv_inertia_per_g_cm2.push_back(box.inv_inertia_per_g_cm2[p]);
+    s.species.push_back(box.species[p]);
+    s.x_cm.push_back(x);
+    s.y_cm.push_back(y);
+    s.vx_cm_per_s.push_back(p < box.dynamic ? box.vx_cm_per_s[p] : 0.0);
+    s.vy_cm_per_s.push_back(p < box.dynamic ? box.vy_cm_per_s[p] : 0.0);
+    s.angle_rad.push_back(0.0);
+    s.omega_rad_per_s.push_back(p < box.dynamic ? box.omega_rad_per_s[p] : 0.0);
+  };
+  const long intruder = box.intruder();
+  for (int c = 0; c < copies; ++c)
+    for (std::size_t p = 0; p < box.dynamic; ++p)
+      if (c == 0 || static_cast<long>(p) != intruder)
+        add(p, box.x_cm[p] + static_cast<double>(c) * width_cm, box.y_cm[p]);
+  s.dynamic = s.size();
+  const double total_cm = static_cast<double>(copies) * width_cm - 2.0 * wall_r;
+  std::size_t floor_model = box.dynamic, side_model = box.dynamic;
+  double top = 0.0;
+  for (std::size_t p = box.dynamic; p < box.size(); ++p) {
+    if (box.y_cm[p] < 0.0) floor_model = p;
+    if (box.x_cm[p] < 0.0 && box.y_cm[p] > 0.0) side_model = p;
+    top = std::max(top, box.y_cm[p]);
+  }
+  const double r = box.radius_cm[floor_model];
+  const auto floor_gaps = static_cast<std::size_t>(std::ceil((total_cm + 2 * r) / (2 * r) - 1e-9));
+  for (std::size_t k = 0; k <= floor_gaps; ++k)
+    add(floor_model,
+        -r + (total_cm + 2 * r) * static_cast<double>(k) / static_cast<double>(floor_gaps), -r);
+  for (std::size_t p = box.dynamic; p < box.size(); ++p)
+    if (box.y_cm[p] > 0.0) add(side_model, box.x_cm[p] < 0.0 ? -r : total_cm + r, box.y_cm[p]);
+  s.container = box.container;
+  s.container.width_cm = total_cm;
+  s.container.x_max_cm = total_cm + 2 * r;
+  (void)top;
+  return s;
+}
 
 void execute(const BenchArgs& args) {
   Config c;  // the paper's defaults
@@ -30,36 +98,69 @@ void execute(const BenchArgs& args) {
   c.box.frequency_hz = 2.8;
   System system = args.from_path.empty() ? buildSystem(c) : systemFromTrajectory(args.from_path, c);
   checkTimeStep(system, c);
-  Simulation sim(system, simulationOptions(c, args.threads));
   // Settle (untimed) with the box at rest, then shake: the timed steps see
   // the contact network of a real packing, not a falling lattice.
-  sim.restartClock(DriveSpec{});
   if (args.from_path.empty()) {
     if (!args.json) std::fprintf(stderr, "shakebox bench: settling (untimed)...\n");
+    Simulation settling(system, simulationOptions(c, args.threads));
+    settling.restartClock(DriveSpec{});
     c.run.settle_s = args.settle_s;
-    settle(sim, c.run, {});
+    settle(settling, c.run, {});
+    std::vector<double> xy, v, w;
+    settling.positions(xy);
+    settling.velocities(v);
+    settling.spins(w);
+    for (std::size_t p = 0; p < system.dynamic; ++p) {
+      system.x_cm[p] = xy[2 * p];
+      system.y_cm[p] = xy[2 * p + 1];
+      system.vx_cm_per_s[p] = v[2 * p];
+      system.vy_cm_per_s[p] = v[2 * p + 1];
+      system.omega_rad_per_s[p] = w[p];
+    }
   }
+  const double memory_before = residentBytes();
+  int copies = 1;
+  if (args.grains > 0) {
+    const std::size_t per_box = system.dynamic - (system.intruder() >= 0 ? 1 : 0);
+    copies = static_cast<int>(std::max<long>(
+        1, std::lround(static_cast<double>(args.grains) / static_cast<double>(per_box))));
+    system = repeatSideBySide(system, copies, c.box.width_cm);
+  }
+  Simulation sim(system, simulationOptions(c, args.threads));
   sim.restartClock(driveSpec(c));
-  for (long k = 0; k < 1000; ++k) sim.step();  // warm-up: caches, pair list capacity
+  const double particles = static_cast<double>(sim.size());
+  const long steps = args.steps > 0 ? args.steps : std::max(100L, std::lround(2.4e8 / particles));
+  const long warm_up = std::min(1000L, std::max(20L, steps / 5));
+  for (long k = 0; k < warm_up; ++k) sim.step();  // caches, pair list capacity
+  const double memory_after = residentBytes();
+  const std::size_t builds_before = sim.neighbors().builds();
   const auto start = std::chrono::steady_clock::now();
-  for (long k = 0; k < args.steps; ++k) sim.step();
+  for (long k = 0; k < steps; ++k) sim.step();
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const double steps_per_s = static_cast<double>(args.steps) / seconds;
-  const double particle_steps_per_s = steps_per_s * static_cast<double>(sim.size());
+  const double steps_per_s = static_cast<double>(steps) / seconds;
+  const double particle_steps_per_s = steps_per_s * particles;
+  const double bytes_per_particle = (memory_after - memory_before) / particles;
+  const std::size_t builds = sim.neighbors().builds() - builds_before;
   if (args.json) {
     std::printf(
         "{\"particle_steps_per_s\": %.6g, \"steps_per_s\": %.6g, \"particles\": %zu, "
-        "\"threads\": %d, \"steps\": %ld, \"seconds\": %.6g, \"neighbor_builds\": %zu, "
+        "\"dynamic\": %zu, \"copies\": %d, \"threads\": %d, \"steps\": %ld, \"seconds\": %.6g, "
+        "\"neighbor_builds\": %zu, \"pairs\": %zu, \"bytes_per_particle\": %.0f, "
         "\"hardware_threads\": %u}\n",
-        particle_steps_per_s, steps_per_s, sim.size(), args.threads, args.steps, seconds,
-        sim.neighbors().builds(), std::thread::hardware_concurrency());
+        particle_steps_per_s, steps_per_s, sim.size(), system.dynamic, copies, args.threads, steps,
+        seconds, builds, sim.neighbors().pairCount(), bytes_per_particle,
+        std::thread::hardware_concurrency());
   } else {
-    std::printf("paper scenario: %zu particles (%zu dynamic, %zu wall), %ld steps on %d thread%s\n",
-                sim.size(), system.dynamic, system.walls(), args.steps, args.threads,
-                args.threads == 1 ? "" : "s");
-    std::printf("  %.3g particle-steps/s   %.0f steps/s   (%.2f s)\n", particle_steps_per_s,
-                steps_per_s, seconds);
+    std::printf(
+        "paper scenario%s: %zu particles (%zu dynamic, %zu wall), %ld steps on %d thread%s\n",
+        copies > 1 ? (", " + std::to_string(copies) + " boxes side by side").c_str() : "",
+        sim.size(), system.dynamic, system.walls(), steps, args.threads,
+        args.threads == 1 ? "" : "s");
+    std::printf(
+        "  %.3g particle-steps/s   %.0f steps/s   (%.2f s; %zu pair-list builds; %.0f bytes "
+        "per particle)\n",
+        particle_steps_per_s, steps_per_s, seconds, builds, bytes_per_particle);
   }
 }
 
@@ -70,10 +171,16 @@ void addBenchCommand(CLI::App& app) {
   auto* cmd = app.add_subcommand("bench", "Measure whole-step throughput on the paper scenario");
   cmd->add_option("--threads", args->threads, "Threads")->check(CLI::Range(1, 1024));
   cmd->add_flag("--json", args->json, "One JSON object on stdout");
-  cmd->add_option("--steps", args->steps, "Timed steps")->check(CLI::Range(1L, 100000000L));
+  cmd->add_option("--steps", args->steps,
+                  "Timed steps (default: about 2.4e8 particle-steps, at least 100)")
+      ->check(CLI::Range(1L, 100000000L));
   cmd->add_option("--from", args->from_path, "Settled packing to start from (skips settling)");
   cmd->add_option("--settle-s", args->settle_s, "Untimed settling before the timed steps, s")
       ->check(CLI::Range(0.0, 100.0));
+  cmd->add_option("--grains", args->grains,
+                  "Repeat the settled box side by side to about this many grains (scaling "
+                  "study: same layer height, width grown)")
+      ->check(CLI::Range(1L, 10000000L));
   cmd->callback([args] { execute(*args); });
 }
 

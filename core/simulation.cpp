@@ -176,6 +176,14 @@ void Simulation::computeForces() {
   const double* inv_mass = system_.inv_mass_per_g.data();
   const ContactLaw law = options_.law;
   double worst = 0.0;
+  // Most listed pairs are within the skin but not touching: they are told
+  // apart before anything else is loaded or divided.
+  auto touching = [&](std::size_t k) {
+    const std::uint32_t i = first[k], j = second[k];
+    const double dx = px_[i] - px_[j], dy = py_[i] - py_[j];
+    const double reach = radius[i] + radius[j];
+    return dx * dx + dy * dy < reach * reach;
+  };
   auto evaluate = [&](std::size_t k, double& ratio) {
     const std::uint32_t i = first[k], j = second[k];
     const ContactBody bi{px_[i], py_[i], pvx_[i], pvy_[i], pw_[i], radius[i]};
@@ -198,6 +206,8 @@ void Simulation::computeForces() {
       double normal = 0.0, shear = 0.0;
       const std::size_t end = std::min(pairs, (b + 1) * kPairBlock);
       for (std::size_t k = b * kPairBlock; k < end; ++k) {
+        // A pair apart adds exact zeros, which change no sum: skipped.
+        if (!touching(k)) continue;
         double ratio;
         const ContactForce f = evaluate(k, ratio);
         const std::uint32_t i = first[k], j = second[k];
@@ -227,6 +237,10 @@ void Simulation::computeForces() {
         double normal = 0.0, shear = 0.0;
         const std::size_t end = std::min(pairs, (b + 1) * kPairBlock);
         for (std::size_t k = b * kPairBlock; k < end; ++k) {
+          if (!touching(k)) {
+            pair_fx_[k] = pair_fy_[k] = pair_ti_[k] = pair_tj_[k] = pair_overlap_[k] = 0.0;
+            continue;
+          }
           double ratio;
           const ContactForce f = evaluate(k, ratio);
           pair_fx_[k] = f.fx_dyn;
