@@ -29,7 +29,8 @@ struct BenchArgs {
   long steps = 0;  // 0: about 2.4e8 particle-steps, at least 100 steps
   std::string from_path;
   double settle_s = 5.0;
-  long grains = 0;  // 0: the paper box itself
+  long grains = 0;       // 0: the paper box itself
+  double skin_cm = 0.0;  // 0: the engine's default
 };
 
 double residentBytes() {
@@ -96,6 +97,9 @@ void execute(const BenchArgs& args) {
   Config c;  // the paper's defaults
   c.intruder.radius_cm = 4.0;
   c.box.frequency_hz = 2.8;
+  // As the figure recipes (figures/recipes/base.toml): the paper's soft bed
+  // lands on the floor with overlaps near 0.5 R at this frequency.
+  c.run.max_overlap_ratio = 0.9;
   System system = args.from_path.empty() ? buildSystem(c) : systemFromTrajectory(args.from_path, c);
   checkTimeStep(system, c);
   // Settle (untimed) with the box at rest, then shake: the timed steps see
@@ -126,7 +130,9 @@ void execute(const BenchArgs& args) {
         1, std::lround(static_cast<double>(args.grains) / static_cast<double>(per_box))));
     system = repeatSideBySide(system, copies, c.box.width_cm);
   }
-  Simulation sim(system, simulationOptions(c, args.threads));
+  SimulationOptions options = simulationOptions(c, args.threads);
+  if (args.skin_cm > 0.0) options.skin_cm = args.skin_cm;
+  Simulation sim(system, options);
   sim.restartClock(driveSpec(c));
   const double particles = static_cast<double>(sim.size());
   const long steps = args.steps > 0 ? args.steps : std::max(100L, std::lround(2.4e8 / particles));
@@ -181,6 +187,9 @@ void addBenchCommand(CLI::App& app) {
                   "Repeat the settled box side by side to about this many grains (scaling "
                   "study: same layer height, width grown)")
       ->check(CLI::Range(1L, 10000000L));
+  cmd->add_option("--skin-cm", args->skin_cm,
+                  "Pair-list skin for the timed steps (default: the engine's, 0.4 cm)")
+      ->check(CLI::Range(0.01, 10.0));
   cmd->callback([args] { execute(*args); });
 }
 

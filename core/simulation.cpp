@@ -238,16 +238,12 @@ void Simulation::computeForces() {
         const std::size_t end = std::min(pairs, (b + 1) * kPairBlock);
         for (std::size_t k = b * kPairBlock; k < end; ++k) {
           if (!touching(k)) {
-            pair_fx_[k] = pair_fy_[k] = pair_ti_[k] = pair_tj_[k] = pair_overlap_[k] = 0.0;
+            pair_force_[k] = PairForce{};
             continue;
           }
           double ratio;
           const ContactForce f = evaluate(k, ratio);
-          pair_fx_[k] = f.fx_dyn;
-          pair_fy_[k] = f.fy_dyn;
-          pair_ti_[k] = f.torque_i_dyn_cm;
-          pair_tj_[k] = f.torque_j_dyn_cm;
-          pair_overlap_[k] = ratio;
+          pair_force_[k] = PairForce{f.fx_dyn, f.fy_dyn, f.torque_i_dyn_cm, f.torque_j_dyn_cm};
           normal += normalDissipation_erg_per_s(law, f);
           shear += shearDissipation_erg_per_s(f);
           worst = std::max(worst, ratio);
@@ -264,15 +260,15 @@ void Simulation::computeForces() {
       for (std::size_t p = 0; p < n_; ++p) {
         double fx = 0.0, fy = 0.0, t = 0.0;
         for (std::uint32_t e = offset[p]; e < offset[p + 1]; ++e) {
-          const std::uint32_t k = incidence[e] >> 1;
+          const PairForce& f = pair_force_[incidence[e] >> 1];
           if ((incidence[e] & 1u) == 0) {
-            fx += pair_fx_[k];
-            fy += pair_fy_[k];
-            t += pair_ti_[k];
+            fx += f.fx;
+            fy += f.fy;
+            t += f.torque_i;
           } else {
-            fx -= pair_fx_[k];
-            fy -= pair_fy_[k];
-            t += pair_tj_[k];
+            fx -= f.fx;
+            fy -= f.fy;
+            t += f.torque_j;
           }
         }
         fx_[p] = fx;
@@ -281,8 +277,14 @@ void Simulation::computeForces() {
       }
     }
     if (worst > options_.max_overlap_ratio) {
+      // The first pair at the worst overlap, as one thread finds it.
       std::size_t k = 0;
-      while (pair_overlap_[k] != worst) ++k;
+      for (; k < pairs; ++k) {
+        if (!touching(k)) continue;
+        double ratio;
+        evaluate(k, ratio);
+        if (ratio == worst) break;
+      }
       worst_pair_ = static_cast<std::uint32_t>(k);
     }
   }
@@ -305,8 +307,7 @@ void Simulation::computeForces() {
 void Simulation::resizePairArrays() {
   const std::size_t pairs = neighbors_.pairCount();
   if (options_.threads > 1)
-    for (auto* v : {&pair_fx_, &pair_fy_, &pair_ti_, &pair_tj_, &pair_overlap_})
-      if (v->size() < pairs) v->resize(pairs);
+    if (pair_force_.size() < pairs) pair_force_.resize(pairs);
   const std::size_t blocks = (pairs + kPairBlock - 1) / kPairBlock;
   for (auto* v : {&block_normal_, &block_shear_})
     if (v->size() < blocks) v->resize(blocks);

@@ -130,7 +130,12 @@ class Simulation {
   std::vector<double> px_, py_, pvx_, pvy_, pw_;
   std::vector<double> fx_, fy_, torque_;
   std::vector<double> ax_, ay_, alpha_;
-  std::vector<double> pair_fx_, pair_fy_, pair_ti_, pair_tj_, pair_overlap_;
+  // With threads: each pair's force on its first particle and both torques,
+  // side by side so that the gather reads one cache line per pair.
+  struct PairForce {
+    double fx = 0.0, fy = 0.0, torque_i = 0.0, torque_j = 0.0;
+  };
+  std::vector<PairForce> pair_force_;
   std::vector<double> block_normal_, block_shear_;  // dissipation per block of pairs
   std::vector<double> inv_meff_wall_;
   NeighborList neighbors_;
