@@ -9,7 +9,7 @@ namespace shakebox {
 
 namespace {
 
-constexpr std::int64_t kFormat = 1;
+constexpr std::int64_t kFormat = 2;
 
 std::vector<std::int64_t> widen(const std::vector<std::uint32_t>& v) {
   return {v.begin(), v.end()};
@@ -77,6 +77,7 @@ void saveCheckpoint(const std::string& path, const Checkpoint& c) {
   putGear(r, "gear_x", m.gear_x);
   putGear(r, "gear_y", m.gear_y);
   putGear(r, "gear_angle", m.gear_angle);
+  putGear(r, "corrected", m.corrected);
   r.put("pairs_x_at_build", m.neighbors.x_at_build);
   r.put("pairs_y_at_build", m.neighbors.y_at_build);
   r.put("pairs_first", widen(m.neighbors.first));
@@ -143,6 +144,7 @@ Checkpoint loadCheckpoint(const std::string& path) {
   getGear(r, "gear_x", m.gear_x);
   getGear(r, "gear_y", m.gear_y);
   getGear(r, "gear_angle", m.gear_angle);
+  getGear(r, "corrected", m.corrected);
   m.neighbors.x_at_build = r.doubles("pairs_x_at_build");
   m.neighbors.y_at_build = r.doubles("pairs_y_at_build");
   m.neighbors.first = narrow<std::uint32_t>(r.ints("pairs_first"), path, "pairs_first");

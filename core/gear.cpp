@@ -34,7 +34,59 @@ void correct(double* __restrict r0, double* __restrict r1, double* __restrict r2
   }
 }
 
+// The corrector of one step from the forces, then the predictor of the next,
+// in one pass over memory, with the arithmetic of correct() and predict().
+// `rate` holds the predicted rate (for the drag) and receives the next one.
+template <bool kValue>
+void correctThenPredict(double* __restrict r0, double* __restrict r1, double* __restrict r2,
+                        double* __restrict r3, double* __restrict r4, double* __restrict r5,
+                        const double* __restrict force, const double* __restrict inv_mass, double g,
+                        double drag, double half_dt2, const double* c, double inv_dt,
+                        double* __restrict rate, double* __restrict corrected_value,
+                        double* __restrict corrected_rate, double* __restrict predicted_value,
+                        std::size_t n) {
+  const double c0 = c[0], c1 = c[1], c2 = c[2], c3 = c[3], c4 = c[4], c5 = c[5];
+  for (std::size_t i = 0; i < n; ++i) {
+    const double a = force[i] * inv_mass[i] - g - drag * rate[i];
+    const double delta = half_dt2 * a - r2[i];
+    const double x0 = r0[i] + c0 * delta, x1 = r1[i] + c1 * delta, x2 = r2[i] + c2 * delta,
+                 x3 = r3[i] + c3 * delta, x4 = r4[i] + c4 * delta, x5 = r5[i] + c5 * delta;
+    corrected_value[i] = x0;
+    corrected_rate[i] = x1 * inv_dt;
+    const double p0 = x0 + (x1 + x2 + x3 + x4 + x5);
+    const double p1 = x1 + (2.0 * x2 + 3.0 * x3 + 4.0 * x4 + 5.0 * x5);
+    r0[i] = p0;
+    r1[i] = p1;
+    r2[i] = x2 + (3.0 * x3 + 6.0 * x4 + 10.0 * x5);
+    r3[i] = x3 + (4.0 * x4 + 10.0 * x5);
+    r4[i] = x4 + 5.0 * x5;
+    r5[i] = x5;
+    if constexpr (kValue) predicted_value[i] = p0;
+    rate[i] = p1 * inv_dt;
+  }
+}
+
 }  // namespace
+
+void gearCorrectThenPredict(GearState& s, const GearForcing& in, double dt_s,
+                            const GearCoefficients& coefficients, std::size_t begin,
+                            std::size_t end) {
+  if (end <= begin) return;
+  double* const r[6] = {s.r[0].data() + begin, s.r[1].data() + begin, s.r[2].data() + begin,
+                        s.r[3].data() + begin, s.r[4].data() + begin, s.r[5].data() + begin};
+  const double half_dt2 = 0.5 * dt_s * dt_s, inv_dt = 1.0 / dt_s;
+  const double* c = coefficients.c.data();
+  if (in.predicted_value != nullptr)
+    correctThenPredict<true>(r[0], r[1], r[2], r[3], r[4], r[5], in.force + begin,
+                             in.inv_mass + begin, in.g, in.drag, half_dt2, c, inv_dt,
+                             in.rate + begin, in.corrected_value + begin, in.corrected_rate + begin,
+                             in.predicted_value + begin, end - begin);
+  else
+    correctThenPredict<false>(r[0], r[1], r[2], r[3], r[4], r[5], in.force + begin,
+                              in.inv_mass + begin, in.g, in.drag, half_dt2, c, inv_dt,
+                              in.rate + begin, in.corrected_value + begin,
+                              in.corrected_rate + begin, nullptr, end - begin);
+}
 
 void gearPredict(GearState& s, std::size_t begin, std::size_t end) {
   if (end <= begin) return;
@@ -46,8 +98,8 @@ void gearCorrect(GearState& s, const double* acceleration, double dt_s,
                  const GearCoefficients& coefficients, std::size_t begin, std::size_t end) {
   if (end <= begin) return;
   correct(s.r[0].data() + begin, s.r[1].data() + begin, s.r[2].data() + begin,
-          s.r[3].data() + begin, s.r[4].data() + begin, s.r[5].data() + begin,
-          acceleration + begin, 0.5 * dt_s * dt_s, coefficients.c.data(), end - begin);
+          s.r[3].data() + begin, s.r[4].data() + begin, s.r[5].data() + begin, acceleration + begin,
+          0.5 * dt_s * dt_s, coefficients.c.data(), end - begin);
 }
 
 }  // namespace shakebox

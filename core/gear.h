@@ -43,4 +43,22 @@ inline void gearCorrect(GearState& s, const double* acceleration, double dt_s,
   gearCorrect(s, acceleration, dt_s, coefficients, 0, s.size());
 }
 
+// The engine's step in one pass over memory, with the arithmetic of
+// gearCorrect then gearPredict (so the same bytes): corrects with
+// a = force·inv_mass − g − drag·rate, copies the corrected value r_0 and rate
+// r_1/Δt out, predicts the next step and copies its value (unless
+// predicted_value is null) and rate out, the rate into `rate`.
+struct GearForcing {
+  const double* force;
+  const double* inv_mass;
+  double g = 0.0, drag = 0.0;
+  double* rate;  // in: the predicted rate of this step; out: of the next
+  double* corrected_value;
+  double* corrected_rate;
+  double* predicted_value;
+};
+void gearCorrectThenPredict(GearState& s, const GearForcing& forcing, double dt_s,
+                            const GearCoefficients& coefficients, std::size_t begin,
+                            std::size_t end);
+
 }  // namespace shakebox

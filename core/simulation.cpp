@@ -40,11 +40,21 @@ Simulation::Simulation(const System& system, const SimulationOptions& options)
     ga_.r[1][p] = system_.omega_rad_per_s[p] * dt;
   }
   for (auto* v : {&px_, &py_, &pvx_, &pvy_, &pw_, &fx_, &fy_, &torque_}) v->assign(n_, 0.0);
-  for (auto* v : {&ax_, &ay_, &alpha_}) v->assign(dynamic_, 0.0);
   std::vector<std::uint8_t> fixed(n_, 0);
   for (std::size_t p = dynamic_; p < n_; ++p) fixed[p] = 1;
   neighbors_.configure(system_.radius_cm, fixed, options_.skin_cm);
 
+  // Between steps the Gear values are already predicted for the next step
+  // (see step()); the corrected state is kept aside for the observers.
+  for (auto* v : {&cx_, &cy_, &ca_, &cvx_, &cvy_, &cw_}) v->assign(dynamic_, 0.0);
+  for (std::size_t p = 0; p < dynamic_; ++p) {
+    cx_[p] = gx_.r[0][p];
+    cy_[p] = gy_.r[0][p];
+    ca_[p] = ga_.r[0][p];
+    cvx_[p] = gx_.r[1][p] * (1.0 / dt);
+    cvy_[p] = gy_.r[1][p] * (1.0 / dt);
+    cw_[p] = ga_.r[1][p] * (1.0 / dt);
+  }
   // Start the Gear history from the real accelerations, so that the first
   // steps carry no artificial kick.
   const FlushSubnormals flush;
@@ -55,6 +65,10 @@ Simulation::Simulation(const System& system, const SimulationOptions& options)
     gy_.r[2][p] = 0.5 * dt * dt * (fy_[p] * system_.inv_mass_per_g[p] - options_.g_cm_per_s2);
     ga_.r[2][p] = 0.5 * dt * dt * torque_[p] * system_.inv_inertia_per_g_cm2[p];
   }
+  gearPredict(gx_);
+  gearPredict(gy_);
+  gearPredict(ga_);
+  loadDynamic(0, dynamic_);
 }
 
 void Simulation::restartClock(const DriveSpec& drive) {
@@ -86,6 +100,7 @@ SimulationState Simulation::state() const {
   s.gear_x = gx_.r;
   s.gear_y = gy_.r;
   s.gear_angle = ga_.r;
+  s.corrected = {cx_, cy_, ca_, cvx_, cvy_, cw_};
   s.neighbors = neighbors_.state();
   s.audit = audit_;
   s.last_power = last_power_;
@@ -104,9 +119,19 @@ void Simulation::restore(const SimulationState& s) {
   options_.drive = s.drive;
   drive_ = Drive(s.drive);
   options_.drag_per_s = s.drag_per_s;
+  for (const auto& v : s.corrected)
+    if (v.size() != dynamic_)
+      throw std::invalid_argument("Simulation::restore: state of another system");
   gx_.r = s.gear_x;
   gy_.r = s.gear_y;
   ga_.r = s.gear_angle;
+  cx_ = s.corrected[0];
+  cy_ = s.corrected[1];
+  ca_ = s.corrected[2];
+  cvx_ = s.corrected[3];
+  cvy_ = s.corrected[4];
+  cw_ = s.corrected[5];
+  loadDynamic(0, dynamic_);
   audit_ = s.audit;
   last_power_ = s.last_power;
   have_last_power_ = s.have_last_power;
@@ -317,44 +342,10 @@ void Simulation::step() {
   const FlushSubnormals flush;
   const int threads = options_.threads;
   const std::size_t dynamic = dynamic_;
-  // Threads take contiguous ranges of the dynamic particles; every operation
-  // here is per particle, so the partition cannot change a result.
-  auto range = [dynamic](int part, int parts, std::size_t& begin, std::size_t& end) {
-    begin = dynamic * static_cast<std::size_t>(part) / static_cast<std::size_t>(parts);
-    end = dynamic * static_cast<std::size_t>(part + 1) / static_cast<std::size_t>(parts);
-  };
-  const double t = static_cast<double>(step_ + 1) * options_.dt_s;
-  if (threads > 1) {
-#pragma omp parallel num_threads(threads)
-    {
-      const FlushSubnormals flush_here;
-      std::size_t begin, end;
-      range(omp_get_thread_num(), omp_get_num_threads(), begin, end);
-      gearPredict(gx_, begin, end);
-      gearPredict(gy_, begin, end);
-      gearPredict(ga_, begin, end);
-      loadDynamic(begin, end);
-    }
-  } else {
-    gearPredict(gx_);
-    gearPredict(gy_);
-    gearPredict(ga_);
-    loadDynamic(0, dynamic);
-  }
-  loadWalls(t);
+  // The dynamic particles' predicted state is in place (from the previous
+  // step, the constructor or restore()): walls, then forces.
+  loadWalls(static_cast<double>(step_ + 1) * options_.dt_s);
   computeForces();
-  auto accelerateAndCorrect = [&](std::size_t begin, std::size_t end) {
-    const double g = options_.g_cm_per_s2;
-    const double drag = options_.drag_per_s;
-    for (std::size_t p = begin; p < end; ++p) {
-      ax_[p] = fx_[p] * system_.inv_mass_per_g[p] - drag * pvx_[p];
-      ay_[p] = fy_[p] * system_.inv_mass_per_g[p] - g - drag * pvy_[p];
-      alpha_[p] = torque_[p] * system_.inv_inertia_per_g_cm2[p] - drag * pw_[p];
-    }
-    gearCorrect(gx_, ax_.data(), options_.dt_s, options_.gear, begin, end);
-    gearCorrect(gy_, ay_.data(), options_.dt_s, options_.gear, begin, end);
-    gearCorrect(ga_, alpha_.data(), options_.dt_s, options_.gear, begin, end);
-  };
   // The drag's power (preparation only) from the predicted velocities,
   // before the corrector changes them.
   const double drag = options_.drag_per_s;
@@ -364,16 +355,34 @@ void Simulation::step() {
       drag_power += drag * (system_.mass_g[p] * (pvx_[p] * pvx_[p] + pvy_[p] * pvy_[p]) +
                             pw_[p] * pw_[p] / system_.inv_inertia_per_g_cm2[p]);
   power_[3] = drag_power;
+  // Corrector of this step and predictor of the next in one pass over
+  // memory; every operation is per particle, so the ranges threads take
+  // change nothing.
+  auto correctAndPredict = [&](std::size_t begin, std::size_t end) {
+    const double g = options_.g_cm_per_s2, dt = options_.dt_s;
+    const double* inv_mass = system_.inv_mass_per_g.data();
+    const GearCoefficients& k = options_.gear;
+    gearCorrectThenPredict(
+        gx_, {fx_.data(), inv_mass, 0.0, drag, pvx_.data(), cx_.data(), cvx_.data(), px_.data()},
+        dt, k, begin, end);
+    gearCorrectThenPredict(
+        gy_, {fy_.data(), inv_mass, g, drag, pvy_.data(), cy_.data(), cvy_.data(), py_.data()}, dt,
+        k, begin, end);
+    gearCorrectThenPredict(ga_,
+                           {torque_.data(), system_.inv_inertia_per_g_cm2.data(), 0.0, drag,
+                            pw_.data(), ca_.data(), cw_.data(), nullptr},
+                           dt, k, begin, end);
+  };
   if (threads > 1) {
 #pragma omp parallel num_threads(threads)
     {
       const FlushSubnormals flush_here;
-      std::size_t begin, end;
-      range(omp_get_thread_num(), omp_get_num_threads(), begin, end);
-      accelerateAndCorrect(begin, end);
+      const auto part = static_cast<std::size_t>(omp_get_thread_num());
+      const auto parts = static_cast<std::size_t>(omp_get_num_threads());
+      correctAndPredict(dynamic * part / parts, dynamic * (part + 1) / parts);
     }
   } else {
-    accelerateAndCorrect(0, dynamic);
+    correctAndPredict(0, dynamic);
   }
   accumulateAudit();
   ++step_;
@@ -395,8 +404,8 @@ void Simulation::step() {
 std::string Simulation::describe(std::size_t p) const {
   std::ostringstream m;
   const double offset = drive_.offset_cm(time_s());
-  const double x = p < dynamic_ ? gx_.r[0][p] : system_.x_cm[p];
-  const double y = p < dynamic_ ? gy_.r[0][p] - offset : system_.y_cm[p];
+  const double x = p < dynamic_ ? cx_[p] : system_.x_cm[p];
+  const double y = p < dynamic_ ? cy_[p] - offset : system_.y_cm[p];
   m << speciesName(system_.species[p]) << " id " << p << " (R = " << system_.radius_cm[p]
     << " cm) at (" << x << ", " << y << ") cm in the box frame";
   return m.str();
@@ -406,9 +415,9 @@ void Simulation::checkState() const {
   const double offset = drive_.offset_cm(time_s());
   const Container& box = system_.container;
   for (std::size_t p = 0; p < dynamic_; ++p) {
-    const double x = gx_.r[0][p], y = gy_.r[0][p] - offset;
-    if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(gx_.r[1][p]) ||
-        !std::isfinite(gy_.r[1][p]) || !std::isfinite(ga_.r[1][p])) {
+    const double x = cx_[p], y = cy_[p] - offset;
+    if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(cvx_[p]) ||
+        !std::isfinite(cvy_[p]) || !std::isfinite(cw_[p])) {
       std::ostringstream m;
       m << "the state became NaN or infinite at t = " << time_s() << " s (step " << step_
         << "), first at " << speciesName(system_.species[p]) << " id " << p;
@@ -427,8 +436,8 @@ void Simulation::positions(std::vector<double>& xy) const {
   xy.resize(2 * n_);
   const double offset = drive_.offset_cm(time_s());
   for (std::size_t p = 0; p < dynamic_; ++p) {
-    xy[2 * p] = gx_.r[0][p];
-    xy[2 * p + 1] = gy_.r[0][p];
+    xy[2 * p] = cx_[p];
+    xy[2 * p + 1] = cy_[p];
   }
   for (std::size_t p = dynamic_; p < n_; ++p) {
     xy[2 * p] = system_.x_cm[p];
@@ -438,11 +447,10 @@ void Simulation::positions(std::vector<double>& xy) const {
 
 void Simulation::velocities(std::vector<double>& xy) const {
   xy.resize(2 * n_);
-  const double inv_dt = 1.0 / options_.dt_s;
   const double velocity = drive_.velocity_cm_per_s(time_s());
   for (std::size_t p = 0; p < dynamic_; ++p) {
-    xy[2 * p] = gx_.r[1][p] * inv_dt;
-    xy[2 * p + 1] = gy_.r[1][p] * inv_dt;
+    xy[2 * p] = cvx_[p];
+    xy[2 * p + 1] = cvy_[p];
   }
   for (std::size_t p = dynamic_; p < n_; ++p) {
     xy[2 * p] = 0.0;
@@ -452,13 +460,12 @@ void Simulation::velocities(std::vector<double>& xy) const {
 
 void Simulation::angles(std::vector<double>& out) const {
   out.assign(n_, 0.0);
-  for (std::size_t p = 0; p < dynamic_; ++p) out[p] = ga_.r[0][p];
+  for (std::size_t p = 0; p < dynamic_; ++p) out[p] = ca_[p];
 }
 
 void Simulation::spins(std::vector<double>& out) const {
   out.assign(n_, 0.0);
-  const double inv_dt = 1.0 / options_.dt_s;
-  for (std::size_t p = 0; p < dynamic_; ++p) out[p] = ga_.r[1][p] * inv_dt;
+  for (std::size_t p = 0; p < dynamic_; ++p) out[p] = cw_[p];
 }
 
 void Simulation::contactForces(std::vector<double>& xy) const {
@@ -478,14 +485,13 @@ double Simulation::meanKineticEnergyPerDynamic_erg() const {
 }
 
 void Simulation::addBodyEnergies(Energies& e) const {
-  const double inv_dt = 1.0 / options_.dt_s;
   double rotational = 0.0;
   for (std::size_t p = 0; p < dynamic_; ++p) {
-    const double vx = gx_.r[1][p] * inv_dt, vy = gy_.r[1][p] * inv_dt, w = ga_.r[1][p] * inv_dt;
+    const double vx = cvx_[p], vy = cvy_[p], w = cw_[p];
     const double m = system_.mass_g[p];
     e.kinetic_translational_erg += 0.5 * m * (vx * vx + vy * vy);
     rotational += w * w / system_.inv_inertia_per_g_cm2[p];
-    e.potential_gravitational_erg += m * options_.g_cm_per_s2 * gy_.r[0][p];
+    e.potential_gravitational_erg += m * options_.g_cm_per_s2 * cy_[p];
   }
   e.kinetic_rotational_erg += 0.5 * rotational;
 }
@@ -497,8 +503,8 @@ Energies Simulation::energies() const {
   const double offset = drive_.offset_cm(time_s());
   auto at = [&](std::uint32_t p, double& x, double& y) {
     if (p < dynamic_) {
-      x = gx_.r[0][p];
-      y = gy_.r[0][p];
+      x = cx_[p];
+      y = cy_[p];
     } else {
       x = system_.x_cm[p];
       y = system_.y_cm[p] + offset;

@@ -63,7 +63,10 @@ struct SimulationState {
   std::int64_t step = 0;
   DriveSpec drive;
   double drag_per_s = 0.0;
+  // Predicted for the next step, as they are between steps.
   std::array<std::vector<double>, 6> gear_x, gear_y, gear_angle;
+  // Corrected x, y, angle, vx, vy, spin of the last step.
+  std::array<std::vector<double>, 6> corrected;
   NeighborList::State neighbors;
   EnergyAudit audit;
   std::array<double, 4> last_power{};  // wall, normal, shear, drag at the last force evaluation
@@ -125,11 +128,13 @@ class Simulation {
   Drive drive_;
   std::int64_t step_ = 0;
   std::size_t n_ = 0, dynamic_ = 0;
+  // Between steps: Gear values predicted for the next step; the corrected
+  // state of the last one (value and rate) in cx_ … cw_.
   GearState gx_, gy_, ga_;
+  std::vector<double> cx_, cy_, ca_, cvx_, cvy_, cw_;
   // Current (predicted) state of all particles for the force evaluation.
   std::vector<double> px_, py_, pvx_, pvy_, pw_;
   std::vector<double> fx_, fy_, torque_;
-  std::vector<double> ax_, ay_, alpha_;
   // With threads: each pair's force on its first particle and both torques,
   // side by side so that the gather reads one cache line per pair.
   struct PairForce {
