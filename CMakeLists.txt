@@ -54,19 +54,23 @@ find_package(PNG REQUIRED)
 find_package(Freetype REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 
-# The git version is baked into trajectories (/h5md/creator) and reports.
-execute_process(COMMAND git describe --always --dirty --tags
-                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE SHAKEBOX_GIT_VERSION OUTPUT_STRIP_TRAILING_WHITESPACE
-                ERROR_QUIET)
-if(NOT SHAKEBOX_GIT_VERSION)
-  set(SHAKEBOX_GIT_VERSION "unknown")
-endif()
+# The git version is baked into trajectories (/h5md/creator) and reports;
+# it is read again at every build, not only when CMake configures.
 set(SHAKEBOX_BUILD_FLAGS "${CMAKE_BUILD_TYPE} ${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION} sanitize=${SHAKEBOX_SANITIZE}")
-configure_file(cmake/version.h.in ${CMAKE_BINARY_DIR}/generated/shakebox/version.h @ONLY)
+set(SHAKEBOX_VERSION_HEADER ${CMAKE_BINARY_DIR}/generated/shakebox/version.h)
+set(SHAKEBOX_VERSION_ARGS -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DOUTPUT=${SHAKEBOX_VERSION_HEADER}
+    -DPROJECT_VERSION=${PROJECT_VERSION} "-DSHAKEBOX_BUILD_FLAGS=${SHAKEBOX_BUILD_FLAGS}")
+execute_process(COMMAND ${CMAKE_COMMAND} ${SHAKEBOX_VERSION_ARGS} -P
+                ${CMAKE_SOURCE_DIR}/cmake/git_version.cmake)
+add_custom_target(shakebox_git_version
+                  COMMAND ${CMAKE_COMMAND} ${SHAKEBOX_VERSION_ARGS} -P
+                          ${CMAKE_SOURCE_DIR}/cmake/git_version.cmake
+                  BYPRODUCTS ${SHAKEBOX_VERSION_HEADER}
+                  COMMENT "shakebox: git version" VERBATIM)
 add_library(shakebox_version INTERFACE)
 target_include_directories(shakebox_version INTERFACE ${CMAKE_BINARY_DIR}/generated)
 add_library(shakebox::version ALIAS shakebox_version)
+add_dependencies(shakebox_version shakebox_git_version)
 
 add_subdirectory(traj)
 add_subdirectory(core)
