@@ -10,6 +10,7 @@
 // this file.
 #include <gtest/gtest.h>
 #include <hdf5.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
@@ -31,7 +32,8 @@ using testing::runCommand;
 
 std::string dir() {
   static const std::string d = [] {
-    const std::string p = testing::outputDir() + "/bad_input";
+    // One folder per process: ctest runs the tests in parallel processes.
+    const std::string p = testing::outputDir() + "/bad_input-" + std::to_string(::getpid());
     fs::create_directories(p);
     return p;
   }();

@@ -2,6 +2,7 @@
 // at its k-th contact, and a settled bed rests with its whole weight on the
 // walls and no shear force on them.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
@@ -60,7 +61,10 @@ class SettledBed : public ::testing::Test {
     // Box at rest: frame 0 is the settled state itself (with a drive, the
     // walls of frame 0 already move up at 2πfA, the start of the shaking).
     c.box.amplitude_cm = 0.0;
-    path_ = std::string(SHAKEBOX_TEST_OUTPUT_DIR) + "/settled_bed.h5";
+    // One file per process: ctest runs these tests in parallel processes,
+    // each of which makes the bed.
+    path_ = std::string(SHAKEBOX_TEST_OUTPUT_DIR) + "/settled_bed-" + std::to_string(::getpid()) +
+            ".h5";
     RunRequest request;
     request.config = c;
     request.output_path = path_;
