@@ -110,17 +110,7 @@ void execute(const BenchArgs& args) {
     settling.restartClock(DriveSpec{});
     c.run.settle_s = args.settle_s;
     settle(settling, c.run, {});
-    std::vector<double> xy, v, w;
-    settling.positions(xy);
-    settling.velocities(v);
-    settling.spins(w);
-    for (std::size_t p = 0; p < system.dynamic; ++p) {
-      system.x_cm[p] = xy[2 * p];
-      system.y_cm[p] = xy[2 * p + 1];
-      system.vx_cm_per_s[p] = v[2 * p];
-      system.vy_cm_per_s[p] = v[2 * p + 1];
-      system.omega_rad_per_s[p] = w[p];
-    }
+    system = settling.currentSystem();
   }
   const double memory_before = residentBytes();
   int copies = 1;

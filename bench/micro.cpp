@@ -25,16 +25,7 @@ const System& paperPacking() {
     sim.restartClock(DriveSpec{});
     c.run.settle_s = 3.0;
     settle(sim, c.run, {});
-    std::vector<double> xy, v;
-    sim.positions(xy);
-    sim.velocities(v);
-    for (std::size_t p = 0; p < s.dynamic; ++p) {
-      s.x_cm[p] = xy[2 * p];
-      s.y_cm[p] = xy[2 * p + 1];
-      s.vx_cm_per_s[p] = v[2 * p];
-      s.vy_cm_per_s[p] = v[2 * p + 1];
-    }
-    return s;
+    return sim.currentSystem();
   }();
   return settled;
 }
@@ -46,7 +37,8 @@ void BM_PairKernel(benchmark::State& state) {
     ContactForce f = contactForce(law, a, b, 3.0);
     benchmark::DoNotOptimize(f);
   }
-  state.counters["pairs_per_s"] = benchmark::Counter(double(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["pairs_per_s"] =
+      benchmark::Counter(double(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_PairKernel);
 

@@ -468,6 +468,19 @@ void Simulation::spins(std::vector<double>& out) const {
   for (std::size_t p = 0; p < dynamic_; ++p) out[p] = cw_[p];
 }
 
+System Simulation::currentSystem() const {
+  System s = system_;
+  for (std::size_t p = 0; p < dynamic_; ++p) {
+    s.x_cm[p] = cx_[p];
+    s.y_cm[p] = cy_[p];
+    s.angle_rad[p] = ca_[p];
+    s.vx_cm_per_s[p] = cvx_[p];
+    s.vy_cm_per_s[p] = cvy_[p];
+    s.omega_rad_per_s[p] = cw_[p];
+  }
+  return s;
+}
+
 void Simulation::contactForces(std::vector<double>& xy) const {
   xy.resize(2 * n_);
   for (std::size_t p = 0; p < n_; ++p) {

@@ -99,6 +99,9 @@ class Simulation {
   void velocities(std::vector<double>& xy) const;
   void angles(std::vector<double>& out) const;
   void spins(std::vector<double>& out) const;
+  // The particles with the dynamic ones at their current state (box frame
+  // = lab frame while the box is at rest): a System to start another run from.
+  System currentSystem() const;
   // Total contact force on each particle (gravity excluded), from the last
   // force evaluation (at the predicted state of the last step).
   void contactForces(std::vector<double>& xy) const;
