@@ -73,11 +73,9 @@ System repeatSideBySide(const System& box, int copies, double box_width_cm) {
   s.dynamic = s.size();
   const double total_cm = static_cast<double>(copies) * width_cm - 2.0 * wall_r;
   std::size_t floor_model = box.dynamic, side_model = box.dynamic;
-  double top = 0.0;
   for (std::size_t p = box.dynamic; p < box.size(); ++p) {
     if (box.y_cm[p] < 0.0) floor_model = p;
     if (box.x_cm[p] < 0.0 && box.y_cm[p] > 0.0) side_model = p;
-    top = std::max(top, box.y_cm[p]);
   }
   const double r = box.radius_cm[floor_model];
   const auto floor_gaps = static_cast<std::size_t>(std::ceil((total_cm + 2 * r) / (2 * r) - 1e-9));
@@ -89,7 +87,6 @@ System repeatSideBySide(const System& box, int copies, double box_width_cm) {
   s.container = box.container;
   s.container.width_cm = total_cm;
   s.container.x_max_cm = total_cm + 2 * r;
-  (void)top;
   return s;
 }
 

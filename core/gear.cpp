@@ -88,18 +88,15 @@ void gearCorrectThenPredict(GearState& s, const GearForcing& in, double dt_s,
                               in.corrected_rate + begin, nullptr, end - begin);
 }
 
-void gearPredict(GearState& s, std::size_t begin, std::size_t end) {
-  if (end <= begin) return;
-  predict(s.r[0].data() + begin, s.r[1].data() + begin, s.r[2].data() + begin,
-          s.r[3].data() + begin, s.r[4].data() + begin, s.r[5].data() + begin, end - begin);
+void gearPredict(GearState& s) {
+  predict(s.r[0].data(), s.r[1].data(), s.r[2].data(), s.r[3].data(), s.r[4].data(), s.r[5].data(),
+          s.size());
 }
 
 void gearCorrect(GearState& s, const double* acceleration, double dt_s,
-                 const GearCoefficients& coefficients, std::size_t begin, std::size_t end) {
-  if (end <= begin) return;
-  correct(s.r[0].data() + begin, s.r[1].data() + begin, s.r[2].data() + begin,
-          s.r[3].data() + begin, s.r[4].data() + begin, s.r[5].data() + begin, acceleration + begin,
-          0.5 * dt_s * dt_s, coefficients.c.data(), end - begin);
+                 const GearCoefficients& coefficients) {
+  correct(s.r[0].data(), s.r[1].data(), s.r[2].data(), s.r[3].data(), s.r[4].data(), s.r[5].data(),
+          acceleration, 0.5 * dt_s * dt_s, coefficients.c.data(), s.size());
 }
 
 }  // namespace shakebox

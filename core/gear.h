@@ -29,19 +29,11 @@ struct GearState {
   std::size_t size() const { return r[0].size(); }
 };
 
-// Taylor step of all six values (the Pascal-triangle matrix), for the
-// bodies [begin, end) (so that threads can share the work).
-void gearPredict(GearState& s, std::size_t begin, std::size_t end);
-inline void gearPredict(GearState& s) {
-  gearPredict(s, 0, s.size());
-}
-// r_k += c_k Δ with Δ = (Δt²/2) a − r_2 (predicted), for [begin, end).
+// Taylor step of all six values (the Pascal-triangle matrix).
+void gearPredict(GearState& s);
+// r_k += c_k Δ with Δ = (Δt²/2) a − r_2 (predicted).
 void gearCorrect(GearState& s, const double* acceleration, double dt_s,
-                 const GearCoefficients& coefficients, std::size_t begin, std::size_t end);
-inline void gearCorrect(GearState& s, const double* acceleration, double dt_s,
-                        const GearCoefficients& coefficients) {
-  gearCorrect(s, acceleration, dt_s, coefficients, 0, s.size());
-}
+                 const GearCoefficients& coefficients);
 
 // The engine's step in one pass over memory, with the arithmetic of
 // gearCorrect then gearPredict (so the same bytes): corrects with

@@ -297,6 +297,12 @@ void copyPrefix(const std::string& from, traj::Writer& to, const traj::WriterSet
   }
 }
 
+// For files that may or may not be there (leftovers of an earlier run).
+void removeIfPresent(const std::string& path) {
+  std::error_code ignored;
+  std::filesystem::remove(path, ignored);
+}
+
 bool stopRequested(const RunRequest& r) {
   return r.stop != nullptr && r.stop->load(std::memory_order_relaxed);
 }
@@ -310,11 +316,8 @@ RunSummary runSimulation(const RunRequest& request) {
 
   std::unique_ptr<Checkpoint> resume;
   RunSummary summary;
-  {
-    // Left by a run killed while it saved a checkpoint: never complete.
-    std::error_code ignored;
-    std::filesystem::remove(checkpoint_path + ".tmp", ignored);
-  }
+  // Left by a run killed while it saved a checkpoint: never complete.
+  removeIfPresent(checkpoint_path + ".tmp");
   if (request.resume) {
     if (std::filesystem::exists(checkpoint_path)) {
       try {
@@ -365,13 +368,11 @@ RunSummary runSimulation(const RunRequest& request) {
                  static_cast<std::size_t>(loop.track_written));
     } catch (const traj::Error& e) {
       writer.reset();
-      std::error_code ignored;
-      std::filesystem::remove(rebuilt, ignored);
+      removeIfPresent(rebuilt);
       throw ConfigError(std::string(e.what()) + " (cannot resume from " + checkpoint_path + ")");
     } catch (...) {
       writer.reset();
-      std::error_code ignored;
-      std::filesystem::remove(rebuilt, ignored);
+      removeIfPresent(rebuilt);
       throw;
     }
     writer->flush();
@@ -382,8 +383,7 @@ RunSummary runSimulation(const RunRequest& request) {
   } else {
     // A checkpoint left by an earlier run of this output would not match
     // the new trajectory.
-    std::error_code ignored;
-    std::filesystem::remove(checkpoint_path, ignored);
+    removeIfPresent(checkpoint_path);
     // Opened before settling so that an unwritable path fails at once.
     writer = std::make_unique<traj::Writer>(request.output_path, setup);
   }

@@ -82,7 +82,6 @@ void syncFile(const std::string& path) {
 
 struct Loader {
   Record* record;
-  std::string path;
   std::string error;
 };
 
@@ -162,7 +161,7 @@ Record loadRecord(const std::string& path) {
   if (!file.valid()) throw Error(path + ": not an HDF5 file, or damaged");
   Record record;
   record.source = path;
-  Loader loader{&record, path, ""};
+  Loader loader{&record, ""};
   if (H5Literate(file.get(), H5_INDEX_NAME, H5_ITER_INC, nullptr, loadEntry, &loader) < 0)
     throw Error(path + ": " + (loader.error.empty() ? "cannot list the entries" : loader.error));
   return record;
