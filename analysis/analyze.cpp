@@ -110,6 +110,19 @@ AnalysisResults analyzeTrajectory(const std::string& path, const AnalysisOptions
   for (std::int32_t s : reader.species()) {
     if (s == static_cast<std::int32_t>(traj::Species::Grain)) ++r.grains;
   }
+  const traj::FileState& state = reader.fileState();
+  if (reader.frameCount() == 0)
+    throw Error(path + ": no complete frame to analyse" +
+                (state.cut_short ? " (the file is cut short: " + std::to_string(state.file_bytes) +
+                                       " of " + std::to_string(state.recorded_bytes) + " bytes)"
+                                 : std::string()));
+  if (!state.closed_by_writer || state.cut_short)
+    r.warnings.push_back(path + ": " +
+                         (state.cut_short ? "cut short (power cut? partial copy?)"
+                                          : "its writer never closed it (run killed?)") +
+                         "; analysed its " + std::to_string(reader.frameCount()) +
+                         " complete frames of " + std::to_string(state.frames_recorded) +
+                         " recorded");
   const std::size_t intruder = intruderIndex(reader, r.warnings);
   r.has_intruder_particle = intruder != kNoIntruder;
   Runner runner(options, r);

@@ -229,7 +229,12 @@ void inspectTrajectory(const InspectArgs& args) {
     j.field("has_velocity", velocity).field("has_forces", forces);
     j.field("has_intruder_track", track).field("intruder_track_samples", track_samples);
     j.field("seed", static_cast<long long>(reader.seed()));
-    j.field("has_config", !reader.configToml().empty()).end('}');
+    j.field("has_config", !reader.configToml().empty());
+    const traj::FileState& state = reader.fileState();
+    j.field("closed_by_writer", state.closed_by_writer).field("cut_short", state.cut_short);
+    j.field("file_bytes", static_cast<long long>(state.file_bytes));
+    j.field("recorded_bytes", static_cast<long long>(state.recorded_bytes));
+    j.field("frames_recorded", state.frames_recorded).end('}');
     std::printf("%s\n", j.str().c_str());
     return;
   }
@@ -240,6 +245,19 @@ void inspectTrajectory(const InspectArgs& args) {
   if (intruders > 0) std::printf("  intruder radius: %.4g cm\n", intruder_radius);
   std::printf("  box: width %.4g cm, wall height %.4g cm\n", reader.boxWidth_cm(),
               reader.wallHeight_cm());
+  const traj::FileState& state = reader.fileState();
+  if (!state.closed_by_writer || state.cut_short) {
+    std::printf("  file: %s%s%s; read up to its last complete frame (%zu of %zu recorded)\n",
+                state.closed_by_writer ? "" : "its writer never closed it (run killed?)",
+                !state.closed_by_writer && state.cut_short ? ", and " : "",
+                state.cut_short
+                    ? ("cut short: " + std::to_string(state.file_bytes) + " of " +
+                       (state.recorded_bytes ? std::to_string(state.recorded_bytes) : "?") +
+                       " bytes (power cut? partial copy?)")
+                          .c_str()
+                    : "",
+                frames, state.frames_recorded);
+  }
   std::printf("  frames: %zu, t = %.6g .. %.6g s", frames, t0, t1);
   if (k > 0) {
     std::printf(", %d per period (%zu strobe periods)\n", k, periods);

@@ -234,7 +234,10 @@ void copyPrefix(const std::string& from, traj::Writer& to, const traj::WriterSet
   if (in.frameCount() < frames)
     throw ConfigError(from + ": holds " + std::to_string(in.frameCount()) +
                       " complete frames, its checkpoint counted " + std::to_string(frames) +
-                      " (was the trajectory replaced?)");
+                      (in.fileState().cut_short
+                           ? " (the file is cut short; frames the checkpoint counted were synced "
+                             "to disk, so it was cut after the run; start again without --resume)"
+                           : " (was the trajectory replaced?)"));
   const traj::Series offset = in.observable(traj::path::kBoxOffset);
   const traj::Series velocity = in.observable(traj::path::kBoxVelocity);
   const traj::Series phase = in.observable(traj::path::kDrivePhase);

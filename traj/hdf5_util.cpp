@@ -142,6 +142,9 @@ std::string readStringAttribute(hid_t object, const char* name) {
   QuietErrors quiet;
   if (H5Aexists(object, name) <= 0) return {};
   Handle attr(H5Aopen(object, name, H5P_DEFAULT));
+  // Exactly one string: a read of an array attribute into one would overrun.
+  Handle space(H5Aget_space(attr.get()));
+  if (!space.valid() || H5Sget_simple_extent_npoints(space.get()) != 1) return {};
   Handle type(H5Aget_type(attr.get()));
   if (H5Tget_class(type.get()) != H5T_STRING) return {};
   Handle memtype(H5Tcopy(type.get()));
@@ -171,6 +174,8 @@ std::string readScalarString(hid_t file, const std::string& object) {
   QuietErrors quiet;
   if (!exists(file, object)) return {};
   Handle set(H5Dopen2(file, object.c_str(), H5P_DEFAULT));
+  Handle space(H5Dget_space(set.get()));
+  if (!space.valid() || H5Sget_simple_extent_npoints(space.get()) != 1) return {};
   Handle type(H5Dget_type(set.get()));
   if (H5Tget_class(type.get()) != H5T_STRING) return {};
   Handle memtype(H5Tcopy(type.get()));

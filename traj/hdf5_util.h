@@ -72,10 +72,12 @@ void writeStringArrayAttribute(hid_t object, const char* name,
                                const std::vector<std::string>& values);
 void writeIntArrayAttribute(hid_t object, const char* name, const std::vector<int>& values);
 void writeIntAttribute(hid_t object, const char* name, int value);
-std::string readStringAttribute(hid_t object, const char* name);  // "" when absent
+// One string; "" when absent, not a string, or not exactly one value.
+std::string readStringAttribute(hid_t object, const char* name);
 
 void writeScalarString(hid_t parent, const char* name, const std::string& value);
-// A scalar string dataset (fixed or variable length); "" when absent.
+// A scalar string dataset (fixed or variable length); "" when absent, not a
+// string, or not exactly one value.
 std::string readScalarString(hid_t file, const std::string& object);
 void writeScalarDouble(hid_t parent, const char* name, double value, const char* unit);
 void writeScalarInt64(hid_t parent, const char* name, std::int64_t value);

@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 
+#include "traj/cut_file_driver.h"
 #include "traj/hdf5_util.h"
 
 namespace shakebox::traj {
@@ -78,6 +80,82 @@ std::string unitOf(hid_t object) {
   return h5::readStringAttribute(object, "unit");
 }
 
+// How many of the first `claimed` samples (rows of the first dimension) of
+// `set` have every byte inside the file's first `file_bytes` and a chunk
+// index that can be read. A file cut short reads zeros past its end (or
+// fails a metadata checksum there); neither may pass for data.
+std::size_t samplesInsideFile(hid_t set, std::size_t claimed, hsize_t file_bytes) {
+  if (claimed == 0) return 0;
+  std::vector<hsize_t> dims = dimsOf(set);
+  if (dims.empty()) dims.push_back(1);  // a scalar: one sample
+  Handle type(H5Dget_type(set));
+  Handle dcpl(H5Dget_create_plist(set));
+  if (!type.valid() || !dcpl.valid()) return 0;
+  const hsize_t value_bytes = H5Tget_size(type.get());
+  const int rank = static_cast<int>(dims.size());
+  switch (H5Pget_layout(dcpl.get())) {
+    case H5D_COMPACT:
+      return claimed;  // inside the object header, which HDF5 read and checked
+    case H5D_CONTIGUOUS: {
+      hsize_t row_bytes = value_bytes;
+      for (int k = 1; k < rank; ++k) row_bytes *= dims[k];
+      const haddr_t offset = H5Dget_offset(set);
+      if (offset == HADDR_UNDEF || offset >= file_bytes || row_bytes == 0) return 0;
+      return static_cast<std::size_t>(
+          std::min<hsize_t>(claimed, (file_bytes - offset) / row_bytes));
+    }
+    case H5D_CHUNKED: {
+      std::vector<hsize_t> chunk(rank);
+      if (H5Pget_chunk(dcpl.get(), rank, chunk.data()) != rank || chunk[0] == 0) return 0;
+      // Unfiltered chunks holding whole rows are checked row by row; others
+      // (compressed, or rows split across chunks) chunk by chunk.
+      bool whole_rows = H5Pget_nfilters(dcpl.get()) == 0;
+      hsize_t chunk_row_bytes = value_bytes;
+      for (int k = 1; k < rank; ++k) {
+        whole_rows = whole_rows && chunk[k] >= dims[k];
+        chunk_row_bytes *= chunk[k];
+      }
+      for (hsize_t first = 0; first < claimed; first += chunk[0]) {
+        std::vector<hsize_t> offset(rank, 0);
+        offset[0] = first;
+        for (;;) {
+          unsigned filter_mask = 0;
+          haddr_t address = HADDR_UNDEF;
+          hsize_t size = 0;
+          if (H5Dget_chunk_info_by_coord(set, offset.data(), &filter_mask, &address, &size) < 0 ||
+              address == HADDR_UNDEF || address >= file_bytes)
+            return static_cast<std::size_t>(first);
+          if (whole_rows) {
+            const hsize_t rows = chunk_row_bytes ? (file_bytes - address) / chunk_row_bytes : 0;
+            if (rows < chunk[0])
+              return static_cast<std::size_t>(std::min<hsize_t>(claimed, first + rows));
+          } else if (size > file_bytes - address) {
+            return static_cast<std::size_t>(first);
+          }
+          int k = rank - 1;
+          for (; k >= 1; --k) {
+            offset[k] += chunk[k];
+            if (offset[k] < dims[k]) break;
+            offset[k] = 0;
+          }
+          if (k < 1) break;
+        }
+      }
+      return claimed;
+    }
+    default:
+      return 0;
+  }
+}
+
+// The leading samples whose steps increase: a sample that was never written
+// reads as step 0 (the cut-away tail, or a chunk allocated ahead of its data).
+std::size_t increasingSteps(const std::vector<std::int64_t>& step) {
+  std::size_t n = step.empty() ? 0 : 1;
+  while (n < step.size() && step[n] > step[n - 1]) ++n;
+  return n;
+}
+
 }  // namespace
 
 struct Reader::Impl {
@@ -92,9 +170,49 @@ struct Reader::Impl {
   std::vector<std::int64_t> id;
   double width = std::numeric_limits<double>::quiet_NaN();
   double height = std::numeric_limits<double>::quiet_NaN();
+  FileState state;
+  // Set when the writer never closed the file or the file is shorter than
+  // recorded: then a sample counts only when its bytes lie inside the file.
+  bool verify = false;
+  hsize_t file_bytes = 0;
+  SuperblockFacts superblock;
+
+  // h5::exists, and in a file that may be cut short, only when every header
+  // on the way lies inside the file (see objectHeaderInside).
+  bool exists(const std::string& object) const {
+    if (!verify) return h5::exists(file.get(), object);
+    if (!objectHeaderInside(path, superblock, superblock.root_header, file_bytes)) return false;
+    std::size_t pos = 1;
+    while (pos <= object.size()) {
+      std::size_t next = object.find('/', pos);
+      if (next == std::string::npos) next = object.size();
+      const std::string prefix = object.substr(0, next);
+      if (H5Lexists(file.get(), prefix.c_str(), H5P_DEFAULT) <= 0) return false;
+      H5L_info_t link{};
+      if (H5Lget_info(file.get(), prefix.c_str(), &link, H5P_DEFAULT) < 0) return false;
+      if (link.type == H5L_TYPE_HARD &&
+          !objectHeaderInside(path, superblock, link.u.address, file_bytes))
+        return false;
+      pos = next + 1;
+    }
+    return true;
+  }
+
+  // Samples of `set` that can be trusted, of the `claimed` leading ones.
+  std::size_t trusted(hid_t set, std::size_t claimed) const {
+    return verify ? samplesInsideFile(set, claimed, file_bytes) : claimed;
+  }
+  std::size_t trusted(const std::string& object, std::size_t claimed) const {
+    if (!verify) return claimed;
+    Handle set = open(object);
+    return samplesInsideFile(set.get(), claimed, file_bytes);
+  }
+
+  // Reads the particle table and counts the complete frames.
+  void load();
 
   Handle open(const std::string& object) const {
-    if (!h5::exists(file.get(), object)) throw Error(path + ": missing dataset " + object);
+    if (!exists(object)) throw Error(path + ": missing dataset " + object);
     Handle set(H5Dopen2(file.get(), object.c_str(), H5P_DEFAULT));
     if (!set.valid()) throw Error(path + ": cannot open dataset " + object);
     return set;
@@ -103,16 +221,27 @@ struct Reader::Impl {
   template <typename T>
   std::vector<T> readAll(const std::string& object, hid_t mem_type) const {
     Handle set = open(object);
-    const std::size_t total = valueCount(dimsOf(set.get()), path, object);
+    const auto dims = dimsOf(set.get());
+    const std::size_t total = valueCount(dims, path, object);
+    const std::size_t rows = dims.empty() ? 1 : dims[0];
+    if (trusted(set.get(), rows) < rows)
+      throw Error(path + ": the file is cut short inside dataset " + object);
     std::vector<T> out(total);
     if (total > 0 && H5Dread(set.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
       throw Error(path + ": cannot read dataset " + object + " (file damaged?)");
     return out;
   }
 
-  // Reads `count` leading samples of a time series' value: [count][rest...].
+  // Reads samples [first, first + count) of a time series' dataset:
+  // [count][rest...].
   std::vector<double> readLeading(const std::string& object, std::size_t first, std::size_t count,
                                   std::size_t per_sample) const {
+    return readSamples<double>(object, first, count, per_sample, H5T_NATIVE_DOUBLE);
+  }
+
+  template <typename T>
+  std::vector<T> readSamples(const std::string& object, std::size_t first, std::size_t count,
+                             std::size_t per_sample, hid_t mem_type) const {
     Handle set = open(object);
     std::vector<hsize_t> dims = dimsOf(set.get());
     if (dims.empty() || dims[0] < first + count)
@@ -130,17 +259,26 @@ struct Reader::Impl {
     H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start.data(), nullptr, size.data(),
                         nullptr);
     Handle mem_space(H5Screate_simple(static_cast<int>(size.size()), size.data(), nullptr));
-    std::vector<double> out(count * per_sample);
-    if (count > 0 && H5Dread(set.get(), H5T_NATIVE_DOUBLE, mem_space.get(), file_space.get(),
-                             H5P_DEFAULT, out.data()) < 0)
+    std::vector<T> out(count * per_sample);
+    if (count > 0 && H5Dread(set.get(), mem_type, mem_space.get(), file_space.get(), H5P_DEFAULT,
+                             out.data()) < 0)
       throw Error(path + ": cannot read dataset " + object + " (file damaged?)");
     return out;
   }
 
-  std::size_t samples(const std::string& group) const {
-    Handle set = open(group + "/step");
+  std::size_t samples(const std::string& group) const { return rows(group + "/step"); }
+
+  std::size_t rows(const std::string& object) const {
+    Handle set = open(object);
     const auto dims = dimsOf(set.get());
     return dims.empty() ? 0 : dims[0];
+  }
+
+  // A one-value dataset of /parameters that can be read (and, in a file cut
+  // short, lies inside it).
+  bool readableScalar(const std::string& object) const {
+    if (!exists(object) || !holdsOneValue(file.get(), object)) return false;
+    return !verify || trusted(object, 1) == 1;
   }
 
   void perFrame(const char* group, std::size_t frame, std::size_t per_particle,
@@ -162,21 +300,57 @@ Reader::Reader(const std::string& path) : impl_(new Impl) {
   }
   if (!looksLikeHdf5(path)) throw Error(path + ": not an HDF5 file");
   r.file = Handle(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
+  bool cut_driver = false;
   if (!r.file.valid()) {
     // A writer killed in SWMR mode leaves its "open for writing" flag set; a
-    // SWMR reader may still open the file and sees every flushed frame.
+    // SWMR reader may still open the file and sees every flushed frame. A
+    // damaged file would keep it in HDF5's metadata retry loop (100 tries,
+    // growing sleeps); the file is not being written, so two tries will do.
     Handle fapl(H5Pcreate(H5P_FILE_ACCESS));
     H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_LATEST, H5F_LIBVER_LATEST);
+    H5Pset_metadata_read_attempts(fapl.get(), 2);
     r.file = Handle(H5Fopen(path.c_str(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, fapl.get()));
+    if (r.file.valid()) r.state.closed_by_writer = false;
+  }
+  if (!r.file.valid()) {
+    // Shorter than its superblock says (HDF5 refuses those): read what is there.
+    Handle fapl(cutFileAccessProps());
+    r.file = Handle(H5Fopen(path.c_str(), H5F_ACC_RDONLY, fapl.get()));
+    cut_driver = r.file.valid();
   }
   if (!r.file.valid()) throw Error(path + ": cannot open as HDF5 (truncated or damaged file?)");
-  if (!h5::exists(r.file.get(), path::kParticles))
+  {
+    std::error_code error;
+    r.file_bytes = std::filesystem::file_size(path, error);
+    hsize_t recorded = 0;
+    if (H5Fget_filesize(r.file.get(), &recorded) < 0) recorded = 0;
+    r.state.file_bytes = r.file_bytes;
+    // 0: the superblock's record of the length could not be parsed.
+    r.state.recorded_bytes = recorded < cutFileUnknownLength() ? recorded : 0;
+    r.state.cut_short = cut_driver || recorded > r.file_bytes;
+    r.verify = r.state.cut_short || !r.state.closed_by_writer;
+    if (r.verify) r.superblock = readSuperblockFacts(path);
+  }
+  // What is missing from a file cut short was most likely cut away: say so.
+  try {
+    r.load();
+  } catch (const Error& e) {
+    if (!r.state.cut_short) throw;
+    throw Error(std::string(e.what()) +
+                " (the file is cut short: " + std::to_string(r.state.file_bytes) + " of " +
+                (r.state.recorded_bytes ? std::to_string(r.state.recorded_bytes) : "?") +
+                " bytes)");
+  }
+}
+
+void Reader::Impl::load() {
+  Impl& r = *this;
+  if (!r.exists(path::kParticles))
     throw Error(path + ": not an H5MD particle trajectory: missing group " +
                 std::string(path::kParticles));
   for (const char* required : {path::kRadius, path::kSpecies})
-    if (!h5::exists(r.file.get(), required))
-      throw Error(path + ": missing dataset " + std::string(required));
-  if (!h5::exists(r.file.get(), std::string(path::kPosition) + "/value"))
+    if (!r.exists(required)) throw Error(path + ": missing dataset " + std::string(required));
+  if (!r.exists(std::string(path::kPosition) + "/value"))
     throw Error(path + ": missing dataset " + std::string(path::kPosition) + "/value");
 
   r.radius = r.readAll<double>(path::kRadius, H5T_NATIVE_DOUBLE);
@@ -185,53 +359,64 @@ Reader::Reader(const std::string& path) : impl_(new Impl) {
   if (r.species.size() != r.particles)
     throw Error(path + ": " + path::kSpecies + " has " + std::to_string(r.species.size()) +
                 " entries but " + path::kRadius + " has " + std::to_string(r.particles));
-  if (h5::exists(r.file.get(), path::kMass))
-    r.mass = r.readAll<double>(path::kMass, H5T_NATIVE_DOUBLE);
-  if (h5::exists(r.file.get(), path::kId)) {
+  if (r.exists(path::kMass)) r.mass = r.readAll<double>(path::kMass, H5T_NATIVE_DOUBLE);
+  if (r.exists(path::kId)) {
     r.id = r.readAll<std::int64_t>(path::kId, H5T_NATIVE_INT64);
   } else {
     r.id.resize(r.particles);
     for (std::size_t i = 0; i < r.particles; ++i) r.id[i] = static_cast<std::int64_t>(i);
   }
   const std::string edges = std::string(path::kBox) + "/edges";
-  if (h5::exists(r.file.get(), edges)) {
+  if (r.exists(edges)) {
     const auto e = r.readAll<double>(edges, H5T_NATIVE_DOUBLE);
     if (e.size() >= 1) r.width = e[0];
     if (e.size() >= 2) r.height = e[1];
   }
 
-  // Frames count as complete only when every per-frame group holds them.
-  std::size_t frames = r.samples(path::kPosition);
+  // Frames count as complete only when every per-frame group holds them
+  // (and, in a file its writer did not close or one cut short, when their
+  // bytes lie inside the file).
+  std::size_t complete = r.samples(path::kPosition);
   {
     Handle value = r.open(std::string(path::kPosition) + "/value");
     const auto dims = dimsOf(value.get());
     if (dims.size() != 3 || dims[1] != r.particles || dims[2] != 2)
       throw Error(path + ": " + path::kPosition + "/value must be [frames][" +
                   std::to_string(r.particles) + "][2]");
-    frames = std::min<std::size_t>(frames, dims[0]);
+    complete = std::min<std::size_t>(complete, dims[0]);
   }
+  std::vector<std::string> per_frame{std::string(path::kPosition) + "/value"};
   for (const char* group :
        {path::kVelocity, path::kAngle, path::kOmega, path::kForce, path::kBoxOffset,
         path::kBoxVelocity, path::kDrivePhase, path::kDriveFrequency}) {
-    if (!h5::exists(r.file.get(), std::string(group) + "/step")) continue;
-    frames = std::min(frames, r.samples(group));
+    if (!r.exists(std::string(group) + "/step")) continue;
+    complete = std::min(complete, r.samples(group));
     Handle value = r.open(std::string(group) + "/value");
     const auto dims = dimsOf(value.get());
     if (dims.empty())
       throw Error(path + ": dataset " + group + "/value is a scalar, expected one sample a frame");
-    frames = std::min<std::size_t>(frames, dims[0]);
+    complete = std::min<std::size_t>(complete, dims[0]);
+    per_frame.push_back(std::string(group) + "/value");
+    per_frame.push_back(std::string(group) + "/step");
   }
-  r.frames = frames;
-  auto steps = r.readAll<std::int64_t>(std::string(path::kPosition) + "/step", H5T_NATIVE_INT64);
-  steps.resize(frames);
-  r.frame_step = std::move(steps);
+  r.state.frames_recorded = complete;
+  const std::string step = std::string(path::kPosition) + "/step";
   const std::string time = std::string(path::kPosition) + "/time";
-  if (h5::exists(r.file.get(), time)) {
-    auto times = r.readAll<double>(time, H5T_NATIVE_DOUBLE);
-    times.resize(frames);
-    r.frame_time = std::move(times);
+  const bool has_time = r.exists(time);
+  if (has_time) complete = std::min(complete, r.rows(time));
+  if (r.verify) {
+    per_frame.push_back(step);
+    if (has_time) per_frame.push_back(time);
+    for (const std::string& object : per_frame) complete = r.trusted(object, complete);
+  }
+  r.frame_step = r.readSamples<std::int64_t>(step, 0, complete, 1, H5T_NATIVE_INT64);
+  if (r.verify) complete = increasingSteps(r.frame_step);
+  r.frame_step.resize(complete);
+  r.frames = complete;
+  if (has_time) {
+    r.frame_time = r.readSamples<double>(time, 0, complete, 1, H5T_NATIVE_DOUBLE);
   } else {
-    r.frame_time.assign(frames, std::numeric_limits<double>::quiet_NaN());
+    r.frame_time.assign(complete, std::numeric_limits<double>::quiet_NaN());
   }
 }
 
@@ -275,7 +460,7 @@ double Reader::wallHeight_cm() const {
 
 bool Reader::has(const std::string& object_path) const {
   h5::QuietErrors quiet;
-  return h5::exists(impl_->file.get(), object_path);
+  return impl_->exists(object_path);
 }
 
 void Reader::position_cm(std::size_t frame, std::vector<double>& out) const {
@@ -311,20 +496,27 @@ Series Reader::observable(const std::string& group_path) const {
       dims.size() < 2
           ? 1
           : valueCount(std::vector<hsize_t>(dims.begin() + 1, dims.end()), r.path, value_path);
-  const bool has_step = h5::exists(r.file.get(), group_path + "/step");
+  const bool has_step = r.exists(group_path + "/step");
+  const bool has_time = r.exists(group_path + "/time");
   if (has_step) n = std::min(n, r.samples(group_path));
+  if (has_time) n = std::min(n, r.rows(group_path + "/time"));
+  if (r.verify) {
+    n = r.trusted(value.get(), n);
+    if (has_step) n = r.trusted(group_path + "/step", n);
+    if (has_time) n = r.trusted(group_path + "/time", n);
+  }
   series.width = width;
   series.unit = unitOf(value.get());
-  series.value = r.readLeading(value_path, 0, n, width);
   if (has_step) {
-    series.step = r.readAll<std::int64_t>(group_path + "/step", H5T_NATIVE_INT64);
+    series.step = r.readSamples<std::int64_t>(group_path + "/step", 0, n, 1, H5T_NATIVE_INT64);
+    if (r.verify) n = increasingSteps(series.step);
     series.step.resize(n);
   } else {
     series.step.assign(n, 0);
   }
-  if (h5::exists(r.file.get(), group_path + "/time")) {
-    series.time_s = r.readAll<double>(group_path + "/time", H5T_NATIVE_DOUBLE);
-    series.time_s.resize(n);
+  series.value = r.readLeading(value_path, 0, n, width);
+  if (has_time) {
+    series.time_s = r.readSamples<double>(group_path + "/time", 0, n, 1, H5T_NATIVE_DOUBLE);
   } else {
     series.time_s.assign(n, std::numeric_limits<double>::quiet_NaN());
   }
@@ -335,8 +527,6 @@ namespace {
 
 template <typename T>
 T readScalar(hid_t file, const std::string& object, hid_t type, T fallback) {
-  // One value only: H5Dread of a larger dataset into `value` would overrun it.
-  if (!holdsOneValue(file, object)) return fallback;
   Handle set(H5Dopen2(file, object.c_str(), H5P_DEFAULT));
   T value = fallback;
   if (H5Dread(set.get(), type, H5S_ALL, H5S_ALL, H5P_DEFAULT, &value) < 0) return fallback;
@@ -349,30 +539,39 @@ std::string Reader::configToml() const {
   h5::QuietErrors quiet;
   // h5::readScalarString reads exactly one string.
   const std::string object = std::string(path::kParameters) + "/config";
-  if (!holdsOneValue(impl_->file.get(), object)) return {};
+  if (!impl_->readableScalar(object)) return {};
   return h5::readScalarString(impl_->file.get(), object);
 }
 std::uint64_t Reader::seed() const {
   h5::QuietErrors quiet;
-  return static_cast<std::uint64_t>(readScalar<std::int64_t>(
-      impl_->file.get(), std::string(path::kParameters) + "/seed", H5T_NATIVE_INT64, 0));
+  const std::string object = std::string(path::kParameters) + "/seed";
+  // One value only: H5Dread of a larger dataset into one would overrun it.
+  if (!impl_->readableScalar(object)) return 0;
+  return static_cast<std::uint64_t>(
+      readScalar<std::int64_t>(impl_->file.get(), object, H5T_NATIVE_INT64, 0));
 }
 std::string Reader::buildFlags() const {
   h5::QuietErrors quiet;
   const std::string object = std::string(path::kParameters) + "/build_flags";
-  if (!holdsOneValue(impl_->file.get(), object)) return {};
+  if (!impl_->readableScalar(object)) return {};
   return h5::readScalarString(impl_->file.get(), object);
 }
 int Reader::framesPerPeriod() const {
   h5::QuietErrors quiet;
-  return static_cast<int>(readScalar<std::int64_t>(
-      impl_->file.get(), std::string(path::kParameters) + "/frames_per_period", H5T_NATIVE_INT64,
-      0));
+  const std::string object = std::string(path::kParameters) + "/frames_per_period";
+  if (!impl_->readableScalar(object)) return 0;
+  return static_cast<int>(readScalar<std::int64_t>(impl_->file.get(), object, H5T_NATIVE_INT64, 0));
 }
 double Reader::dt_s() const {
   h5::QuietErrors quiet;
-  return readScalar<double>(impl_->file.get(), std::string(path::kParameters) + "/dt_s",
-                            H5T_NATIVE_DOUBLE, std::numeric_limits<double>::quiet_NaN());
+  const std::string object = std::string(path::kParameters) + "/dt_s";
+  const double absent = std::numeric_limits<double>::quiet_NaN();
+  if (!impl_->readableScalar(object)) return absent;
+  return readScalar<double>(impl_->file.get(), object, H5T_NATIVE_DOUBLE, absent);
+}
+
+const FileState& Reader::fileState() const {
+  return impl_->state;
 }
 
 }  // namespace shakebox::traj

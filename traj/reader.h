@@ -22,6 +22,18 @@ struct Series {
   std::size_t size() const { return step.size(); }
 };
 
+// How the file was found. A file its writer never closed (a killed run) or
+// one cut short (a power cut, an interrupted copy) is still read, up to its
+// last complete frame: a sample counts only when all of its bytes lie inside
+// the file and its steps increase.
+struct FileState {
+  bool closed_by_writer = true;
+  bool cut_short = false;            // shorter than its superblock records
+  std::uint64_t file_bytes = 0;      // on disk
+  std::uint64_t recorded_bytes = 0;  // as its superblock records; 0 = unknown
+  std::size_t frames_recorded = 0;   // frames the datasets' sizes claim
+};
+
 class Reader {
  public:
   // Throws traj::Error when the file cannot be opened as HDF5 or lacks the
@@ -63,6 +75,8 @@ class Reader {
   // A whole observable group (e.g. path::kBoxOffset). Throws traj::Error
   // naming the dataset when it is absent.
   Series observable(const std::string& group_path) const;
+
+  const FileState& fileState() const;
 
   // /parameters content; empty string / 0 when absent (foreign files).
   std::string configToml() const;

@@ -1,12 +1,10 @@
 #include "traj/record.h"
 
-#include <fcntl.h>
-#include <unistd.h>
-
 #include <cstdio>
 #include <filesystem>
 
 #include "traj/hdf5_util.h"
+#include "traj/sync_to_disk.h"
 
 namespace shakebox::traj {
 
@@ -70,14 +68,6 @@ void writeArray(hid_t file, const std::string& name, hid_t type, const std::vect
   if (n > 0)
     h5::check(H5Dwrite(set.get(), type, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()), path,
               "cannot write entry " + name + " (disk full?)");
-}
-
-void syncFile(const std::string& path) {
-  const int fd = ::open(path.c_str(), O_RDONLY);
-  if (fd < 0) throw Error(path + ": cannot reopen to sync it");
-  const int status = ::fsync(fd);
-  ::close(fd);
-  if (status != 0) throw Error(path + ": cannot sync to disk");
 }
 
 struct Loader {
@@ -146,12 +136,7 @@ void saveRecord(const std::string& path, const Record& record) {
   if (std::rename(temporary.c_str(), path.c_str()) != 0)
     throw Error(path + ": cannot rename " + temporary + " onto it");
   // The rename itself is durable once the folder is synced.
-  const std::string folder = std::filesystem::path(path).parent_path().string();
-  const int fd = ::open(folder.empty() ? "." : folder.c_str(), O_RDONLY | O_DIRECTORY);
-  if (fd >= 0) {
-    ::fsync(fd);
-    ::close(fd);
-  }
+  syncFolderOf(path);
 }
 
 Record loadRecord(const std::string& path) {

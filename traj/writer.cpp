@@ -1,11 +1,14 @@
 #include "traj/writer.h"
 
+#include <unistd.h>
+
 #include <array>
 #include <cmath>
 #include <vector>
 
 #include "shakebox/version.h"
 #include "traj/hdf5_util.h"
+#include "traj/sync_to_disk.h"
 
 namespace shakebox::traj {
 
@@ -85,6 +88,14 @@ class TimeSeries {
   std::size_t per_sample_ = 1;
 };
 
+// The POSIX descriptor under an HDF5 file of the default (sec2) driver.
+int descriptorOf(hid_t file, const std::string& path) {
+  void* handle = nullptr;
+  if (H5Fget_vfd_handle(file, H5P_DEFAULT, &handle) < 0 || handle == nullptr)
+    throw Error(path + ": cannot reach the file descriptor to sync it");
+  return *static_cast<int*>(handle);
+}
+
 template <typename T>
 void writeArray(hid_t parent, const char* name, hid_t type, std::span<const T> values,
                 const char* unit, const std::string& file_path) {
@@ -129,6 +140,7 @@ Writer::Writer(const std::string& path, const WriterSetup& setup) : impl_(new Im
   w.file = Handle(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, h5::fileProps().get(), fapl.get()));
   if (!w.file.valid())
     throw Error(path + ": cannot create the trajectory file (is the folder writable?)");
+  syncFolderOf(path);
   const hid_t f = w.file.get();
 
   {
@@ -251,6 +263,9 @@ void Writer::flush() {
   Impl& w = *impl_;
   if (w.closed) return;
   h5::check(H5Fflush(w.file.get(), H5F_SCOPE_GLOBAL), w.path, "cannot flush the trajectory");
+  // H5Fflush only hands the bytes to the kernel; a power cut keeps what
+  // was synced. A checkpoint must never count frames the disk lacks.
+  syncDescriptor(descriptorOf(w.file.get(), w.path), w.path);
 }
 
 void Writer::close() {
@@ -258,6 +273,14 @@ void Writer::close() {
   if (w.closed) return;
   w.closed = true;
   H5Fflush(w.file.get(), H5F_SCOPE_GLOBAL);
+  // Kept past H5Fclose to sync what closing writes; the path may have been
+  // renamed meanwhile (a resumed run's rebuilt file).
+  int fd = -1;
+  try {
+    fd = ::dup(descriptorOf(w.file.get(), w.path));
+  } catch (const Error&) {
+    // Closed all the same; reported as not synced below.
+  }
   w.position = {};
   w.velocity = {};
   w.angle = {};
@@ -273,7 +296,12 @@ void Writer::close() {
   w.potential = {};
   w.audit = {};
   const herr_t status = H5Fclose(w.file.release());
+  // A finished run is on disk when it says so: a power cut after this
+  // cannot leave a cut-short file behind.
+  const bool synced = fd >= 0 && ::fsync(fd) == 0;
+  if (fd >= 0) ::close(fd);
   if (status < 0) throw Error(w.path + ": cannot close the trajectory file");
+  if (!synced) throw Error(w.path + ": cannot sync the trajectory to disk");
   writeXdmfSidecar(w.path, w.particles, w.frames, w.frame_times);
 }
 

@@ -1,7 +1,9 @@
 #pragma once
-// Writes the H5MD trajectory (traj/layout.h). Each append is flushed to disk;
-// the file is in SWMR mode while open, so a killed writer leaves a file whose
-// complete frames read back.
+// Writes the H5MD trajectory (traj/layout.h). Each frame is flushed to the
+// kernel as it is appended and the file is in SWMR mode while open, so a
+// killed writer leaves a file whose complete frames read back; flush() and
+// close() also sync it to disk, and a file cut short by a power cut reads
+// back up to its last complete frame (traj::Reader).
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -72,10 +74,12 @@ class Writer {
   void appendTrack(const TrackSample& sample);
   std::size_t framesWritten() const;
   std::size_t trackSamplesWritten() const;
-  // Makes everything appended so far durable (frames are flushed as they
-  // are appended; track samples only with the next frame or here).
+  // Makes everything appended so far durable: flushed and synced to disk
+  // (frames are flushed to the kernel as they are appended, track samples
+  // only with the next frame or here; neither is synced until this call).
   void flush();
-  // Flushes and closes the file and writes the XDMF sidecar (path with .xmf).
+  // Flushes, closes and syncs the file and writes the XDMF sidecar (path
+  // with .xmf).
   void close();
 
  private:

@@ -380,8 +380,29 @@ TEST(AnalyzeCli, BrokenInputsGiveAClearErrorNotACrash) {
   struct Case {
     std::string path, expect;
   };
-  for (const Case& c : {Case{text, "not an HDF5 file"}, Case{truncated, "truncated"},
-                        Case{foreign, "not an H5MD particle trajectory"}}) {
+  // A file cut short is read up to its last complete frame (a third of this
+  // one holds none): inspect says so, analyze refuses with the reason.
+  const CommandResult cut_a =
+      shakebox("analyze \"" + truncated + "\" -o \"" + outPath("x.h5") + "\"", "cli_broken");
+  EXPECT_EQ(cut_a.exit_code, 2) << cut_a.err;
+  EXPECT_NE(cut_a.err.find("no complete frame"), std::string::npos) << cut_a.err;
+  EXPECT_NE(cut_a.err.find("cut short"), std::string::npos) << cut_a.err;
+  const CommandResult cut_i = shakebox("inspect \"" + truncated + "\"", "cli_broken_inspect");
+  EXPECT_EQ(cut_i.exit_code, 0) << cut_i.err;
+  EXPECT_NE(cut_i.out.find("cut short"), std::string::npos) << cut_i.out;
+  // Cut inside its first groups' headers: refused, and HDF5 (which cannot
+  // shut down after failing to load half a header) is never asked to.
+  const std::string stub = outPath("stub.h5");
+  {
+    const std::string bytes = slurp(risingFile());
+    std::ofstream(stub, std::ios::binary) << bytes.substr(0, 3000);
+  }
+  const CommandResult stub_i = shakebox("inspect \"" + stub + "\"", "cli_broken_inspect");
+  EXPECT_EQ(stub_i.exit_code, 2) << stub_i.err;
+  EXPECT_NE(stub_i.err.find("cut short"), std::string::npos) << stub_i.err;
+  EXPECT_EQ(stub_i.err.find("infinite loop"), std::string::npos) << stub_i.err;
+  for (const Case& c :
+       {Case{text, "not an HDF5 file"}, Case{foreign, "not an H5MD particle trajectory"}}) {
     const CommandResult a =
         shakebox("analyze \"" + c.path + "\" -o \"" + outPath("x.h5") + "\"", "cli_broken");
     EXPECT_EQ(a.exit_code, 2) << c.path << ": " << a.err;

@@ -198,24 +198,7 @@ TEST(Trajectory, MissingFileNotHdf5AndForeignHdf5AreClearErrors) {
       << message(out("foreign.h5"));
 }
 
-TEST(Trajectory, TruncatedFileIsAClearError) {
-  const std::string path = out("whole.h5");
-  writeSample(path, 5, false);
-  const auto size = std::filesystem::file_size(path);
-  std::filesystem::copy_file(path, out("truncated.h5"),
-                             std::filesystem::copy_options::overwrite_existing);
-  std::filesystem::resize_file(out("truncated.h5"), size / 3);
-  try {
-    Reader r(out("truncated.h5"));
-    std::vector<double> v;
-    for (std::size_t k = 0; k < r.frameCount(); ++k) r.position_cm(k, v);
-    // Reading may succeed only if what is left is consistent; then it must
-    // not claim more frames than were written.
-    EXPECT_LE(r.frameCount(), 5u);
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("truncated.h5"), std::string::npos) << e.what();
-  }
-}
+// Files cut short: cut_short_test.cpp.
 
 TEST(Trajectory, UnwritablePathIsAClearError) {
   WriterSetup setup;

@@ -1,0 +1,249 @@
+// A trajectory cut short — by a power cut before the page cache reached the
+// disk, or an interrupted copy — reads back up to its last complete frame:
+// every frame the file held whole when it was that long, exactly as written,
+// and nothing that was cut away passes for data.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <ostream>
+#include <random>
+
+#include "traj/reader.h"
+#include "traj/writer.h"
+
+namespace shakebox::traj {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr int kParticles = 40;
+constexpr int kFrames = 30;
+
+std::string out(const std::string& name) {
+  return std::string(SHAKEBOX_TEST_OUTPUT_DIR) + "/" + name + "." + std::to_string(::getpid());
+}
+
+double positionOf(int frame, int particle, int component) {
+  return 1000.0 * frame + 10.0 * particle + 0.25 * (component + 1);
+}
+
+// Writes kFrames frames (with forces and a track sample each) and records
+// the file's length after each frame was appended. `die` ends the process
+// with SIGKILL instead of closing, as a killed run would.
+void writeFrames(const std::string& path, bool die, std::vector<std::uintmax_t>& length_after,
+                 std::ostream* lengths_log = nullptr) {
+  const std::vector<double> radius(kParticles, 1.0), mass(kParticles, 6.28);
+  const std::vector<std::int32_t> species(kParticles, 0);
+  WriterSetup setup;
+  setup.radius_cm = radius;
+  setup.mass_g = mass;
+  setup.species = species;
+  setup.box_width_cm = 60.0;
+  setup.wall_height_cm = 180.0;
+  setup.forces = true;
+  setup.intruder_track = true;
+  setup.config_toml = "[box]\nwidth_cm = 60.0\n";
+  setup.seed = 3;
+  setup.frames_per_period = 4;
+  setup.dt_s = 5e-5;
+  Writer writer(path, setup);
+  std::vector<double> pos(2 * kParticles), vel(2 * kParticles), ang(kParticles), om(kParticles),
+      force(2 * kParticles);
+  for (int k = 0; k < kFrames; ++k) {
+    for (int p = 0; p < kParticles; ++p) {
+      for (int c = 0; c < 2; ++c) {
+        pos[2 * p + c] = positionOf(k, p, c);
+        vel[2 * p + c] = -positionOf(k, p, c);
+        force[2 * p + c] = 3.0 * positionOf(k, p, c);
+      }
+      ang[p] = 0.5 * k + p;
+      om[p] = -ang[p];
+    }
+    Frame frame;
+    frame.step = 100 * (k + 1);
+    frame.time_s = 0.005 * (k + 1);
+    frame.position_cm = pos;
+    frame.velocity_cm_per_s = vel;
+    frame.angle_rad = ang;
+    frame.omega_rad_per_s = om;
+    frame.force_dyn = force;
+    frame.box_offset_cm = std::sin(k);
+    frame.box_velocity_cm_per_s = std::cos(k);
+    frame.drive_phase_rad = 0.5 * k;
+    frame.drive_frequency_hz = 2.8;
+    TrackSample sample;
+    sample.step = frame.step;
+    sample.time_s = frame.time_s;
+    sample.intruder_position_cm[1] = k;
+    sample.kinetic_translational_erg = 2.0 * k;
+    writer.appendTrack(sample);
+    writer.appendFrame(frame);
+    length_after.push_back(fs::file_size(path));
+    if (lengths_log != nullptr) *lengths_log << length_after.back() << std::endl;
+  }
+  if (die) ::raise(SIGKILL);
+  writer.close();
+}
+
+// The same in a child process that is killed mid-run; the lengths reach the
+// parent through a file, one per line, written as they come.
+void writeFramesAndDie(const std::string& path, std::vector<std::uintmax_t>& length_after) {
+  const std::string lengths_path = path + ".lengths";
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    std::ofstream lengths_file(lengths_path);
+    std::vector<std::uintmax_t> lengths;
+    try {
+      writeFrames(path, true, lengths, &lengths_file);
+    } catch (...) {
+    }
+    ::_exit(3);  // reached only when the writer threw
+  }
+  int status = 0;
+  ASSERT_EQ(::waitpid(child, &status, 0), child);
+  ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) << "status " << status;
+  std::ifstream lengths_file(lengths_path);
+  for (std::uintmax_t n = 0; lengths_file >> n;) length_after.push_back(n);
+  ASSERT_EQ(length_after.size(), static_cast<std::size_t>(kFrames));
+  fs::remove(lengths_path);
+}
+
+struct Fixture {
+  std::string path;
+  std::vector<std::uintmax_t> length_after;  // file length after frame k
+};
+
+// Frames the file held whole when it was `length` bytes long.
+std::size_t framesWithin(const Fixture& f, std::uintmax_t length) {
+  std::size_t n = 0;
+  while (n < f.length_after.size() && f.length_after[n] <= length) ++n;
+  return n;
+}
+
+void checkCut(const Fixture& f, std::uintmax_t length, bool closed_by_writer) {
+  const std::string cut = f.path + ".cut";
+  fs::copy_file(f.path, cut, fs::copy_options::overwrite_existing);
+  fs::resize_file(cut, length);
+  const std::uintmax_t full = fs::file_size(f.path);
+  const std::size_t expected = framesWithin(f, length);
+  SCOPED_TRACE("cut to " + std::to_string(length) + " of " + std::to_string(full) +
+               " bytes; frames whole at that length: " + std::to_string(expected));
+  std::unique_ptr<Reader> reader;
+  try {
+    reader = std::make_unique<Reader>(cut);
+  } catch (const Error& e) {
+    // Only a file cut before its first frame may be refused, and then with
+    // a message that names it and says why (with no superblock left, HDF5
+    // cannot tell a file cut short from a damaged one).
+    const std::string what = e.what();
+    EXPECT_EQ(expected, 0u) << what;
+    EXPECT_NE(what.find(cut), std::string::npos) << what;
+    EXPECT_TRUE(what.find("cut short") != std::string::npos ||
+                (length < 512 && (what.find("truncated or damaged") != std::string::npos ||
+                                  what.find("not an HDF5 file") != std::string::npos)))
+        << what;
+    return;
+  }
+  const FileState& state = reader->fileState();
+  EXPECT_EQ(state.closed_by_writer, closed_by_writer);
+  EXPECT_EQ(state.cut_short, length < full);
+  EXPECT_EQ(state.file_bytes, length);
+  // A killed writer's superblock may lag behind its last frames.
+  if (length < full && closed_by_writer) {
+    EXPECT_EQ(state.recorded_bytes, full);
+  }
+  const std::size_t frames = reader->frameCount();
+  EXPECT_GE(frames, expected);
+  EXPECT_LE(frames, expected + 1);
+  ASSERT_EQ(reader->particleCount(), static_cast<std::size_t>(kParticles));
+  std::vector<double> pos, vel, ang, om, force;
+  for (std::size_t k = 0; k < frames; ++k) {
+    const int frame = static_cast<int>(k);
+    ASSERT_EQ(reader->frameStep()[k], 100 * (frame + 1));
+    ASSERT_EQ(reader->frameTime_s()[k], 0.005 * (frame + 1));
+    reader->position_cm(k, pos);
+    reader->velocity_cm_per_s(k, vel);
+    reader->angle_rad(k, ang);
+    reader->omega_rad_per_s(k, om);
+    reader->force_dyn(k, force);
+    for (int p = 0; p < kParticles; ++p) {
+      for (int c = 0; c < 2; ++c) {
+        ASSERT_EQ(pos[2 * p + c], positionOf(frame, p, c)) << "frame " << k;
+        ASSERT_EQ(vel[2 * p + c], -positionOf(frame, p, c)) << "frame " << k;
+        ASSERT_EQ(force[2 * p + c], 3.0 * positionOf(frame, p, c)) << "frame " << k;
+      }
+      ASSERT_EQ(ang[p], 0.5 * frame + p) << "frame " << k;
+      ASSERT_EQ(om[p], -ang[p]) << "frame " << k;
+    }
+  }
+  const Series offset = reader->observable(path::kBoxOffset);
+  EXPECT_GE(offset.size(), frames);
+  for (std::size_t k = 0; k < offset.size(); ++k) {
+    ASSERT_EQ(offset.value[k], std::sin(static_cast<int>(k)));
+    ASSERT_EQ(offset.step[k], 100 * (static_cast<int>(k) + 1));
+  }
+  // Track samples come before their frame, so each whole frame has its own.
+  const Series kinetic = reader->observable(path::kKineticEnergy);
+  EXPECT_GE(kinetic.size(), expected);
+  for (std::size_t k = 0; k < kinetic.size(); ++k) {
+    ASSERT_EQ(kinetic.value[2 * k], 2.0 * static_cast<double>(k));
+    ASSERT_EQ(kinetic.step[k], 100 * (static_cast<int>(k) + 1));
+  }
+  fs::remove(cut);
+}
+
+// Cut lengths: every frame's end and one byte short of it, the very start,
+// and seeded random lengths across the whole file.
+std::vector<std::uintmax_t> cutLengths(const Fixture& f) {
+  std::vector<std::uintmax_t> lengths{0, 8, 512, 4096};
+  for (std::uintmax_t end : f.length_after) {
+    lengths.push_back(end);
+    lengths.push_back(end - 1);
+  }
+  const std::uintmax_t full = fs::file_size(f.path);
+  lengths.push_back(full);
+  lengths.push_back(full - 1);
+  std::mt19937_64 rng(2026);
+  std::uniform_int_distribution<std::uintmax_t> anywhere(0, full);
+  for (int k = 0; k < 40; ++k) lengths.push_back(anywhere(rng));
+  std::sort(lengths.begin(), lengths.end());
+  lengths.erase(std::unique(lengths.begin(), lengths.end()), lengths.end());
+  return lengths;
+}
+
+TEST(CutShort, FinishedTrajectoryCutAnywhereReadsUpToItsLastWholeFrame) {
+  Fixture f{out("cut_finished.h5"), {}};
+  writeFrames(f.path, false, f.length_after);
+  for (std::uintmax_t length : cutLengths(f)) checkCut(f, length, true);
+  fs::remove(f.path);
+}
+
+TEST(CutShort, KilledRunCutAnywhereReadsUpToItsLastWholeFrame) {
+  Fixture f{out("cut_killed.h5"), {}};
+  writeFramesAndDie(f.path, f.length_after);
+  ASSERT_FALSE(HasFatalFailure());
+  for (std::uintmax_t length : cutLengths(f)) checkCut(f, length, false);
+  fs::remove(f.path);
+}
+
+TEST(CutShort, RunKilledAndNotCutKeepsEveryFrame) {
+  Fixture f{out("killed_whole.h5"), {}};
+  writeFramesAndDie(f.path, f.length_after);
+  ASSERT_FALSE(HasFatalFailure());
+  const Reader reader(f.path);
+  EXPECT_FALSE(reader.fileState().closed_by_writer);
+  EXPECT_FALSE(reader.fileState().cut_short);
+  EXPECT_EQ(reader.frameCount(), static_cast<std::size_t>(kFrames));
+  fs::remove(f.path);
+}
+
+}  // namespace
+}  // namespace shakebox::traj
