@@ -283,21 +283,23 @@ bool objectHeaderInside(const std::string& path, const SuperblockFacts& facts, h
     if (c > 64) return false;  // a loop of continuations: damaged
     if (!readInside(fd, chunks[c].at, chunks[c].size, file_bytes, b)) return false;
     std::size_t p = chunks[c].first ? message_start : (version == 2 ? 4 : 0);
-    const std::size_t end = b.size() - (version == 2 ? 4 : 0);
-    while (p + (version == 2 ? 4 : 8) <= end) {
+    const std::size_t checksum = version == 2 ? 4 : 0;
+    if (b.size() < p + checksum) return false;  // shorter than its own prefix: damaged
+    const std::size_t end = b.size() - checksum;
+    const std::size_t message_header = version == 2 ? 4 + (creation_order ? 2 : 0) : 8;
+    while (p + message_header <= end) {
       unsigned type = 0;
       std::size_t size = 0;
       if (version == 2) {
         type = b[p];
         size = littleEndian(&b[p + 1], 2);
-        p += 4 + (creation_order ? 2 : 0);
       } else {
         type = static_cast<unsigned>(littleEndian(&b[p], 2));
         size = littleEndian(&b[p + 2], 2);
-        p += 8;
       }
+      p += message_header;
       if (p + size > end) break;
-      const unsigned char* data = &b[p];
+      const unsigned char* data = b.data() + p;
       if (type == 0x10 && size >= static_cast<std::size_t>(offset_bytes + length_bytes)) {
         chunks.push_back({facts.base_address + littleEndian(data, offset_bytes),
                           littleEndian(data + offset_bytes, length_bytes), false});
@@ -308,7 +310,9 @@ bool objectHeaderInside(const std::string& path, const SuperblockFacts& facts, h
           const std::uint64_t where = littleEndian(data + q, offset_bytes);
           const bool undefined =
               offset_bytes == 8 ? where == ~std::uint64_t(0) : where == 0xffffffffu;
-          if (!undefined && facts.base_address + where + 64 > file_bytes) return false;
+          const std::uint64_t start = facts.base_address + where;
+          if (!undefined && (start < where || start > file_bytes || file_bytes - start < 64))
+            return false;
         }
       }
       p += size;

@@ -15,6 +15,7 @@
 #include <ostream>
 #include <random>
 
+#include "traj/cut_file_driver.h"
 #include "traj/reader.h"
 #include "traj/writer.h"
 
@@ -243,6 +244,46 @@ TEST(CutShort, RunKilledAndNotCutKeepsEveryFrame) {
   EXPECT_FALSE(reader.fileState().cut_short);
   EXPECT_EQ(reader.frameCount(), static_cast<std::size_t>(kFrames));
   fs::remove(f.path);
+}
+
+}  // namespace
+}  // namespace shakebox::traj
+
+namespace shakebox::traj {
+namespace {
+
+// objectHeaderInside parses header bytes itself: damaged ones must be
+// refused without reading past what it read (the ASan suite runs this).
+TEST(CutShort, DamagedObjectHeadersAreRefusedNotOverrun) {
+  const std::string path = out("headers.bin");
+  auto writeBytes = [&](const std::vector<unsigned char>& bytes) {
+    std::ofstream(path, std::ios::binary)
+        .write(reinterpret_cast<const char*>(bytes.data()),
+               static_cast<std::streamsize>(bytes.size()));
+    return static_cast<std::uint64_t>(bytes.size());
+  };
+  SuperblockFacts facts;  // base 0, 8-byte offsets and lengths
+  // Version 2, flags 0: a 1-byte chunk size of 0 — chunk 0 is only its prefix.
+  std::vector<unsigned char> empty{'O', 'H', 'D', 'R', 2, 0, 0, 0, 0, 0, 0};
+  empty.resize(64, 0);
+  EXPECT_TRUE(objectHeaderInside(path, facts, 0, writeBytes(empty)));
+  // A continuation message (type 0x10) to a 2-byte chunk: shorter than the
+  // "OCHK" prefix and checksum.
+  std::vector<unsigned char> continued{'O', 'H', 'D', 'R', 2, 0, 20, 0x10, 16, 0, 0};
+  const std::uint64_t chunk_at = 40, chunk_bytes = 2;
+  for (int k = 0; k < 8; ++k) continued.push_back((chunk_at >> (8 * k)) & 0xff);
+  for (int k = 0; k < 8; ++k) continued.push_back((chunk_bytes >> (8 * k)) & 0xff);
+  continued.resize(64, 0);
+  EXPECT_FALSE(objectHeaderInside(path, facts, 0, writeBytes(continued)));
+  // Chunk 0 claims more bytes than the file holds: cut away.
+  std::vector<unsigned char> cut{'O', 'H', 'D', 'R', 2, 0, 200};
+  cut.resize(64, 0);
+  EXPECT_FALSE(objectHeaderInside(path, facts, 0, writeBytes(cut)));
+  // Not a header at all, and an address past the end.
+  std::vector<unsigned char> noise(64, 0xab);
+  EXPECT_FALSE(objectHeaderInside(path, facts, 0, writeBytes(noise)));
+  EXPECT_FALSE(objectHeaderInside(path, facts, 1000, writeBytes(noise)));
+  fs::remove(path);
 }
 
 }  // namespace
