@@ -1,5 +1,6 @@
 #include "core/run.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -8,6 +9,7 @@
 #include <sstream>
 
 #include "core/checkpoint.h"
+#include "core/drive.h"
 #include "core/packing.h"
 #include "traj/reader.h"
 #include "traj/writer.h"
@@ -300,6 +302,46 @@ void copyPrefix(const std::string& from, traj::Writer& to, const traj::WriterSet
   }
 }
 
+// What the whole run will write: frames (position, velocity, angle, omega,
+// forces) and track samples (intruder, energies, audit; step and time with
+// each sample of each group). HDF5's own bookkeeping is left out.
+double trajectoryBytes(const Config& c, std::size_t particles) {
+  const bool driven = c.box.amplitude_cm > 0.0;
+  // At most one frame and one sample a step.
+  const double steps = std::floor(c.run.duration_s / c.run.dt_s);
+  const double frames =
+      1.0 + std::min(steps, std::floor(driven ? Drive(driveSpec(c)).phase_rad(c.run.duration_s) /
+                                                    (2.0 * M_PI / c.output.frames_per_period)
+                                              : c.run.duration_s / c.output.frame_interval_s));
+  // Per frame: 6 (8 with forces) doubles a particle, 4 scalars of the box
+  // and the drive, step and time in each of 9 groups.
+  const double per_frame =
+      8.0 * static_cast<double>(particles) * (c.output.forces ? 8.0 : 6.0) + 8.0 * 4 + 16.0 * 9;
+  // Per sample: 12 doubles in 5 groups, each with its step and time.
+  const double samples =
+      1.0 + std::min(steps, std::floor(c.run.duration_s / c.output.track_interval_s));
+  const double per_sample = 8.0 * 12 + 16.0 * 5;
+  return frames * per_frame + samples * per_sample;
+}
+
+// Refuses a run whose trajectory cannot fit on the disk that holds it: it
+// would die hours in with a full disk.
+void checkDiskSpace(const Config& c, std::size_t particles, const std::string& output_path) {
+  std::error_code error;
+  std::filesystem::path folder = std::filesystem::absolute(output_path, error).parent_path();
+  const std::filesystem::space_info space = std::filesystem::space(folder, error);
+  if (error) return;  // not knowable here; the writer reports a full disk
+  const double needed = trajectoryBytes(c, particles);
+  if (needed <= static_cast<double>(space.available)) return;
+  char text[256];
+  std::snprintf(text, sizeof text,
+                ": this run would write about %.3g GiB of frames and samples, and the disk "
+                "holding it has %.3g GiB free (lower run.duration_s or "
+                "output.frames_per_period, or set output.forces = false)",
+                needed / 1073741824.0, static_cast<double>(space.available) / 1073741824.0);
+  throw ConfigError(output_path + text);
+}
+
 // For files that may or may not be there (leftovers of an earlier run).
 void removeIfPresent(const std::string& path) {
   std::error_code ignored;
@@ -353,6 +395,7 @@ RunSummary runSimulation(const RunRequest& request) {
     return summary;
   }
 
+  checkDiskSpace(c, system.size(), request.output_path);
   Simulation sim(system, simulationOptions(c, request.threads));
   sim.restartClock(DriveSpec{});  // no drive while settling
   const long intruder = system.intruder();

@@ -183,7 +183,11 @@ INSTANTIATE_TEST_SUITE_P(
                  "/nonexistent/settled.h5"},
         BadInput{"not_hdf5_from", "", "--from /etc/hostname", 2, "not an HDF5 file"},
         BadInput{"outside_box", "[box]\nwidth_cm = 10.0\n[initial]\ncsv = \"outside.csv\"\n", "", 2,
-                 "lies outside the box"}));
+                 "lies outside the box"},
+        // ~3e9 frames of ~75 KB: more than any disk holds, refused before it starts.
+        BadInput{"fills_the_disk",
+                 "[run]\nduration_s = 1.0e7\n[output]\nframes_per_period = 100\nforces = true\n",
+                 "", 2, "GiB free"}));
 
 TEST(RunCommand, MissingConfigFileIsNamed) {
   const auto r =
