@@ -70,19 +70,20 @@ void execute(const RunArgs& args) {
     line.update(p.stage, p.time_s, p.total_s, p.steps,
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   };
+  // A bad config, and an output that cannot be written (or a --from file
+  // that cannot be read), are bad input: exit 2.
+  auto badInput = [&](const std::exception& e) {
+    line.finish();
+    std::fprintf(stderr, "shakebox run: error: %s\n", e.what());
+    return CommandExit{2};
+  };
   RunSummary s;
   try {
     s = runSimulation(request);
   } catch (const ConfigError& e) {
-    line.finish();
-    std::fprintf(stderr, "shakebox run: error: %s\n", e.what());
-    throw CommandExit{2};
+    throw badInput(e);
   } catch (const traj::Error& e) {
-    // An output that cannot be written (or a --from file that cannot be
-    // read) is bad input too.
-    line.finish();
-    std::fprintf(stderr, "shakebox run: error: %s\n", e.what());
-    throw CommandExit{2};
+    throw badInput(e);
   }
   line.finish();
   if (!s.resume_note.empty())
