@@ -30,14 +30,14 @@ struct ContactForce {
   double normal_velocity_cm_per_s = 0.0;  // v_n = (v_i − v_j)·n, > 0 separating
 };
 
-// Force between i and j; m_eff_g = m_i m_j / (m_i + m_j) (a wall of infinite
-// mass gives m_i). Returns zeros when the disks do not touch.
-inline ContactForce contactForce(const ContactLaw& law, const ContactBody& i, const ContactBody& j,
-                                 double m_eff_g) {
+// Force between i and j (contactForce below) when the caller has their
+// separation already: dx, dy = r_i − r_j and d2 = dx² + dy², in cm and cm² (the
+// pair loop computes them to tell touching pairs apart first); the positions
+// in i and j are not read.
+inline ContactForce contactForceAt(const ContactLaw& law, const ContactBody& i,
+                                   const ContactBody& j, double m_eff_g, double dx, double dy,
+                                   double d2) {
   ContactForce f;
-  const double dx = i.x_cm - j.x_cm;
-  const double dy = i.y_cm - j.y_cm;
-  const double d2 = dx * dx + dy * dy;
   const double reach = i.radius_cm + j.radius_cm;
   if (d2 >= reach * reach || d2 == 0.0) return f;
   const double d = std::sqrt(d2);
@@ -58,7 +58,13 @@ inline ContactForce contactForce(const ContactLaw& law, const ContactBody& i, co
   const double viscous = law.gamma_s_per_s * m_eff_g * std::fabs(vt);
   const double cap = law.mu * std::fabs(fn);
   const double magnitude = viscous < cap ? viscous : cap;
-  const double fs = vt > 0.0 ? -magnitude : (vt < 0.0 ? magnitude : 0.0);
+  // The sign as a factor, not a branch: the slip's sign is a coin toss from
+  // one pair to the next, and a mispredicted branch per pair cost more than
+  // the product. For a finite magnitude (>= 0) the product is exactly
+  // −magnitude, magnitude or +0 (v_t = 0 or NaN), as the selection was.
+  const double slip_sign =
+      static_cast<double>(static_cast<int>(vt < 0.0) - static_cast<int>(vt > 0.0));
+  const double fs = slip_sign * magnitude;
   f.fx_dyn = fn * nx + fs * tx;
   f.fy_dyn = fn * ny + fs * ty;
   f.torque_i_dyn_cm = -i.radius_cm * fs;
@@ -69,6 +75,15 @@ inline ContactForce contactForce(const ContactLaw& law, const ContactBody& i, co
   f.slip_cm_per_s = vt;
   f.normal_velocity_cm_per_s = vn;
   return f;
+}
+
+// Force between i and j; m_eff_g = m_i m_j / (m_i + m_j) (a wall of infinite
+// mass gives m_i). Returns zeros when the disks do not touch.
+inline ContactForce contactForce(const ContactLaw& law, const ContactBody& i, const ContactBody& j,
+                                 double m_eff_g) {
+  const double dx = i.x_cm - j.x_cm;
+  const double dy = i.y_cm - j.y_cm;
+  return contactForceAt(law, i, j, m_eff_g, dx, dy, dx * dx + dy * dy);
 }
 
 // Power the contact takes out of the pair's mechanical energy (elastic energy

@@ -11,6 +11,10 @@
 namespace shakebox {
 
 namespace {
+// Pairs are summed in blocks of this many, block sums then in block order:
+// the same sums on any thread count, without a serial pass over all pairs.
+constexpr std::size_t kPairBlock = 1024;
+
 const char* speciesName(std::int32_t s) {
   switch (s) {
     case 0:
@@ -40,6 +44,9 @@ Simulation::Simulation(const System& system, const SimulationOptions& options)
     ga_.r[1][p] = system_.omega_rad_per_s[p] * dt;
   }
   for (auto* v : {&px_, &py_, &pvx_, &pvy_, &pw_, &fx_, &fy_, &torque_}) v->assign(n_, 0.0);
+  const auto slots = static_cast<std::size_t>(std::max(1, options_.threads));
+  touch_pair_.assign(slots * kPairBlock, 0);
+  for (auto* v : {&touch_dx_, &touch_dy_, &touch_d2_}) v->assign(slots * kPairBlock, 0.0);
   std::vector<std::uint8_t> fixed(n_, 0);
   for (std::size_t p = dynamic_; p < n_; ++p) fixed[p] = 1;
   neighbors_.configure(system_.radius_cm, fixed, options_.skin_cm);
@@ -166,12 +173,6 @@ void Simulation::loadWalls(double t) {
   }
 }
 
-namespace {
-// Pairs are summed in blocks of this many, block sums then in block order:
-// the same sums on any thread count, without a serial pass over all pairs.
-constexpr std::size_t kPairBlock = 1024;
-}  // namespace
-
 void Simulation::computeForces() {
   const int threads = options_.threads;
   bool rebuild = false;
@@ -201,20 +202,37 @@ void Simulation::computeForces() {
   const double* inv_mass = system_.inv_mass_per_g.data();
   const ContactLaw law = options_.law;
   double worst = 0.0;
-  // Most listed pairs are within the skin but not touching: they are told
-  // apart before anything else is loaded or divided.
-  auto touching = [&](std::size_t k) {
-    const std::uint32_t i = first[k], j = second[k];
-    const double dx = px_[i] - px_[j], dy = py_[i] - py_[j];
-    const double reach = radius[i] + radius[j];
-    return dx * dx + dy * dy < reach * reach;
+  // Most listed pairs are within the skin but not touching. The touching
+  // pairs of a block are picked out first, without a branch (a mispredicted
+  // one per pair cost more than the test), with the separations the contact
+  // law needs, into the scratch of `slot` (one per thread).
+  const double* x = px_.data();
+  const double* y = py_.data();
+  auto selectTouching = [&](std::size_t begin, std::size_t end, std::size_t slot) {
+    std::uint32_t* pair = touch_pair_.data() + slot * kPairBlock;
+    double* sep_x = touch_dx_.data() + slot * kPairBlock;
+    double* sep_y = touch_dy_.data() + slot * kPairBlock;
+    double* sep2 = touch_d2_.data() + slot * kPairBlock;
+    std::size_t m = 0;
+    for (std::size_t k = begin; k < end; ++k) {
+      const std::uint32_t i = first[k], j = second[k];
+      const double dx = x[i] - x[j], dy = y[i] - y[j];
+      const double d2 = dx * dx + dy * dy;
+      const double reach = radius[i] + radius[j];
+      pair[m] = static_cast<std::uint32_t>(k);
+      sep_x[m] = dx;
+      sep_y[m] = dy;
+      sep2[m] = d2;
+      m += d2 < reach * reach ? 1 : 0;
+    }
+    return m;
   };
-  auto evaluate = [&](std::size_t k, double& ratio) {
+  auto evaluate = [&](std::size_t k, double dx, double dy, double d2, double& ratio) {
     const std::uint32_t i = first[k], j = second[k];
-    const ContactBody bi{px_[i], py_[i], pvx_[i], pvy_[i], pw_[i], radius[i]};
-    const ContactBody bj{px_[j], py_[j], pvx_[j], pvy_[j], pw_[j], radius[j]};
+    const ContactBody bi{x[i], y[i], pvx_[i], pvy_[i], pw_[i], radius[i]};
+    const ContactBody bj{x[j], y[j], pvx_[j], pvy_[j], pw_[j], radius[j]};
     const double m_eff = 1.0 / (inv_mass[i] + inv_mass[j]);
-    const ContactForce f = contactForce(law, bi, bj, m_eff);
+    const ContactForce f = contactForceAt(law, bi, bj, m_eff, dx, dy, d2);
     ratio = f.overlap_cm / std::min(radius[i], radius[j]);
     return f;
   };
@@ -222,19 +240,20 @@ void Simulation::computeForces() {
   if (threads <= 1) {
     // One thread: forces go straight to the particles, in ascending pair
     // order, which is exactly the order of the gather below; the bytes are
-    // the same as with any number of threads.
+    // the same as with any number of threads. A pair apart adds exact zeros,
+    // which change no sum: skipped.
     std::fill(fx_.begin(), fx_.end(), 0.0);
     std::fill(fy_.begin(), fy_.end(), 0.0);
     std::fill(torque_.begin(), torque_.end(), 0.0);
     std::size_t worst_pair = 0;
     for (std::size_t b = 0; b < blocks; ++b) {
       double normal = 0.0, shear = 0.0;
-      const std::size_t end = std::min(pairs, (b + 1) * kPairBlock);
-      for (std::size_t k = b * kPairBlock; k < end; ++k) {
-        // A pair apart adds exact zeros, which change no sum: skipped.
-        if (!touching(k)) continue;
+      const std::size_t touching =
+          selectTouching(b * kPairBlock, std::min(pairs, (b + 1) * kPairBlock), 0);
+      for (std::size_t t = 0; t < touching; ++t) {
+        const std::size_t k = touch_pair_[t];
         double ratio;
-        const ContactForce f = evaluate(k, ratio);
+        const ContactForce f = evaluate(k, touch_dx_[t], touch_dy_[t], touch_d2_[t], ratio);
         const std::uint32_t i = first[k], j = second[k];
         fx_[i] += f.fx_dyn;
         fy_[i] += f.fy_dyn;
@@ -257,17 +276,22 @@ void Simulation::computeForces() {
 #pragma omp parallel num_threads(threads) reduction(max : worst)
     {
       const FlushSubnormals flush_here;  // each thread, so results match any thread count
+      const auto slot = static_cast<std::size_t>(omp_get_thread_num());
+      const std::uint32_t* pair = touch_pair_.data() + slot * kPairBlock;
+      const double* sep_x = touch_dx_.data() + slot * kPairBlock;
+      const double* sep_y = touch_dy_.data() + slot * kPairBlock;
+      const double* sep2 = touch_d2_.data() + slot * kPairBlock;
 #pragma omp for schedule(static)
       for (std::size_t b = 0; b < blocks; ++b) {
         double normal = 0.0, shear = 0.0;
-        const std::size_t end = std::min(pairs, (b + 1) * kPairBlock);
-        for (std::size_t k = b * kPairBlock; k < end; ++k) {
-          if (!touching(k)) {
-            pair_force_[k] = PairForce{};
-            continue;
-          }
+        const std::size_t begin = b * kPairBlock, end = std::min(pairs, (b + 1) * kPairBlock);
+        const std::size_t touching = selectTouching(begin, end, slot);
+        std::fill(pair_force_.begin() + static_cast<std::ptrdiff_t>(begin),
+                  pair_force_.begin() + static_cast<std::ptrdiff_t>(end), PairForce{});
+        for (std::size_t t = 0; t < touching; ++t) {
+          const std::size_t k = pair[t];
           double ratio;
-          const ContactForce f = evaluate(k, ratio);
+          const ContactForce f = evaluate(k, sep_x[t], sep_y[t], sep2[t], ratio);
           pair_force_[k] = PairForce{f.fx_dyn, f.fy_dyn, f.torque_i_dyn_cm, f.torque_j_dyn_cm};
           normal += normalDissipation_erg_per_s(law, f);
           shear += shearDissipation_erg_per_s(f);
@@ -305,9 +329,13 @@ void Simulation::computeForces() {
       // The first pair at the worst overlap, as one thread finds it.
       std::size_t k = 0;
       for (; k < pairs; ++k) {
-        if (!touching(k)) continue;
+        const std::uint32_t i = first[k], j = second[k];
+        const double dx = x[i] - x[j], dy = y[i] - y[j];
+        const double d2 = dx * dx + dy * dy;
+        const double reach = radius[i] + radius[j];
+        if (d2 >= reach * reach) continue;
         double ratio;
-        evaluate(k, ratio);
+        evaluate(k, dx, dy, d2, ratio);
         if (ratio == worst) break;
       }
       worst_pair_ = static_cast<std::uint32_t>(k);

@@ -145,6 +145,10 @@ class Simulation {
   };
   std::vector<PairForce> pair_force_;
   std::vector<double> block_normal_, block_shear_;  // dissipation per block of pairs
+  // Per thread, one block's touching pairs and their separations r_i − r_j
+  // (cm) and squared distances (cm²), which the contact law then reuses.
+  std::vector<std::uint32_t> touch_pair_;
+  std::vector<double> touch_dx_, touch_dy_, touch_d2_;
   std::vector<double> inv_meff_wall_;
   NeighborList neighbors_;
   double current_offset_cm_ = 0.0;  // box offset of the state in px_/py_
