@@ -7,7 +7,9 @@
 namespace shakebox {
 
 void NeighborList::configure(const std::vector<double>& radius_cm,
-                             const std::vector<std::uint8_t>& fixed, double skin_cm) {
+                             const std::vector<std::uint8_t>& fixed, double skin_cm,
+                             bool with_incidence) {
+  with_incidence_ = with_incidence;
   radius_ = radius_cm;
   fixed_ = fixed;
   skin_cm_ = skin_cm;
@@ -114,40 +116,75 @@ void NeighborList::build(const double* x, const double* y, double frame_dy, int 
   }
 
   // Ordinary–ordinary pairs from the 3x3 block of cells around each
-  // particle. Threads take contiguous runs of i and their pairs are joined in
-  // run order: the list is the one a single thread makes.
+  // particle. The cells of a row are consecutive in the grid, so each row of
+  // the block is one run of cell_items_ (in cell scan order, j ascending in
+  // each cell). Threads take contiguous runs of i and their pairs are joined
+  // in run order: the list is the one a single thread makes.
   const int chunks = std::max(1, threads);
   if (chunk_first_.size() < static_cast<std::size_t>(chunks)) {
     chunk_first_.resize(chunks);
     chunk_second_.resize(chunks);
   }
+  chunk_count_.assign(static_cast<std::size_t>(chunks) + 1, 0);
   const std::size_t ordinary_count = ordinary_.size();
+  const double skin = skin_cm_;
 #pragma omp parallel for num_threads(chunks) schedule(static, 1) if (chunks > 1)
   for (int chunk = 0; chunk < chunks; ++chunk) {
     // One thread writes the list itself; more write runs that are joined.
     std::vector<std::uint32_t>& out_first = chunks == 1 ? first_ : chunk_first_[chunk];
     std::vector<std::uint32_t>& out_second = chunks == 1 ? second_ : chunk_second_[chunk];
-    out_first.clear();
-    out_second.clear();
+    // Candidates are written whether they are kept or not and the count
+    // advances by the test's outcome: no branch per candidate, whose outcome
+    // is a coin toss. The buffers are kept at least one row's run longer
+    // than the count.
+    std::size_t m = 0;
+    out_first.resize(std::max<std::size_t>(out_first.capacity(), 1024));
+    out_second.resize(out_first.size());
     const std::size_t lo = ordinary_count * chunk / chunks;
     const std::size_t hi = ordinary_count * (chunk + 1) / chunks;
     for (std::size_t a = lo; a < hi; ++a) {
       const std::uint32_t i = ordinary_[a];
+      const double xi = x[i], yi = y[i], ri = radius_[i];
+      const bool fixed_i = fixed_[i] != 0;
       const std::size_t c = cell_of_[i];
       const std::size_t cx = c % nx, cy = c / nx;
-      for (std::size_t yy = cy > 0 ? cy - 1 : 0; yy <= std::min(cy + 1, ny - 1); ++yy)
-        for (std::size_t xx = cx > 0 ? cx - 1 : 0; xx <= std::min(cx + 1, nx - 1); ++xx) {
-          const std::size_t other = yy * nx + xx;
-          for (std::uint32_t k = cell_start_[other]; k < cell_start_[other + 1]; ++k) {
-            const std::uint32_t j = cell_items_[k];
-            if (j > i) addPair(i, j, x, y, out_first, out_second);
-          }
+      const std::size_t x0 = cx > 0 ? cx - 1 : 0, x1 = std::min(cx + 1, nx - 1);
+      for (std::size_t yy = cy > 0 ? cy - 1 : 0; yy <= std::min(cy + 1, ny - 1); ++yy) {
+        const std::uint32_t begin = cell_start_[yy * nx + x0], end = cell_start_[yy * nx + x1 + 1];
+        if (m + (end - begin) > out_first.size()) {
+          out_first.resize(2 * (m + (end - begin)));
+          out_second.resize(out_first.size());
         }
+        std::uint32_t* pf = out_first.data();
+        std::uint32_t* ps = out_second.data();
+        for (std::uint32_t k = begin; k < end; ++k) {
+          const std::uint32_t j = cell_items_[k];
+          // The test of addPair(), spelled so that NaN compares alike.
+          const double reach = ri + radius_[j] + skin;
+          const double dx = xi - x[j], dy = yi - y[j];
+          const bool keep =
+              j > i && !(fixed_i && fixed_[j] != 0) && !(dx * dx + dy * dy >= reach * reach);
+          pf[m] = i;
+          ps[m] = j;
+          m += keep ? 1 : 0;
+        }
+      }
     }
+    out_first.resize(m);
+    out_second.resize(m);
+    chunk_count_[static_cast<std::size_t>(chunk) + 1] = m;
   }
-  for (int chunk = 0; chunk < chunks && chunks > 1; ++chunk) {
-    first_.insert(first_.end(), chunk_first_[chunk].begin(), chunk_first_[chunk].end());
-    second_.insert(second_.end(), chunk_second_[chunk].begin(), chunk_second_[chunk].end());
+  if (chunks > 1) {
+    for (int chunk = 0; chunk < chunks; ++chunk) chunk_count_[chunk + 1] += chunk_count_[chunk];
+    first_.resize(chunk_count_[chunks]);
+    second_.resize(chunk_count_[chunks]);
+#pragma omp parallel for num_threads(chunks) schedule(static, 1)
+    for (int chunk = 0; chunk < chunks; ++chunk) {
+      std::copy(chunk_first_[chunk].begin(), chunk_first_[chunk].end(),
+                first_.begin() + static_cast<std::ptrdiff_t>(chunk_count_[chunk]));
+      std::copy(chunk_second_[chunk].begin(), chunk_second_[chunk].end(),
+                second_.begin() + static_cast<std::ptrdiff_t>(chunk_count_[chunk]));
+    }
   }
   // Large particles search every cell within their reach, then each other.
   for (std::uint32_t big : large_) {
@@ -166,7 +203,7 @@ void NeighborList::build(const double* x, const double* y, double frame_dy, int 
   for (std::size_t a = 0; a < large_.size(); ++a)
     for (std::size_t b = a + 1; b < large_.size(); ++b) addPair(large_[a], large_[b], x, y);
 
-  buildIncidence();
+  if (with_incidence_) buildIncidence();
 }
 
 void NeighborList::restore(const State& state) {
@@ -182,7 +219,7 @@ void NeighborList::restore(const State& state) {
   first_ = state.first;
   second_ = state.second;
   builds_ = state.builds;
-  buildIncidence();
+  if (with_incidence_) buildIncidence();
 }
 
 void NeighborList::buildIncidence() {

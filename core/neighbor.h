@@ -27,9 +27,11 @@ class NeighborList {
   void restore(const State& state);
 
   // radius: all particles; fixed: particles that never interact with each
-  // other (the walls, which move rigidly together).
+  // other (the walls, which move rigidly together). Without `with_incidence`
+  // the incidence lists below are left empty (a one-thread force loop adds
+  // forces straight to the particles and needs none).
   void configure(const std::vector<double>& radius_cm, const std::vector<std::uint8_t>& fixed,
-                 double skin_cm);
+                 double skin_cm, bool with_incidence = true);
   // `frame_dy_cm` is a vertical shift common to all particles (the box
   // offset): distances do not depend on it, so displacements are measured
   // after removing it, and a bed that moves with the box needs no rebuild.
@@ -70,6 +72,8 @@ class NeighborList {
   std::vector<std::uint32_t> first_, second_;
   std::vector<std::uint32_t> incidence_offset_, incidence_;
   std::vector<std::vector<std::uint32_t>> chunk_first_, chunk_second_;  // per thread
+  std::vector<std::size_t> chunk_count_;  // pairs per thread, then where each run starts
+  bool with_incidence_ = true;
   std::size_t builds_ = 0;
 };
 

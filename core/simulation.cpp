@@ -49,7 +49,7 @@ Simulation::Simulation(const System& system, const SimulationOptions& options)
   for (auto* v : {&touch_dx_, &touch_dy_, &touch_d2_}) v->assign(slots * kPairBlock, 0.0);
   std::vector<std::uint8_t> fixed(n_, 0);
   for (std::size_t p = dynamic_; p < n_; ++p) fixed[p] = 1;
-  neighbors_.configure(system_.radius_cm, fixed, options_.skin_cm);
+  neighbors_.configure(system_.radius_cm, fixed, options_.skin_cm, options_.threads > 1);
 
   // Between steps the Gear values are already predicted for the next step
   // (see step()); the corrected state is kept aside for the observers.
