@@ -14,6 +14,8 @@ namespace {
 // Pairs are summed in blocks of this many, block sums then in block order:
 // the same sums on any thread count, without a serial pass over all pairs.
 constexpr std::size_t kPairBlock = 1024;
+// Owner of a particle with threads: a part's number, or one of these.
+constexpr std::uint16_t kShared = 0xFFFF, kNobody = 0xFFFE;
 
 const char* speciesName(std::int32_t s) {
   switch (s) {
@@ -49,7 +51,9 @@ Simulation::Simulation(const System& system, const SimulationOptions& options)
   for (auto* v : {&touch_dx_, &touch_dy_, &touch_d2_}) v->assign(slots * kPairBlock, 0.0);
   std::vector<std::uint8_t> fixed(n_, 0);
   for (std::size_t p = dynamic_; p < n_; ++p) fixed[p] = 1;
-  neighbors_.configure(system_.radius_cm, fixed, options_.skin_cm, options_.threads > 1);
+  // The force loop gathers only the few particles threads share, from lists
+  // of its own (resizePairArrays), and needs none of the pair list's.
+  neighbors_.configure(system_.radius_cm, fixed, options_.skin_cm, false);
 
   // Between steps the Gear values are already predicted for the next step
   // (see step()); the corrected state is kept aside for the observers.
@@ -273,6 +277,15 @@ void Simulation::computeForces() {
     }
     worst_pair_ = static_cast<std::uint32_t>(worst_pair);
   } else {
+    // Threads: the pairs are cut into `threads` parts of whole blocks. A
+    // particle whose pairs all lie in one part is owned by it and gets its
+    // forces added straight away, in ascending pair order as above; the few
+    // whose pairs straddle parts are shared: their pairs' forces are kept
+    // and gathered in ascending pair order after all parts are done. Sums
+    // are thus the one-thread ones.
+    const std::size_t parts = part_block_.size() - 1;
+    const std::uint16_t* owner = owner_.data();
+    const std::uint32_t* shared_slot = shared_slot_.data();
 #pragma omp parallel num_threads(threads) reduction(max : worst)
     {
       const FlushSubnormals flush_here;  // each thread, so results match any thread count
@@ -281,35 +294,58 @@ void Simulation::computeForces() {
       const double* sep_x = touch_dx_.data() + slot * kPairBlock;
       const double* sep_y = touch_dy_.data() + slot * kPairBlock;
       const double* sep2 = touch_d2_.data() + slot * kPairBlock;
-#pragma omp for schedule(static)
-      for (std::size_t b = 0; b < blocks; ++b) {
-        double normal = 0.0, shear = 0.0;
-        const std::size_t begin = b * kPairBlock, end = std::min(pairs, (b + 1) * kPairBlock);
-        const std::size_t touching = selectTouching(begin, end, slot);
-        std::fill(pair_force_.begin() + static_cast<std::ptrdiff_t>(begin),
-                  pair_force_.begin() + static_cast<std::ptrdiff_t>(end), PairForce{});
-        for (std::size_t t = 0; t < touching; ++t) {
-          const std::size_t k = pair[t];
-          double ratio;
-          const ContactForce f = evaluate(k, sep_x[t], sep_y[t], sep2[t], ratio);
-          pair_force_[k] = PairForce{f.fx_dyn, f.fy_dyn, f.torque_i_dyn_cm, f.torque_j_dyn_cm};
-          normal += normalDissipation_erg_per_s(law, f);
-          shear += shearDissipation_erg_per_s(f);
-          worst = std::max(worst, ratio);
-        }
-        block_normal_[b] = normal;
-        block_shear_[b] = shear;
-      }
-
-      // Gather in ascending pair order per particle: the same sums whatever
-      // the thread count.
-      const std::uint32_t* offset = neighbors_.incidenceOffset().data();
-      const std::uint32_t* incidence = neighbors_.incidence().data();
-#pragma omp for schedule(static)
+#pragma omp for schedule(static) nowait
       for (std::size_t p = 0; p < n_; ++p) {
+        fx_[p] = 0.0;
+        fy_[p] = 0.0;
+        torque_[p] = 0.0;
+      }
+      // A shared particle's pair that is not touching adds zero.
+#pragma omp for schedule(static)
+      for (std::size_t e = 0; e < shared_force_.size(); ++e) shared_force_[e] = PairForce{};
+        // Parts, not threads, fix the ownership: each part is done by one
+        // thread, whatever number of threads the runtime gives.
+#pragma omp for schedule(static, 1)
+      for (std::size_t part = 0; part < parts; ++part)
+        for (std::size_t b = part_block_[part]; b < part_block_[part + 1]; ++b) {
+          double normal = 0.0, shear = 0.0;
+          const std::size_t touching =
+              selectTouching(b * kPairBlock, std::min(pairs, (b + 1) * kPairBlock), slot);
+          for (std::size_t t = 0; t < touching; ++t) {
+            const std::size_t k = pair[t];
+            double ratio;
+            const ContactForce f = evaluate(k, sep_x[t], sep_y[t], sep2[t], ratio);
+            const std::uint32_t i = first[k], j = second[k];
+            const bool shared_i = owner[i] == kShared, shared_j = owner[j] == kShared;
+            if (shared_i || shared_j) [[unlikely]]
+              shared_force_[shared_slot[k]] =
+                  PairForce{f.fx_dyn, f.fy_dyn, f.torque_i_dyn_cm, f.torque_j_dyn_cm};
+            if (!shared_i) {
+              fx_[i] += f.fx_dyn;
+              fy_[i] += f.fy_dyn;
+              torque_[i] += f.torque_i_dyn_cm;
+            }
+            if (!shared_j) {
+              fx_[j] -= f.fx_dyn;
+              fy_[j] -= f.fy_dyn;
+              torque_[j] += f.torque_j_dyn_cm;
+            }
+            normal += normalDissipation_erg_per_s(law, f);
+            shear += shearDissipation_erg_per_s(f);
+            worst = std::max(worst, ratio);
+          }
+          block_normal_[b] = normal;
+          block_shear_[b] = shear;
+        }
+
+      // Gather of the shared particles, in ascending pair order.
+      const std::uint32_t* offset = shared_offset_.data();
+      const std::uint32_t* incidence = shared_incidence_.data();
+#pragma omp for schedule(static)
+      for (std::size_t s = 0; s < shared_.size(); ++s) {
         double fx = 0.0, fy = 0.0, t = 0.0;
-        for (std::uint32_t e = offset[p]; e < offset[p + 1]; ++e) {
-          const PairForce& f = pair_force_[incidence[e] >> 1];
+        for (std::uint32_t e = offset[s]; e < offset[s + 1]; ++e) {
+          const PairForce& f = shared_force_[incidence[e] >> 1];
           if ((incidence[e] & 1u) == 0) {
             fx += f.fx;
             fy += f.fy;
@@ -320,6 +356,7 @@ void Simulation::computeForces() {
             t += f.torque_j;
           }
         }
+        const std::uint32_t p = shared_[s];
         fx_[p] = fx;
         fy_[p] = fy;
         torque_[p] = t;
@@ -359,11 +396,59 @@ void Simulation::computeForces() {
 
 void Simulation::resizePairArrays() {
   const std::size_t pairs = neighbors_.pairCount();
-  if (options_.threads > 1)
-    if (pair_force_.size() < pairs) pair_force_.resize(pairs);
   const std::size_t blocks = (pairs + kPairBlock - 1) / kPairBlock;
   for (auto* v : {&block_normal_, &block_shear_})
     if (v->size() < blocks) v->resize(blocks);
+  if (options_.threads <= 1) return;
+
+  // Parts of whole blocks, and who owns each particle (see computeForces).
+  // Pairs ascend, so the parts a particle meets ascend too.
+  const auto parts = std::min<std::size_t>(static_cast<std::size_t>(options_.threads), kNobody);
+  part_block_.resize(parts + 1);
+  for (std::size_t part = 0; part <= parts; ++part) part_block_[part] = blocks * part / parts;
+  const std::uint32_t* first = neighbors_.first().data();
+  const std::uint32_t* second = neighbors_.second().data();
+  owner_.assign(n_, kNobody);
+  for (std::size_t part = 0; part < parts; ++part) {
+    const auto mark = static_cast<std::uint16_t>(part);
+    const std::size_t end = std::min(pairs, part_block_[part + 1] * kPairBlock);
+    for (std::size_t k = part_block_[part] * kPairBlock; k < end; ++k)
+      for (const std::uint32_t p : {first[k], second[k]}) {
+        if (owner_[p] == kNobody)
+          owner_[p] = mark;
+        else if (owner_[p] != mark)
+          owner_[p] = kShared;
+      }
+  }
+  // The shared particles, their pairs' slots and incidence lists (slot·2 +
+  // side, ascending).
+  shared_.clear();
+  shared_index_.resize(n_);
+  for (std::uint32_t p = 0; p < n_; ++p)
+    if (owner_[p] == kShared) {
+      shared_index_[p] = static_cast<std::uint32_t>(shared_.size());
+      shared_.push_back(p);
+    }
+  shared_offset_.assign(shared_.size() + 1, 0);
+  shared_slot_.resize(pairs);
+  std::uint32_t slots = 0;
+  for (std::size_t k = 0; k < pairs; ++k) {
+    const bool shared_i = owner_[first[k]] == kShared, shared_j = owner_[second[k]] == kShared;
+    if (!shared_i && !shared_j) continue;
+    shared_slot_[k] = slots++;
+    if (shared_i) ++shared_offset_[shared_index_[first[k]] + 1];
+    if (shared_j) ++shared_offset_[shared_index_[second[k]] + 1];
+  }
+  for (std::size_t s = 0; s < shared_.size(); ++s) shared_offset_[s + 1] += shared_offset_[s];
+  shared_incidence_.resize(shared_offset_.back());
+  shared_fill_.assign(shared_offset_.begin(), shared_offset_.end() - 1);
+  for (std::size_t k = 0; k < pairs; ++k) {
+    const bool shared_i = owner_[first[k]] == kShared, shared_j = owner_[second[k]] == kShared;
+    if (shared_i) shared_incidence_[shared_fill_[shared_index_[first[k]]]++] = 2 * shared_slot_[k];
+    if (shared_j)
+      shared_incidence_[shared_fill_[shared_index_[second[k]]]++] = 2 * shared_slot_[k] + 1;
+  }
+  shared_force_.resize(slots);
 }
 
 void Simulation::step() {

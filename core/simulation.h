@@ -138,12 +138,21 @@ class Simulation {
   // Current (predicted) state of all particles for the force evaluation.
   std::vector<double> px_, py_, pvx_, pvy_, pw_;
   std::vector<double> fx_, fy_, torque_;
-  // With threads: each pair's force on its first particle and both torques,
-  // side by side so that the gather reads one cache line per pair.
+  // With threads: the first block of each part of the pair list
+  // (computeForces), each particle's owning part (or shared, or no pairs),
+  // the shared particles in id order and, for their pairs, the force on the
+  // first particle and both torques, side by side so that the gather reads
+  // one cache line per pair. shared_slot_[k] is pair k's place among those
+  // pairs; shared_incidence_[shared_offset_[s] ...) lists 2·slot + side for
+  // shared particle s in ascending pair order.
   struct PairForce {
     double fx = 0.0, fy = 0.0, torque_i = 0.0, torque_j = 0.0;
   };
-  std::vector<PairForce> pair_force_;
+  std::vector<std::size_t> part_block_;
+  std::vector<std::uint16_t> owner_;
+  std::vector<std::uint32_t> shared_, shared_index_, shared_slot_;
+  std::vector<std::uint32_t> shared_offset_, shared_incidence_, shared_fill_;
+  std::vector<PairForce> shared_force_;
   std::vector<double> block_normal_, block_shear_;  // dissipation per block of pairs
   // Per thread, one block's touching pairs and their separations r_i − r_j
   // (cm) and squared distances (cm²), which the contact law then reuses.
