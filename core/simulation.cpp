@@ -11,6 +11,12 @@
 namespace shakebox {
 
 namespace {
+// Pairs are summed in blocks of this many, block sums then in block order:
+// the same sums on any thread count, without a serial pass over all pairs.
+constexpr std::size_t kPairBlock = 1024;
+// Owner of a particle with threads: a part's number, or one of these.
+constexpr std::uint16_t kShared = 0xFFFF, kNobody = 0xFFFE;
+
 const char* speciesName(std::int32_t s) {
   switch (s) {
     case 0:
@@ -40,9 +46,14 @@ Simulation::Simulation(const System& system, const SimulationOptions& options)
     ga_.r[1][p] = system_.omega_rad_per_s[p] * dt;
   }
   for (auto* v : {&px_, &py_, &pvx_, &pvy_, &pw_, &fx_, &fy_, &torque_}) v->assign(n_, 0.0);
+  const auto slots = static_cast<std::size_t>(std::max(1, options_.threads));
+  touch_pair_.assign(slots * kPairBlock, 0);
+  for (auto* v : {&touch_dx_, &touch_dy_, &touch_d2_}) v->assign(slots * kPairBlock, 0.0);
   std::vector<std::uint8_t> fixed(n_, 0);
   for (std::size_t p = dynamic_; p < n_; ++p) fixed[p] = 1;
-  neighbors_.configure(system_.radius_cm, fixed, options_.skin_cm);
+  // The force loop gathers only the few particles threads share, from lists
+  // of its own (resizePairArrays), and needs none of the pair list's.
+  neighbors_.configure(system_.radius_cm, fixed, options_.skin_cm, false);
 
   // Between steps the Gear values are already predicted for the next step
   // (see step()); the corrected state is kept aside for the observers.
@@ -166,12 +177,6 @@ void Simulation::loadWalls(double t) {
   }
 }
 
-namespace {
-// Pairs are summed in blocks of this many, block sums then in block order:
-// the same sums on any thread count, without a serial pass over all pairs.
-constexpr std::size_t kPairBlock = 1024;
-}  // namespace
-
 void Simulation::computeForces() {
   const int threads = options_.threads;
   bool rebuild = false;
@@ -201,20 +206,37 @@ void Simulation::computeForces() {
   const double* inv_mass = system_.inv_mass_per_g.data();
   const ContactLaw law = options_.law;
   double worst = 0.0;
-  // Most listed pairs are within the skin but not touching: they are told
-  // apart before anything else is loaded or divided.
-  auto touching = [&](std::size_t k) {
-    const std::uint32_t i = first[k], j = second[k];
-    const double dx = px_[i] - px_[j], dy = py_[i] - py_[j];
-    const double reach = radius[i] + radius[j];
-    return dx * dx + dy * dy < reach * reach;
+  // Most listed pairs are within the skin but not touching. The touching
+  // pairs of a block are picked out first, without a branch (a mispredicted
+  // one per pair cost more than the test), with the separations the contact
+  // law needs, into the scratch of `slot` (one per thread).
+  const double* x = px_.data();
+  const double* y = py_.data();
+  auto selectTouching = [&](std::size_t begin, std::size_t end, std::size_t slot) {
+    std::uint32_t* pair = touch_pair_.data() + slot * kPairBlock;
+    double* sep_x = touch_dx_.data() + slot * kPairBlock;
+    double* sep_y = touch_dy_.data() + slot * kPairBlock;
+    double* sep2 = touch_d2_.data() + slot * kPairBlock;
+    std::size_t m = 0;
+    for (std::size_t k = begin; k < end; ++k) {
+      const std::uint32_t i = first[k], j = second[k];
+      const double dx = x[i] - x[j], dy = y[i] - y[j];
+      const double d2 = dx * dx + dy * dy;
+      const double reach = radius[i] + radius[j];
+      pair[m] = static_cast<std::uint32_t>(k);
+      sep_x[m] = dx;
+      sep_y[m] = dy;
+      sep2[m] = d2;
+      m += d2 < reach * reach ? 1 : 0;
+    }
+    return m;
   };
-  auto evaluate = [&](std::size_t k, double& ratio) {
+  auto evaluate = [&](std::size_t k, double dx, double dy, double d2, double& ratio) {
     const std::uint32_t i = first[k], j = second[k];
-    const ContactBody bi{px_[i], py_[i], pvx_[i], pvy_[i], pw_[i], radius[i]};
-    const ContactBody bj{px_[j], py_[j], pvx_[j], pvy_[j], pw_[j], radius[j]};
+    const ContactBody bi{x[i], y[i], pvx_[i], pvy_[i], pw_[i], radius[i]};
+    const ContactBody bj{x[j], y[j], pvx_[j], pvy_[j], pw_[j], radius[j]};
     const double m_eff = 1.0 / (inv_mass[i] + inv_mass[j]);
-    const ContactForce f = contactForce(law, bi, bj, m_eff);
+    const ContactForce f = contactForceAt(law, bi, bj, m_eff, dx, dy, d2);
     ratio = f.overlap_cm / std::min(radius[i], radius[j]);
     return f;
   };
@@ -222,19 +244,20 @@ void Simulation::computeForces() {
   if (threads <= 1) {
     // One thread: forces go straight to the particles, in ascending pair
     // order, which is exactly the order of the gather below; the bytes are
-    // the same as with any number of threads.
+    // the same as with any number of threads. A pair apart adds exact zeros,
+    // which change no sum: skipped.
     std::fill(fx_.begin(), fx_.end(), 0.0);
     std::fill(fy_.begin(), fy_.end(), 0.0);
     std::fill(torque_.begin(), torque_.end(), 0.0);
     std::size_t worst_pair = 0;
     for (std::size_t b = 0; b < blocks; ++b) {
       double normal = 0.0, shear = 0.0;
-      const std::size_t end = std::min(pairs, (b + 1) * kPairBlock);
-      for (std::size_t k = b * kPairBlock; k < end; ++k) {
-        // A pair apart adds exact zeros, which change no sum: skipped.
-        if (!touching(k)) continue;
+      const std::size_t touching =
+          selectTouching(b * kPairBlock, std::min(pairs, (b + 1) * kPairBlock), 0);
+      for (std::size_t t = 0; t < touching; ++t) {
+        const std::size_t k = touch_pair_[t];
         double ratio;
-        const ContactForce f = evaluate(k, ratio);
+        const ContactForce f = evaluate(k, touch_dx_[t], touch_dy_[t], touch_d2_[t], ratio);
         const std::uint32_t i = first[k], j = second[k];
         fx_[i] += f.fx_dyn;
         fy_[i] += f.fy_dyn;
@@ -254,38 +277,75 @@ void Simulation::computeForces() {
     }
     worst_pair_ = static_cast<std::uint32_t>(worst_pair);
   } else {
+    // Threads: the pairs are cut into `threads` parts of whole blocks. A
+    // particle whose pairs all lie in one part is owned by it and gets its
+    // forces added straight away, in ascending pair order as above; the few
+    // whose pairs straddle parts are shared: their pairs' forces are kept
+    // and gathered in ascending pair order after all parts are done. Sums
+    // are thus the one-thread ones.
+    const std::size_t parts = part_block_.size() - 1;
+    const std::uint16_t* owner = owner_.data();
+    const std::uint32_t* shared_slot = shared_slot_.data();
 #pragma omp parallel num_threads(threads) reduction(max : worst)
     {
       const FlushSubnormals flush_here;  // each thread, so results match any thread count
-#pragma omp for schedule(static)
-      for (std::size_t b = 0; b < blocks; ++b) {
-        double normal = 0.0, shear = 0.0;
-        const std::size_t end = std::min(pairs, (b + 1) * kPairBlock);
-        for (std::size_t k = b * kPairBlock; k < end; ++k) {
-          if (!touching(k)) {
-            pair_force_[k] = PairForce{};
-            continue;
-          }
-          double ratio;
-          const ContactForce f = evaluate(k, ratio);
-          pair_force_[k] = PairForce{f.fx_dyn, f.fy_dyn, f.torque_i_dyn_cm, f.torque_j_dyn_cm};
-          normal += normalDissipation_erg_per_s(law, f);
-          shear += shearDissipation_erg_per_s(f);
-          worst = std::max(worst, ratio);
-        }
-        block_normal_[b] = normal;
-        block_shear_[b] = shear;
-      }
-
-      // Gather in ascending pair order per particle: the same sums whatever
-      // the thread count.
-      const std::uint32_t* offset = neighbors_.incidenceOffset().data();
-      const std::uint32_t* incidence = neighbors_.incidence().data();
-#pragma omp for schedule(static)
+      const auto slot = static_cast<std::size_t>(omp_get_thread_num());
+      const std::uint32_t* pair = touch_pair_.data() + slot * kPairBlock;
+      const double* sep_x = touch_dx_.data() + slot * kPairBlock;
+      const double* sep_y = touch_dy_.data() + slot * kPairBlock;
+      const double* sep2 = touch_d2_.data() + slot * kPairBlock;
+#pragma omp for schedule(static) nowait
       for (std::size_t p = 0; p < n_; ++p) {
+        fx_[p] = 0.0;
+        fy_[p] = 0.0;
+        torque_[p] = 0.0;
+      }
+      // A shared particle's pair that is not touching adds zero.
+#pragma omp for schedule(static)
+      for (std::size_t e = 0; e < shared_force_.size(); ++e) shared_force_[e] = PairForce{};
+        // Parts, not threads, fix the ownership: each part is done by one
+        // thread, whatever number of threads the runtime gives.
+#pragma omp for schedule(static, 1)
+      for (std::size_t part = 0; part < parts; ++part)
+        for (std::size_t b = part_block_[part]; b < part_block_[part + 1]; ++b) {
+          double normal = 0.0, shear = 0.0;
+          const std::size_t touching =
+              selectTouching(b * kPairBlock, std::min(pairs, (b + 1) * kPairBlock), slot);
+          for (std::size_t t = 0; t < touching; ++t) {
+            const std::size_t k = pair[t];
+            double ratio;
+            const ContactForce f = evaluate(k, sep_x[t], sep_y[t], sep2[t], ratio);
+            const std::uint32_t i = first[k], j = second[k];
+            const bool shared_i = owner[i] == kShared, shared_j = owner[j] == kShared;
+            if (shared_i || shared_j) [[unlikely]]
+              shared_force_[shared_slot[k]] =
+                  PairForce{f.fx_dyn, f.fy_dyn, f.torque_i_dyn_cm, f.torque_j_dyn_cm};
+            if (!shared_i) {
+              fx_[i] += f.fx_dyn;
+              fy_[i] += f.fy_dyn;
+              torque_[i] += f.torque_i_dyn_cm;
+            }
+            if (!shared_j) {
+              fx_[j] -= f.fx_dyn;
+              fy_[j] -= f.fy_dyn;
+              torque_[j] += f.torque_j_dyn_cm;
+            }
+            normal += normalDissipation_erg_per_s(law, f);
+            shear += shearDissipation_erg_per_s(f);
+            worst = std::max(worst, ratio);
+          }
+          block_normal_[b] = normal;
+          block_shear_[b] = shear;
+        }
+
+      // Gather of the shared particles, in ascending pair order.
+      const std::uint32_t* offset = shared_offset_.data();
+      const std::uint32_t* incidence = shared_incidence_.data();
+#pragma omp for schedule(static)
+      for (std::size_t s = 0; s < shared_.size(); ++s) {
         double fx = 0.0, fy = 0.0, t = 0.0;
-        for (std::uint32_t e = offset[p]; e < offset[p + 1]; ++e) {
-          const PairForce& f = pair_force_[incidence[e] >> 1];
+        for (std::uint32_t e = offset[s]; e < offset[s + 1]; ++e) {
+          const PairForce& f = shared_force_[incidence[e] >> 1];
           if ((incidence[e] & 1u) == 0) {
             fx += f.fx;
             fy += f.fy;
@@ -296,6 +356,7 @@ void Simulation::computeForces() {
             t += f.torque_j;
           }
         }
+        const std::uint32_t p = shared_[s];
         fx_[p] = fx;
         fy_[p] = fy;
         torque_[p] = t;
@@ -305,9 +366,13 @@ void Simulation::computeForces() {
       // The first pair at the worst overlap, as one thread finds it.
       std::size_t k = 0;
       for (; k < pairs; ++k) {
-        if (!touching(k)) continue;
+        const std::uint32_t i = first[k], j = second[k];
+        const double dx = x[i] - x[j], dy = y[i] - y[j];
+        const double d2 = dx * dx + dy * dy;
+        const double reach = radius[i] + radius[j];
+        if (d2 >= reach * reach) continue;
         double ratio;
-        evaluate(k, ratio);
+        evaluate(k, dx, dy, d2, ratio);
         if (ratio == worst) break;
       }
       worst_pair_ = static_cast<std::uint32_t>(k);
@@ -331,11 +396,59 @@ void Simulation::computeForces() {
 
 void Simulation::resizePairArrays() {
   const std::size_t pairs = neighbors_.pairCount();
-  if (options_.threads > 1)
-    if (pair_force_.size() < pairs) pair_force_.resize(pairs);
   const std::size_t blocks = (pairs + kPairBlock - 1) / kPairBlock;
   for (auto* v : {&block_normal_, &block_shear_})
     if (v->size() < blocks) v->resize(blocks);
+  if (options_.threads <= 1) return;
+
+  // Parts of whole blocks, and who owns each particle (see computeForces).
+  // Pairs ascend, so the parts a particle meets ascend too.
+  const auto parts = std::min<std::size_t>(static_cast<std::size_t>(options_.threads), kNobody);
+  part_block_.resize(parts + 1);
+  for (std::size_t part = 0; part <= parts; ++part) part_block_[part] = blocks * part / parts;
+  const std::uint32_t* first = neighbors_.first().data();
+  const std::uint32_t* second = neighbors_.second().data();
+  owner_.assign(n_, kNobody);
+  for (std::size_t part = 0; part < parts; ++part) {
+    const auto mark = static_cast<std::uint16_t>(part);
+    const std::size_t end = std::min(pairs, part_block_[part + 1] * kPairBlock);
+    for (std::size_t k = part_block_[part] * kPairBlock; k < end; ++k)
+      for (const std::uint32_t p : {first[k], second[k]}) {
+        if (owner_[p] == kNobody)
+          owner_[p] = mark;
+        else if (owner_[p] != mark)
+          owner_[p] = kShared;
+      }
+  }
+  // The shared particles, their pairs' slots and incidence lists (slot·2 +
+  // side, ascending).
+  shared_.clear();
+  shared_index_.resize(n_);
+  for (std::uint32_t p = 0; p < n_; ++p)
+    if (owner_[p] == kShared) {
+      shared_index_[p] = static_cast<std::uint32_t>(shared_.size());
+      shared_.push_back(p);
+    }
+  shared_offset_.assign(shared_.size() + 1, 0);
+  shared_slot_.resize(pairs);
+  std::uint32_t slots = 0;
+  for (std::size_t k = 0; k < pairs; ++k) {
+    const bool shared_i = owner_[first[k]] == kShared, shared_j = owner_[second[k]] == kShared;
+    if (!shared_i && !shared_j) continue;
+    shared_slot_[k] = slots++;
+    if (shared_i) ++shared_offset_[shared_index_[first[k]] + 1];
+    if (shared_j) ++shared_offset_[shared_index_[second[k]] + 1];
+  }
+  for (std::size_t s = 0; s < shared_.size(); ++s) shared_offset_[s + 1] += shared_offset_[s];
+  shared_incidence_.resize(shared_offset_.back());
+  shared_fill_.assign(shared_offset_.begin(), shared_offset_.end() - 1);
+  for (std::size_t k = 0; k < pairs; ++k) {
+    const bool shared_i = owner_[first[k]] == kShared, shared_j = owner_[second[k]] == kShared;
+    if (shared_i) shared_incidence_[shared_fill_[shared_index_[first[k]]]++] = 2 * shared_slot_[k];
+    if (shared_j)
+      shared_incidence_[shared_fill_[shared_index_[second[k]]]++] = 2 * shared_slot_[k] + 1;
+  }
+  shared_force_.resize(slots);
 }
 
 void Simulation::step() {
