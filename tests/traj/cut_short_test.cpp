@@ -15,6 +15,7 @@
 #include <ostream>
 #include <random>
 
+#include "tests/traj/sample_setup.h"
 #include "traj/cut_file_driver.h"
 #include "traj/reader.h"
 #include "traj/writer.h"
@@ -42,18 +43,7 @@ void writeFrames(const std::string& path, bool die, std::vector<std::uintmax_t>&
                  std::ostream* lengths_log = nullptr) {
   const std::vector<double> radius(kParticles, 1.0), mass(kParticles, 6.28);
   const std::vector<std::int32_t> species(kParticles, 0);
-  WriterSetup setup;
-  setup.radius_cm = radius;
-  setup.mass_g = mass;
-  setup.species = species;
-  setup.box_width_cm = 60.0;
-  setup.wall_height_cm = 180.0;
-  setup.forces = true;
-  setup.intruder_track = true;
-  setup.config_toml = "[box]\nwidth_cm = 60.0\n";
-  setup.seed = 3;
-  setup.frames_per_period = 4;
-  setup.dt_s = 5e-5;
+  const WriterSetup setup = testing::sampleSetup(radius, mass, species, true);
   Writer writer(path, setup);
   std::vector<double> pos(2 * kParticles), vel(2 * kParticles), ang(kParticles), om(kParticles),
       force(2 * kParticles);

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "tests/traj/sample_setup.h"
 #include "traj/reader.h"
 #include "traj/writer.h"
 
@@ -23,18 +24,7 @@ std::string out(const std::string& name) {
 void writeSample(const std::string& path, int frames, bool forces) {
   const std::vector<double> radius{1.0, 4.0, 1.0}, mass{6.28, 100.5, 6.28};
   const std::vector<std::int32_t> species{0, 1, 2};
-  WriterSetup setup;
-  setup.radius_cm = radius;
-  setup.mass_g = mass;
-  setup.species = species;
-  setup.box_width_cm = 60.0;
-  setup.wall_height_cm = 180.0;
-  setup.forces = forces;
-  setup.intruder_track = true;
-  setup.config_toml = "[box]\nwidth_cm = 60.0\n";
-  setup.seed = 42;
-  setup.frames_per_period = 4;
-  setup.dt_s = 5e-5;
+  const WriterSetup setup = testing::sampleSetup(radius, mass, species, forces);
   Writer w(path, setup);
   for (int k = 0; k < frames; ++k) {
     std::vector<double> pos(6), vel(6), ang(3), om(3), f(6);
