@@ -9,7 +9,7 @@ namespace shakebox {
 
 namespace {
 
-constexpr std::int64_t kFormat = 2;
+constexpr std::int64_t kFormat = 3;  // 3: the last step's contact forces
 
 std::vector<std::int64_t> widen(const std::vector<std::uint32_t>& v) {
   return {v.begin(), v.end()};
@@ -78,6 +78,8 @@ void saveCheckpoint(const std::string& path, const Checkpoint& c) {
   putGear(r, "gear_y", m.gear_y);
   putGear(r, "gear_angle", m.gear_angle);
   putGear(r, "corrected", m.corrected);
+  r.put("force_x", m.force_x);
+  r.put("force_y", m.force_y);
   r.put("pairs_x_at_build", m.neighbors.x_at_build);
   r.put("pairs_y_at_build", m.neighbors.y_at_build);
   r.put("pairs_first", widen(m.neighbors.first));
@@ -145,6 +147,10 @@ Checkpoint loadCheckpoint(const std::string& path) {
   getGear(r, "gear_y", m.gear_y);
   getGear(r, "gear_angle", m.gear_angle);
   getGear(r, "corrected", m.corrected);
+  m.force_x = r.doubles("force_x");
+  m.force_y = r.doubles("force_y");
+  if (m.force_x.size() != n || m.force_y.size() != n)
+    throw traj::Error(path + ": entries force_x/force_y have the wrong length");
   m.neighbors.x_at_build = r.doubles("pairs_x_at_build");
   m.neighbors.y_at_build = r.doubles("pairs_y_at_build");
   m.neighbors.first = narrow<std::uint32_t>(r.ints("pairs_first"), path, "pairs_first");

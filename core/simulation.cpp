@@ -112,6 +112,8 @@ SimulationState Simulation::state() const {
   s.gear_y = gy_.r;
   s.gear_angle = ga_.r;
   s.corrected = {cx_, cy_, ca_, cvx_, cvy_, cw_};
+  s.force_x = fx_;
+  s.force_y = fy_;
   s.neighbors = neighbors_.state();
   s.audit = audit_;
   s.last_power = last_power_;
@@ -133,6 +135,8 @@ void Simulation::restore(const SimulationState& s) {
   for (const auto& v : s.corrected)
     if (v.size() != dynamic_)
       throw std::invalid_argument("Simulation::restore: state of another system");
+  if (s.force_x.size() != n_ || s.force_y.size() != n_)
+    throw std::invalid_argument("Simulation::restore: state of another system");
   gx_.r = s.gear_x;
   gy_.r = s.gear_y;
   ga_.r = s.gear_angle;
@@ -142,6 +146,8 @@ void Simulation::restore(const SimulationState& s) {
   cvx_ = s.corrected[3];
   cvy_ = s.corrected[4];
   cw_ = s.corrected[5];
+  fx_ = s.force_x;
+  fy_ = s.force_y;
   loadDynamic(0, dynamic_);
   audit_ = s.audit;
   last_power_ = s.last_power;

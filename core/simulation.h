@@ -67,6 +67,9 @@ struct SimulationState {
   std::array<std::vector<double>, 6> gear_x, gear_y, gear_angle;
   // Corrected x, y, angle, vx, vy, spin of the last step.
   std::array<std::vector<double>, 6> corrected;
+  // The last step's contact forces on every particle (a frame due right
+  // after a resume writes them).
+  std::vector<double> force_x, force_y;
   NeighborList::State neighbors;
   EnergyAudit audit;
   std::array<double, 4> last_power{};  // wall, normal, shear, drag at the last force evaluation

@@ -145,6 +145,34 @@ TEST(Resume, RunKilledAtRandomMomentsEndsBitForBitLikeAnUninterruptedRun) {
   EXPECT_FALSE(fs::exists(out + ".checkpoint.tmp"));
 }
 
+// A checkpoint taken at a step whose frame is still to be written (always
+// the case for the one at the start of shaking): the resumed run writes that
+// frame, forces included, as the uninterrupted run did.
+TEST(Resume, ResumedWhereAFrameIsDueWritesItsForces) {
+  // Only the checkpoint at the start of shaking and the final one.
+  std::string text = kConfig;
+  const std::string interval = "checkpoint_interval_s = 0.02";
+  text.replace(text.find(interval), interval.size(), "checkpoint_interval_s = 1.0e6");
+  const std::string config = writeConfig("resume_at_frame.toml", text);
+  const std::string reference_path = outputDir() + "/resume_at_frame_reference.h5";
+  const std::string out = outputDir() + "/resume_at_frame.h5";
+  removeRun(reference_path);
+  removeRun(out);
+  const auto whole = runCommand(shakebox() + " run " + config + " -o " + reference_path + " -q");
+  ASSERT_EQ(whole.exit_code, 0) << whole.output;
+  const pid_t pid = spawnRun(config, out, false);
+  for (int k = 0; k < 20000 && !fs::exists(out + ".checkpoint"); ++k)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  kill(pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the run ended before it could be killed";
+  ASSERT_TRUE(fs::exists(out + ".checkpoint"));
+  const auto done = runCommand(shakebox() + " run " + config + " -o " + out + " -q --resume");
+  ASSERT_EQ(done.exit_code, 0) << done.output;
+  expectSameData(reference_path, out);
+}
+
 TEST(Resume, SigtermSavesACheckpointAndExits130) {
   const Reference& ref = reference();
   const std::string out = outputDir() + "/resume_term.h5";
