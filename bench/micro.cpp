@@ -32,8 +32,14 @@ const System& paperPacking() {
 
 void BM_PairKernel(benchmark::State& state) {
   const ContactLaw law;
-  const ContactBody a{0.0, 0.0, 3.0, -2.0, 1.0, 1.0}, b{1.95, 0.1, -1.0, 0.5, -2.0, 0.95};
+  // Touching: d = 1.903 cm against R_a + R_b = 1.95 cm (the pair of earlier
+  // versions, at x = 1.95 cm, was 0.003 cm apart and timed the rejection).
+  ContactBody a{0.0, 0.0, 3.0, -2.0, 1.0, 1.0}, b{1.90, 0.1, -1.0, 0.5, -2.0, 0.95};
   for (auto _ : state) {
+    // The inputs as if changed each time: with constant ones the compiler
+    // computes the force once, outside the loop, and the loop times nothing.
+    benchmark::DoNotOptimize(a);
+    benchmark::DoNotOptimize(b);
     ContactForce f = contactForce(law, a, b, 3.0);
     benchmark::DoNotOptimize(f);
   }
