@@ -112,10 +112,9 @@ AnalysisResults analyzeTrajectory(const std::string& path, const AnalysisOptions
   }
   const traj::FileState& state = reader.fileState();
   if (reader.frameCount() == 0)
-    throw Error(path + ": no complete frame to analyse" +
-                (state.cut_short ? " (the file is cut short: " + std::to_string(state.file_bytes) +
-                                       " of " + std::to_string(state.recorded_bytes) + " bytes)"
-                                 : std::string()));
+    throw Error(
+        path + ": no complete frame to analyse" +
+        (state.cut_short ? " (the file is " + traj::cutShortText(state) + ")" : std::string()));
   if (!state.closed_by_writer || state.cut_short)
     r.warnings.push_back(path + ": " +
                          (state.cut_short ? "cut short (power cut? partial copy?)"

@@ -247,16 +247,12 @@ void inspectTrajectory(const InspectArgs& args) {
               reader.wallHeight_cm());
   const traj::FileState& state = reader.fileState();
   if (!state.closed_by_writer || state.cut_short) {
-    std::printf("  file: %s%s%s; read up to its last complete frame (%zu of %zu recorded)\n",
-                state.closed_by_writer ? "" : "its writer never closed it (run killed?)",
-                !state.closed_by_writer && state.cut_short ? ", and " : "",
-                state.cut_short
-                    ? ("cut short: " + std::to_string(state.file_bytes) + " of " +
-                       (state.recorded_bytes ? std::to_string(state.recorded_bytes) : "?") +
-                       " bytes (power cut? partial copy?)")
-                          .c_str()
-                    : "",
-                frames, state.frames_recorded);
+    std::string found = state.closed_by_writer ? "" : "its writer never closed it (run killed?)";
+    if (state.cut_short)
+      found += (found.empty() ? "" : ", and ") + traj::cutShortText(state) +
+               " (power cut? partial copy?)";
+    std::printf("  file: %s; read up to its last complete frame (%zu of %zu recorded)\n",
+                found.c_str(), frames, state.frames_recorded);
   }
   std::printf("  frames: %zu, t = %.6g .. %.6g s", frames, t0, t1);
   if (k > 0) {

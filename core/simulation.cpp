@@ -237,6 +237,21 @@ void Simulation::computeForces() {
     }
     return m;
   };
+  // The pair's force on i and its reaction on j, where asked (a shared
+  // particle's sum is gathered instead).
+  auto addToParticles = [&](std::uint32_t i, std::uint32_t j, const ContactForce& f, bool to_i,
+                            bool to_j) {
+    if (to_i) {
+      fx_[i] += f.fx_dyn;
+      fy_[i] += f.fy_dyn;
+      torque_[i] += f.torque_i_dyn_cm;
+    }
+    if (to_j) {
+      fx_[j] -= f.fx_dyn;
+      fy_[j] -= f.fy_dyn;
+      torque_[j] += f.torque_j_dyn_cm;
+    }
+  };
   auto evaluate = [&](std::size_t k, double dx, double dy, double d2, double& ratio) {
     const std::uint32_t i = first[k], j = second[k];
     const ContactBody bi{x[i], y[i], pvx_[i], pvy_[i], pw_[i], radius[i]};
@@ -264,13 +279,7 @@ void Simulation::computeForces() {
         const std::size_t k = touch_pair_[t];
         double ratio;
         const ContactForce f = evaluate(k, touch_dx_[t], touch_dy_[t], touch_d2_[t], ratio);
-        const std::uint32_t i = first[k], j = second[k];
-        fx_[i] += f.fx_dyn;
-        fy_[i] += f.fy_dyn;
-        torque_[i] += f.torque_i_dyn_cm;
-        fx_[j] -= f.fx_dyn;
-        fy_[j] -= f.fy_dyn;
-        torque_[j] += f.torque_j_dyn_cm;
+        addToParticles(first[k], second[k], f, true, true);
         normal += normalDissipation_erg_per_s(law, f);
         shear += shearDissipation_erg_per_s(f);
         if (ratio > worst) {
@@ -326,16 +335,7 @@ void Simulation::computeForces() {
             if (shared_i || shared_j) [[unlikely]]
               shared_force_[shared_slot[k]] =
                   PairForce{f.fx_dyn, f.fy_dyn, f.torque_i_dyn_cm, f.torque_j_dyn_cm};
-            if (!shared_i) {
-              fx_[i] += f.fx_dyn;
-              fy_[i] += f.fy_dyn;
-              torque_[i] += f.torque_i_dyn_cm;
-            }
-            if (!shared_j) {
-              fx_[j] -= f.fx_dyn;
-              fy_[j] -= f.fy_dyn;
-              torque_[j] += f.torque_j_dyn_cm;
-            }
+            addToParticles(i, j, f, !shared_i, !shared_j);
             normal += normalDissipation_erg_per_s(law, f);
             shear += shearDissipation_erg_per_s(f);
             worst = std::max(worst, ratio);
@@ -370,16 +370,18 @@ void Simulation::computeForces() {
     }
     if (worst > options_.max_overlap_ratio) {
       // The first pair at the worst overlap, as one thread finds it.
-      std::size_t k = 0;
-      for (; k < pairs; ++k) {
-        const std::uint32_t i = first[k], j = second[k];
-        const double dx = x[i] - x[j], dy = y[i] - y[j];
-        const double d2 = dx * dx + dy * dy;
-        const double reach = radius[i] + radius[j];
-        if (d2 >= reach * reach) continue;
-        double ratio;
-        evaluate(k, dx, dy, d2, ratio);
-        if (ratio == worst) break;
+      std::size_t k = pairs;
+      for (std::size_t b = 0; b < blocks && k == pairs; ++b) {
+        const std::size_t touching =
+            selectTouching(b * kPairBlock, std::min(pairs, (b + 1) * kPairBlock), 0);
+        for (std::size_t t = 0; t < touching; ++t) {
+          double ratio;
+          evaluate(touch_pair_[t], touch_dx_[t], touch_dy_[t], touch_d2_[t], ratio);
+          if (ratio == worst) {
+            k = touch_pair_[t];
+            break;
+          }
+        }
       }
       worst_pair_ = static_cast<std::uint32_t>(k);
     }

@@ -52,7 +52,8 @@ QuietErrors::~QuietErrors() {
   H5Eset_auto2(H5E_DEFAULT, func_, data_);
 }
 
-bool exists(hid_t file, const std::string& path) {
+bool exists(hid_t file, const std::string& path,
+            const std::function<bool(haddr_t)>& accept_hard_link) {
   // H5Lexists must be asked one link at a time, parent first.
   std::size_t pos = 1;
   while (pos <= path.size()) {
@@ -60,6 +61,11 @@ bool exists(hid_t file, const std::string& path) {
     if (next == std::string::npos) next = path.size();
     const std::string prefix = path.substr(0, next);
     if (H5Lexists(file, prefix.c_str(), H5P_DEFAULT) <= 0) return false;
+    if (accept_hard_link) {
+      H5L_info_t link{};
+      if (H5Lget_info(file, prefix.c_str(), &link, H5P_DEFAULT) < 0) return false;
+      if (link.type == H5L_TYPE_HARD && !accept_hard_link(link.u.address)) return false;
+    }
     pos = next + 1;
   }
   return true;

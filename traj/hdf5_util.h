@@ -4,6 +4,7 @@
 #include <hdf5.h>
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -58,7 +59,11 @@ class QuietErrors {
   void* data_ = nullptr;
 };
 
-bool exists(hid_t file, const std::string& path);
+// True when every link on the path exists; with `accept_hard_link`, also
+// only when it accepts each hard link's target address on the way (parent
+// first).
+bool exists(hid_t file, const std::string& path,
+            const std::function<bool(haddr_t)>& accept_hard_link = {});
 
 // Creation properties without modification times, so that the same run
 // writes the same bytes.

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <unordered_map>
 
 #include "traj/cut_file_driver.h"
 #include "traj/hdf5_util.h"
@@ -177,25 +178,24 @@ struct Reader::Impl {
   hsize_t file_bytes = 0;
   SuperblockFacts superblock;
 
+  // Whether each object header met so far lies inside the file (verify mode;
+  // frames are read one by one, each through the same headers).
+  mutable std::unordered_map<haddr_t, bool> header_inside;
+
+  bool headerInside(haddr_t address) const {
+    const auto known = header_inside.find(address);
+    if (known != header_inside.end()) return known->second;
+    const bool inside = objectHeaderInside(path, superblock, address, file_bytes);
+    header_inside.emplace(address, inside);
+    return inside;
+  }
+
   // h5::exists, and in a file that may be cut short, only when every header
   // on the way lies inside the file (see objectHeaderInside).
   bool exists(const std::string& object) const {
     if (!verify) return h5::exists(file.get(), object);
-    if (!objectHeaderInside(path, superblock, superblock.root_header, file_bytes)) return false;
-    std::size_t pos = 1;
-    while (pos <= object.size()) {
-      std::size_t next = object.find('/', pos);
-      if (next == std::string::npos) next = object.size();
-      const std::string prefix = object.substr(0, next);
-      if (H5Lexists(file.get(), prefix.c_str(), H5P_DEFAULT) <= 0) return false;
-      H5L_info_t link{};
-      if (H5Lget_info(file.get(), prefix.c_str(), &link, H5P_DEFAULT) < 0) return false;
-      if (link.type == H5L_TYPE_HARD &&
-          !objectHeaderInside(path, superblock, link.u.address, file_bytes))
-        return false;
-      pos = next + 1;
-    }
-    return true;
+    if (!headerInside(superblock.root_header)) return false;
+    return h5::exists(file.get(), object, [this](haddr_t a) { return headerInside(a); });
   }
 
   // Samples of `set` that can be trusted, of the `claimed` leading ones.
@@ -336,10 +336,7 @@ Reader::Reader(const std::string& path) : impl_(new Impl) {
     r.load();
   } catch (const Error& e) {
     if (!r.state.cut_short) throw;
-    throw Error(std::string(e.what()) +
-                " (the file is cut short: " + std::to_string(r.state.file_bytes) + " of " +
-                (r.state.recorded_bytes ? std::to_string(r.state.recorded_bytes) : "?") +
-                " bytes)");
+    throw Error(std::string(e.what()) + " (the file is " + cutShortText(r.state) + ")");
   }
 }
 
@@ -568,6 +565,12 @@ double Reader::dt_s() const {
   const double absent = std::numeric_limits<double>::quiet_NaN();
   if (!impl_->readableScalar(object)) return absent;
   return readScalar<double>(impl_->file.get(), object, H5T_NATIVE_DOUBLE, absent);
+}
+
+std::string cutShortText(const FileState& state) {
+  return "cut short: " + std::to_string(state.file_bytes) + " of " +
+         (state.recorded_bytes ? std::to_string(state.recorded_bytes) : std::string("?")) +
+         " bytes";
 }
 
 const FileState& Reader::fileState() const {

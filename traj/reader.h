@@ -34,6 +34,9 @@ struct FileState {
   std::size_t frames_recorded = 0;   // frames the datasets' sizes claim
 };
 
+// "cut short: <on disk> of <recorded> bytes" ("?" when the record is unknown).
+std::string cutShortText(const FileState& state);
+
 class Reader {
  public:
   // Throws traj::Error when the file cannot be opened as HDF5 or lacks the
