@@ -53,8 +53,7 @@ void BM_NeighborRebuild(benchmark::State& state) {
   std::vector<std::uint8_t> fixed(s.size(), 0);
   for (std::size_t p = s.dynamic; p < s.size(); ++p) fixed[p] = 1;
   NeighborList list;
-  // As the engine configures it: no incidence lists (Simulation's constructor).
-  list.configure(s.radius_cm, fixed, 0.2, false);
+  list.configure(s.radius_cm, fixed, 0.2);
   for (auto _ : state) {
     list.build(s.x_cm.data(), s.y_cm.data());
     benchmark::DoNotOptimize(list.pairCount());

@@ -7,14 +7,13 @@
 namespace shakebox {
 
 void NeighborList::configure(const std::vector<double>& radius_cm,
-                             const std::vector<std::uint8_t>& fixed, double skin_cm,
-                             bool with_incidence) {
-  with_incidence_ = with_incidence;
+                             const std::vector<std::uint8_t>& fixed, double skin_cm) {
   radius_ = radius_cm;
   fixed_ = fixed;
   skin_cm_ = skin_cm;
   ordinary_.clear();
   large_.clear();
+  large_flag_.assign(radius_.size(), 0);
   if (radius_.empty()) return;
   // "Large" = more than 1.5x the median radius: the intruder, never a grain
   // of a narrow polydisperse distribution.
@@ -25,6 +24,7 @@ void NeighborList::configure(const std::vector<double>& radius_cm,
   for (std::uint32_t p = 0; p < radius_.size(); ++p) {
     if (radius_[p] > 1.5 * median) {
       large_.push_back(p);
+      large_flag_[p] = 1;
     } else {
       ordinary_.push_back(p);
       ordinary_max_radius_ = std::max(ordinary_max_radius_, radius_[p]);
@@ -34,26 +34,56 @@ void NeighborList::configure(const std::vector<double>& radius_cm,
   x_at_build_.clear();
 }
 
-bool NeighborList::needsRebuild(const double* x, const double* y, double frame_dy,
-                                std::size_t begin, std::size_t end) const {
-  if (x_at_build_.size() != radius_.size()) return true;
-  const double limit2 = 0.25 * skin_cm_ * skin_cm_;
-  for (std::size_t p = begin; p < end; ++p) {
-    const double dx = x[p] - x_at_build_[p], dy = (y[p] - frame_dy) - y_at_build_[p];
-    if (dx * dx + dy * dy > limit2) return true;
+NeighborList::Largest NeighborList::largestDisplacements(const double* x, const double* y,
+                                                         double frame_dy, std::size_t begin,
+                                                         std::size_t end) const {
+  // Four independent leaders, so that the max/min chains overlap; merged at
+  // the end (max and min are exact: the order does not matter).
+  Largest lane[4];
+  const double* x0 = x_at_build_.data();
+  const double* y0 = y_at_build_.data();
+  std::size_t p = begin;
+  for (; p + 4 <= end; p += 4)
+    for (std::size_t l = 0; l < 4; ++l) {
+      const double dx = x[p + l] - x0[p + l], dy = (y[p + l] - frame_dy) - y0[p + l];
+      lane[l].add(dx * dx + dy * dy);
+    }
+  for (; p < end; ++p) {
+    const double dx = x[p] - x0[p], dy = (y[p] - frame_dy) - y0[p];
+    lane[0].add(dx * dx + dy * dy);
   }
-  return false;
+  for (std::size_t l = 1; l < 4; ++l) lane[0].add(lane[l]);
+  return lane[0];
 }
 
-void NeighborList::addPair(std::uint32_t i, std::uint32_t j, const double* x, const double* y,
-                           std::vector<std::uint32_t>& first,
-                           std::vector<std::uint32_t>& second) const {
-  if (fixed_[i] && fixed_[j]) return;
-  const double reach = radius_[i] + radius_[j] + skin_cm_;
-  const double dx = x[i] - x[j], dy = y[i] - y[j];
-  if (dx * dx + dy * dy >= reach * reach) return;
-  first.push_back(i);
-  second.push_back(j);
+void NeighborList::findLargePairs(const double* x, const double* y, double xmin, double ymin,
+                                  double cell, std::size_t nx, std::size_t ny) {
+  large_pairs_.clear();
+  auto keep = [&](std::uint32_t i, std::uint32_t j) {
+    if (fixed_[i] && fixed_[j]) return;
+    const double reach = radius_[i] + radius_[j] + skin_cm_;
+    const double dx = x[i] - x[j], dy = y[i] - y[j];
+    if (dx * dx + dy * dy >= reach * reach) return;
+    large_pairs_.emplace_back(std::min(i, j), std::max(i, j));
+  };
+  auto cellIndex = [&](double p, double lo, std::size_t cells) {
+    const double f = std::floor((p - lo) / cell);
+    return static_cast<std::size_t>(std::clamp(f, 0.0, static_cast<double>(cells - 1)));
+  };
+  if (!ordinary_.empty())
+    for (std::uint32_t big : large_) {
+      const double reach = radius_[big] + ordinary_max_radius_ + skin_cm_;
+      const std::size_t x0 = cellIndex(x[big] - reach, xmin, nx);
+      const std::size_t x1 = cellIndex(x[big] + reach, xmin, nx);
+      const std::size_t y0 = cellIndex(y[big] - reach, ymin, ny);
+      const std::size_t y1 = cellIndex(y[big] + reach, ymin, ny);
+      for (std::size_t yy = y0; yy <= y1; ++yy)
+        for (std::uint32_t k = cell_start_[yy * nx + x0]; k < cell_start_[yy * nx + x1 + 1]; ++k)
+          keep(big, cell_items_[k]);
+    }
+  for (std::size_t a = 0; a < large_.size(); ++a)
+    for (std::size_t b = a + 1; b < large_.size(); ++b) keep(large_[a], large_[b]);
+  std::sort(large_pairs_.begin(), large_pairs_.end());
 }
 
 void NeighborList::build(const double* x, const double* y, double frame_dy, int threads) {
@@ -64,11 +94,7 @@ void NeighborList::build(const double* x, const double* y, double frame_dy, int 
   for (std::size_t p = 0; p < n; ++p) y_at_build_[p] = y[p] - frame_dy;
   first_.clear();
   second_.clear();
-  if (n == 0) {
-    incidence_offset_.assign(1, 0);
-    incidence_.clear();
-    return;
-  }
+  if (n == 0) return;
 
   double xmin = INFINITY, xmax = -INFINITY, ymin = INFINITY, ymax = -INFINITY;
   for (std::uint32_t p : ordinary_) {
@@ -92,41 +118,35 @@ void NeighborList::build(const double* x, const double* y, double frame_dy, int 
   }
   if (!std::isfinite(xmin) || !std::isfinite(ymin)) xmin = ymin = 0.0;  // caller reports NaN
   const std::size_t cells = nx * ny;
-  auto cellIndex = [&](double px, double py, std::size_t& cx, std::size_t& cy) {
-    const double fx = std::floor((px - xmin) / cell), fy = std::floor((py - ymin) / cell);
-    cx = static_cast<std::size_t>(std::clamp(fx, 0.0, static_cast<double>(nx - 1)));
-    cy = static_cast<std::size_t>(std::clamp(fy, 0.0, static_cast<double>(ny - 1)));
-  };
 
   // Counting sort of the ordinary particles into cells, in index order.
   cell_start_.assign(cells + 1, 0);
   cell_of_.assign(n, 0);
   for (std::uint32_t p : ordinary_) {
-    std::size_t cx, cy;
-    cellIndex(x[p], y[p], cx, cy);
+    const double fx = std::floor((x[p] - xmin) / cell), fy = std::floor((y[p] - ymin) / cell);
+    const auto cx = static_cast<std::size_t>(std::clamp(fx, 0.0, static_cast<double>(nx - 1)));
+    const auto cy = static_cast<std::size_t>(std::clamp(fy, 0.0, static_cast<double>(ny - 1)));
     cell_of_[p] = static_cast<std::uint32_t>(cy * nx + cx);
     ++cell_start_[cell_of_[p] + 1];
   }
   for (std::size_t c = 0; c < cells; ++c) cell_start_[c + 1] += cell_start_[c];
   cell_items_.resize(ordinary_.size());
-  {
-    std::vector<std::uint32_t>& fill = incidence_offset_;  // reused as scratch
-    fill.assign(cell_start_.begin(), cell_start_.end() - 1);
-    for (std::uint32_t p : ordinary_) cell_items_[fill[cell_of_[p]]++] = p;
-  }
+  fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
+  for (std::uint32_t p : ordinary_) cell_items_[fill_[cell_of_[p]]++] = p;
+  findLargePairs(x, y, xmin, ymin, cell, nx, ny);
 
-  // Ordinary–ordinary pairs from the 3x3 block of cells around each
-  // particle. The cells of a row are consecutive in the grid, so each row of
-  // the block is one run of cell_items_ (in cell scan order, j ascending in
-  // each cell). Threads take contiguous runs of i and their pairs are joined
-  // in run order: the list is the one a single thread makes.
+  // Each particle's pairs with higher ids: the ordinary ones from the 3x3
+  // block of cells around it (the cells of a row are consecutive in the
+  // grid, so each row of the block is one run of cell_items_), the large
+  // ones merged in from their sorted list, the run then sorted by id. Threads
+  // take contiguous ranges of ids and their pairs are joined in range order:
+  // the list is the one a single thread makes.
   const int chunks = std::max(1, threads);
   if (chunk_first_.size() < static_cast<std::size_t>(chunks)) {
     chunk_first_.resize(chunks);
     chunk_second_.resize(chunks);
   }
   chunk_count_.assign(static_cast<std::size_t>(chunks) + 1, 0);
-  const std::size_t ordinary_count = ordinary_.size();
   const double skin = skin_cm_;
 #pragma omp parallel for num_threads(chunks) schedule(static, 1) if (chunks > 1)
   for (int chunk = 0; chunk < chunks; ++chunk) {
@@ -140,34 +160,56 @@ void NeighborList::build(const double* x, const double* y, double frame_dy, int 
     std::size_t m = 0;
     out_first.resize(std::max<std::size_t>(out_first.capacity(), 1024));
     out_second.resize(out_first.size());
-    const std::size_t lo = ordinary_count * chunk / chunks;
-    const std::size_t hi = ordinary_count * (chunk + 1) / chunks;
-    for (std::size_t a = lo; a < hi; ++a) {
-      const std::uint32_t i = ordinary_[a];
-      const double xi = x[i], yi = y[i], ri = radius_[i];
-      const bool fixed_i = fixed_[i] != 0;
-      const std::size_t c = cell_of_[i];
-      const std::size_t cx = c % nx, cy = c / nx;
-      const std::size_t x0 = cx > 0 ? cx - 1 : 0, x1 = std::min(cx + 1, nx - 1);
-      for (std::size_t yy = cy > 0 ? cy - 1 : 0; yy <= std::min(cy + 1, ny - 1); ++yy) {
-        const std::uint32_t begin = cell_start_[yy * nx + x0], end = cell_start_[yy * nx + x1 + 1];
-        if (m + (end - begin) > out_first.size()) {
-          out_first.resize(2 * (m + (end - begin)));
-          out_second.resize(out_first.size());
+    auto reserve = [&](std::size_t more) {
+      if (m + more > out_first.size()) {
+        out_first.resize(2 * (m + more));
+        out_second.resize(out_first.size());
+      }
+    };
+    const auto lo = static_cast<std::uint32_t>(n * chunk / chunks);
+    const auto hi = static_cast<std::uint32_t>(n * (chunk + 1) / chunks);
+    auto large = std::lower_bound(large_pairs_.begin(), large_pairs_.end(),
+                                  std::pair<std::uint32_t, std::uint32_t>(lo, 0));
+    for (std::uint32_t i = lo; i < hi; ++i) {
+      const std::size_t run = m;
+      if (!large_flag_[i]) {
+        const double xi = x[i], yi = y[i], ri = radius_[i];
+        const bool fixed_i = fixed_[i] != 0;
+        const std::size_t c = cell_of_[i];
+        const std::size_t cx = c % nx, cy = c / nx;
+        const std::size_t x0 = cx > 0 ? cx - 1 : 0, x1 = std::min(cx + 1, nx - 1);
+        for (std::size_t yy = cy > 0 ? cy - 1 : 0; yy <= std::min(cy + 1, ny - 1); ++yy) {
+          const std::uint32_t begin = cell_start_[yy * nx + x0],
+                              end = cell_start_[yy * nx + x1 + 1];
+          reserve(end - begin);
+          std::uint32_t* pf = out_first.data();
+          std::uint32_t* ps = out_second.data();
+          for (std::uint32_t k = begin; k < end; ++k) {
+            const std::uint32_t j = cell_items_[k];
+            // Spelled so that NaN compares as in the large particles' test.
+            const double reach = ri + radius_[j] + skin;
+            const double dx = xi - x[j], dy = yi - y[j];
+            const bool keep =
+                j > i && !(fixed_i && fixed_[j] != 0) && !(dx * dx + dy * dy >= reach * reach);
+            pf[m] = i;
+            ps[m] = j;
+            m += keep ? 1 : 0;
+          }
         }
-        std::uint32_t* pf = out_first.data();
-        std::uint32_t* ps = out_second.data();
-        for (std::uint32_t k = begin; k < end; ++k) {
-          const std::uint32_t j = cell_items_[k];
-          // The test of addPair(), spelled so that NaN compares alike.
-          const double reach = ri + radius_[j] + skin;
-          const double dx = xi - x[j], dy = yi - y[j];
-          const bool keep =
-              j > i && !(fixed_i && fixed_[j] != 0) && !(dx * dx + dy * dy >= reach * reach);
-          pf[m] = i;
-          ps[m] = j;
-          m += keep ? 1 : 0;
-        }
+      }
+      for (; large != large_pairs_.end() && large->first == i; ++large) {
+        reserve(1);
+        out_first[m] = i;
+        out_second[m] = large->second;
+        ++m;
+      }
+      // A run is a handful of ids: insertion sort.
+      std::uint32_t* ps = out_second.data();
+      for (std::size_t a = run + 1; a < m; ++a) {
+        const std::uint32_t j = ps[a];
+        std::size_t b = a;
+        for (; b > run && ps[b - 1] > j; --b) ps[b] = ps[b - 1];
+        ps[b] = j;
       }
     }
     out_first.resize(m);
@@ -186,24 +228,6 @@ void NeighborList::build(const double* x, const double* y, double frame_dy, int 
                 second_.begin() + static_cast<std::ptrdiff_t>(chunk_count_[chunk]));
     }
   }
-  // Large particles search every cell within their reach, then each other.
-  for (std::uint32_t big : large_) {
-    if (ordinary_.empty()) break;
-    const double reach = radius_[big] + ordinary_max_radius_ + skin_cm_;
-    std::size_t x0, y0, x1, y1;
-    cellIndex(x[big] - reach, y[big] - reach, x0, y0);
-    cellIndex(x[big] + reach, y[big] + reach, x1, y1);
-    for (std::size_t yy = y0; yy <= y1; ++yy)
-      for (std::size_t xx = x0; xx <= x1; ++xx) {
-        const std::size_t c = yy * nx + xx;
-        for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k)
-          addPair(big, cell_items_[k], x, y);
-      }
-  }
-  for (std::size_t a = 0; a < large_.size(); ++a)
-    for (std::size_t b = a + 1; b < large_.size(); ++b) addPair(large_[a], large_[b], x, y);
-
-  if (with_incidence_) buildIncidence();
 }
 
 void NeighborList::restore(const State& state) {
@@ -211,33 +235,21 @@ void NeighborList::restore(const State& state) {
   if (state.x_at_build.size() != n || state.y_at_build.size() != n ||
       state.first.size() != state.second.size())
     throw std::invalid_argument("NeighborList::restore: state of another system");
-  for (std::size_t k = 0; k < state.first.size(); ++k)
+  for (std::size_t k = 0; k < state.first.size(); ++k) {
     if (state.first[k] >= n || state.second[k] >= n)
       throw std::invalid_argument("NeighborList::restore: pair index out of range");
+    const bool ordered =
+        state.first[k] < state.second[k] &&
+        (k == 0 || state.first[k - 1] < state.first[k] ||
+         (state.first[k - 1] == state.first[k] && state.second[k - 1] < state.second[k]));
+    if (!ordered)
+      throw std::invalid_argument("NeighborList::restore: pairs not in canonical order");
+  }
   x_at_build_ = state.x_at_build;
   y_at_build_ = state.y_at_build;
   first_ = state.first;
   second_ = state.second;
   builds_ = state.builds;
-  if (with_incidence_) buildIncidence();
-}
-
-void NeighborList::buildIncidence() {
-  const std::size_t n = radius_.size();
-  // Incidence lists in ascending pair order.
-  incidence_offset_.assign(n + 1, 0);
-  for (std::size_t k = 0; k < first_.size(); ++k) {
-    ++incidence_offset_[first_[k] + 1];
-    ++incidence_offset_[second_[k] + 1];
-  }
-  for (std::size_t p = 0; p < n; ++p) incidence_offset_[p + 1] += incidence_offset_[p];
-  incidence_.resize(2 * first_.size());
-  std::vector<std::uint32_t>& fill = cell_of_;  // reused as scratch
-  fill.assign(incidence_offset_.begin(), incidence_offset_.end() - 1);
-  for (std::uint32_t k = 0; k < first_.size(); ++k) {
-    incidence_[fill[first_[k]]++] = 2 * k;
-    incidence_[fill[second_[k]]++] = 2 * k + 1;
-  }
 }
 
 }  // namespace shakebox

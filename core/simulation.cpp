@@ -11,8 +11,12 @@
 namespace shakebox {
 
 namespace {
-// Pairs are summed in blocks of this many, block sums then in block order:
-// the same sums on any thread count, without a serial pass over all pairs.
+// The dissipation of the pairs is summed per block of pairs whose first
+// particle lies in one range of this many ids, block sums then in block
+// order: the same sums on any thread count and for any skin (pairs apart add
+// nothing), without a serial pass over all pairs.
+constexpr std::size_t kParticleBlock = 512;
+// A block's pairs are screened for touching ones this many at a time.
 constexpr std::size_t kPairBlock = 1024;
 // Owner of a particle with threads: a part's number, or one of these.
 constexpr std::uint16_t kShared = 0xFFFF, kNobody = 0xFFFE;
@@ -51,9 +55,8 @@ Simulation::Simulation(const System& system, const SimulationOptions& options)
   for (auto* v : {&touch_dx_, &touch_dy_, &touch_d2_}) v->assign(slots * kPairBlock, 0.0);
   std::vector<std::uint8_t> fixed(n_, 0);
   for (std::size_t p = dynamic_; p < n_; ++p) fixed[p] = 1;
-  // The force loop gathers only the few particles threads share, from lists
-  // of its own (resizePairArrays), and needs none of the pair list's.
-  neighbors_.configure(system_.radius_cm, fixed, options_.skin_cm, false);
+  neighbors_.configure(system_.radius_cm, fixed, options_.skin_cm);
+  block_start_.assign(1, 0);
 
   // Between steps the Gear values are already predicted for the next step
   // (see step()); the corrected state is kept aside for the observers.
@@ -185,16 +188,22 @@ void Simulation::loadWalls(double t) {
 
 void Simulation::computeForces() {
   const int threads = options_.threads;
-  bool rebuild = false;
-  if (threads > 1) {
+  bool rebuild = !neighbors_.built();
+  if (!rebuild && threads > 1) {
     const double* x = px_.data();
     const double* y = py_.data();
     const double dy = current_offset_cm_;
     const std::size_t n = n_;
-#pragma omp parallel for num_threads(threads) schedule(static) reduction(|| : rebuild)
-    for (std::size_t lo = 0; lo < n; lo += 4096)
-      rebuild = rebuild || neighbors_.needsRebuild(x, y, dy, lo, std::min(n, lo + 4096));
-  } else {
+    constexpr std::size_t kRange = 4096;
+    leaders_.resize((n + kRange - 1) / kRange);
+#pragma omp parallel for num_threads(threads) schedule(static)
+    for (std::size_t r = 0; r < leaders_.size(); ++r)
+      leaders_[r] =
+          neighbors_.largestDisplacements(x, y, dy, r * kRange, std::min(n, (r + 1) * kRange));
+    NeighborList::Largest all;
+    for (const auto& l : leaders_) all.add(l);
+    rebuild = neighbors_.needsRebuild(all);
+  } else if (!rebuild) {
     rebuild = neighbors_.needsRebuild(px_.data(), py_.data(), current_offset_cm_);
   }
   if (rebuild) {
@@ -205,7 +214,8 @@ void Simulation::computeForces() {
     resizePairArrays();
   }
   const std::size_t pairs = neighbors_.pairCount();
-  const std::size_t blocks = (pairs + kPairBlock - 1) / kPairBlock;
+  const std::size_t blocks = block_start_.size() - 1;
+  const std::size_t* block_start = block_start_.data();
   const std::uint32_t* first = neighbors_.first().data();
   const std::uint32_t* second = neighbors_.second().data();
   const double* radius = system_.radius_cm.data();
@@ -273,18 +283,20 @@ void Simulation::computeForces() {
     std::size_t worst_pair = 0;
     for (std::size_t b = 0; b < blocks; ++b) {
       double normal = 0.0, shear = 0.0;
-      const std::size_t touching =
-          selectTouching(b * kPairBlock, std::min(pairs, (b + 1) * kPairBlock), 0);
-      for (std::size_t t = 0; t < touching; ++t) {
-        const std::size_t k = touch_pair_[t];
-        double ratio;
-        const ContactForce f = evaluate(k, touch_dx_[t], touch_dy_[t], touch_d2_[t], ratio);
-        addToParticles(first[k], second[k], f, true, true);
-        normal += normalDissipation_erg_per_s(law, f);
-        shear += shearDissipation_erg_per_s(f);
-        if (ratio > worst) {
-          worst = ratio;
-          worst_pair = k;
+      for (std::size_t lo = block_start[b]; lo < block_start[b + 1]; lo += kPairBlock) {
+        const std::size_t touching =
+            selectTouching(lo, std::min(block_start[b + 1], lo + kPairBlock), 0);
+        for (std::size_t t = 0; t < touching; ++t) {
+          const std::size_t k = touch_pair_[t];
+          double ratio;
+          const ContactForce f = evaluate(k, touch_dx_[t], touch_dy_[t], touch_d2_[t], ratio);
+          addToParticles(first[k], second[k], f, true, true);
+          normal += normalDissipation_erg_per_s(law, f);
+          shear += shearDissipation_erg_per_s(f);
+          if (ratio > worst) {
+            worst = ratio;
+            worst_pair = k;
+          }
         }
       }
       block_normal_[b] = normal;
@@ -324,21 +336,23 @@ void Simulation::computeForces() {
       for (std::size_t part = 0; part < parts; ++part)
         for (std::size_t b = part_block_[part]; b < part_block_[part + 1]; ++b) {
           double normal = 0.0, shear = 0.0;
-          const std::size_t touching =
-              selectTouching(b * kPairBlock, std::min(pairs, (b + 1) * kPairBlock), slot);
-          for (std::size_t t = 0; t < touching; ++t) {
-            const std::size_t k = pair[t];
-            double ratio;
-            const ContactForce f = evaluate(k, sep_x[t], sep_y[t], sep2[t], ratio);
-            const std::uint32_t i = first[k], j = second[k];
-            const bool shared_i = owner[i] == kShared, shared_j = owner[j] == kShared;
-            if (shared_i || shared_j) [[unlikely]]
-              shared_force_[shared_slot[k]] =
-                  PairForce{f.fx_dyn, f.fy_dyn, f.torque_i_dyn_cm, f.torque_j_dyn_cm};
-            addToParticles(i, j, f, !shared_i, !shared_j);
-            normal += normalDissipation_erg_per_s(law, f);
-            shear += shearDissipation_erg_per_s(f);
-            worst = std::max(worst, ratio);
+          for (std::size_t lo = block_start[b]; lo < block_start[b + 1]; lo += kPairBlock) {
+            const std::size_t touching =
+                selectTouching(lo, std::min(block_start[b + 1], lo + kPairBlock), slot);
+            for (std::size_t t = 0; t < touching; ++t) {
+              const std::size_t k = pair[t];
+              double ratio;
+              const ContactForce f = evaluate(k, sep_x[t], sep_y[t], sep2[t], ratio);
+              const std::uint32_t i = first[k], j = second[k];
+              const bool shared_i = owner[i] == kShared, shared_j = owner[j] == kShared;
+              if (shared_i || shared_j) [[unlikely]]
+                shared_force_[shared_slot[k]] =
+                    PairForce{f.fx_dyn, f.fy_dyn, f.torque_i_dyn_cm, f.torque_j_dyn_cm};
+              addToParticles(i, j, f, !shared_i, !shared_j);
+              normal += normalDissipation_erg_per_s(law, f);
+              shear += shearDissipation_erg_per_s(f);
+              worst = std::max(worst, ratio);
+            }
           }
           block_normal_[b] = normal;
           block_shear_[b] = shear;
@@ -371,9 +385,8 @@ void Simulation::computeForces() {
     if (worst > options_.max_overlap_ratio) {
       // The first pair at the worst overlap, as one thread finds it.
       std::size_t k = pairs;
-      for (std::size_t b = 0; b < blocks && k == pairs; ++b) {
-        const std::size_t touching =
-            selectTouching(b * kPairBlock, std::min(pairs, (b + 1) * kPairBlock), 0);
+      for (std::size_t lo = 0; lo < pairs && k == pairs; lo += kPairBlock) {
+        const std::size_t touching = selectTouching(lo, std::min(pairs, lo + kPairBlock), 0);
         for (std::size_t t = 0; t < touching; ++t) {
           double ratio;
           evaluate(touch_pair_[t], touch_dx_[t], touch_dy_[t], touch_d2_[t], ratio);
@@ -404,23 +417,36 @@ void Simulation::computeForces() {
 
 void Simulation::resizePairArrays() {
   const std::size_t pairs = neighbors_.pairCount();
-  const std::size_t blocks = (pairs + kPairBlock - 1) / kPairBlock;
+  const std::uint32_t* first = neighbors_.first().data();
+  const std::uint32_t* second = neighbors_.second().data();
+  // Where each block's pairs start (pairs are sorted by their first id).
+  const std::size_t blocks = (n_ + kParticleBlock - 1) / kParticleBlock;
+  block_start_.resize(blocks + 1);
+  for (std::size_t b = 0, k = 0; b < blocks; ++b) {
+    block_start_[b] = k;
+    while (k < pairs && first[k] < (b + 1) * kParticleBlock) ++k;
+  }
+  block_start_[blocks] = pairs;
   for (auto* v : {&block_normal_, &block_shear_})
     if (v->size() < blocks) v->resize(blocks);
   if (options_.threads <= 1) return;
 
-  // Parts of whole blocks, and who owns each particle (see computeForces).
-  // Pairs ascend, so the parts a particle meets ascend too.
+  // Parts of whole blocks with about equal numbers of pairs, and who owns
+  // each particle (see computeForces). Pairs ascend, so the parts a particle
+  // meets ascend too.
   const auto parts = std::min<std::size_t>(static_cast<std::size_t>(options_.threads), kNobody);
   part_block_.resize(parts + 1);
-  for (std::size_t part = 0; part <= parts; ++part) part_block_[part] = blocks * part / parts;
-  const std::uint32_t* first = neighbors_.first().data();
-  const std::uint32_t* second = neighbors_.second().data();
+  part_block_[0] = 0;
+  for (std::size_t part = 1; part <= parts; ++part) {
+    std::size_t b = part_block_[part - 1];
+    while (b < blocks && block_start_[b] < pairs * part / parts) ++b;
+    part_block_[part] = part == parts ? blocks : b;
+  }
   owner_.assign(n_, kNobody);
   for (std::size_t part = 0; part < parts; ++part) {
     const auto mark = static_cast<std::uint16_t>(part);
-    const std::size_t end = std::min(pairs, part_block_[part + 1] * kPairBlock);
-    for (std::size_t k = part_block_[part] * kPairBlock; k < end; ++k)
+    const std::size_t end = block_start_[part_block_[part + 1]];
+    for (std::size_t k = block_start_[part_block_[part]]; k < end; ++k)
       for (const std::uint32_t p : {first[k], second[k]}) {
         if (owner_[p] == kNobody)
           owner_[p] = mark;

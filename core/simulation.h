@@ -156,7 +156,9 @@ class Simulation {
   std::vector<std::uint32_t> shared_, shared_index_, shared_slot_;
   std::vector<std::uint32_t> shared_offset_, shared_incidence_, shared_fill_;
   std::vector<PairForce> shared_force_;
+  std::vector<std::size_t> block_start_;            // first pair of each block
   std::vector<double> block_normal_, block_shear_;  // dissipation per block of pairs
+  std::vector<NeighborList::Largest> leaders_;      // displacements per range (threads)
   // Per thread, one block's touching pairs and their separations r_i − r_j
   // (cm) and squared distances (cm²), which the contact law then reuses.
   std::vector<std::uint32_t> touch_pair_;

@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <set>
+#include <stdexcept>
 #include <utility>
 
 #include "core/rng.h"
@@ -82,16 +84,63 @@ TEST_P(NeighborAgainstBruteForce, FindsExactlyTheBruteForcePairs) {
 INSTANTIATE_TEST_SUITE_P(IntruderRadius, NeighborAgainstBruteForce,
                          ::testing::Values(0.0, 2.0, 4.0, 12.0));
 
-TEST(Neighbor, RebuildsBeforeAnyParticleMovesHalfTheSkin) {
+TEST(Neighbor, RebuildsWhenTheTwoLargestDisplacementsReachTheSkin) {
   Cloud c = makeCloud(7, 200, 4.0);
   NeighborList list;
   list.configure(c.r, c.fixed, 0.2);
   list.build(c.x.data(), c.y.data());
   EXPECT_FALSE(list.needsRebuild(c.x.data(), c.y.data()));
-  c.x[17] += 0.099;
+  // One particle alone may close a gap by almost the whole skin.
+  c.x[17] += 0.199;
   EXPECT_FALSE(list.needsRebuild(c.x.data(), c.y.data()));
   c.x[17] += 0.002;
   EXPECT_TRUE(list.needsRebuild(c.x.data(), c.y.data()));
+  // Two moving towards each other share it.
+  c.x[17] -= 0.101;
+  c.y[42] -= 0.099;
+  EXPECT_FALSE(list.needsRebuild(c.x.data(), c.y.data()));
+  c.y[42] -= 0.002;
+  EXPECT_TRUE(list.needsRebuild(c.x.data(), c.y.data()));
+  // Split into parts, the verdict is the same.
+  NeighborList::Largest all;
+  for (std::size_t lo = 0; lo < c.x.size(); lo += 37)
+    all.add(
+        list.largestDisplacements(c.x.data(), c.y.data(), 0.0, lo, std::min(c.x.size(), lo + 37)));
+  EXPECT_TRUE(list.needsRebuild(all));
+}
+
+// No contact is missed under the rule: particles pushed towards each other
+// by displacements just short of the rebuild threshold never overlap a pair
+// that was not listed.
+TEST(Neighbor, NoUnlistedPairTouchesBeforeTheRebuild) {
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    Cloud c = makeCloud(seed, 400, seed % 2 ? 4.0 : 0.0);
+    const double skin = 0.3;
+    NeighborList list;
+    list.configure(c.r, c.fixed, skin);
+    list.build(c.x.data(), c.y.data());
+    const auto before = listed(list);
+    Rng rng(seed + 100);
+    // Random moves of the dynamic particles, scaled so that the two largest
+    // add up to just under the skin.
+    std::vector<double> dx(c.x.size(), 0.0), dy(c.x.size(), 0.0);
+    NeighborList::Largest moves;
+    for (std::size_t p = 0; p < c.x.size(); ++p) {
+      if (c.fixed[p]) continue;
+      dx[p] = rng.uniform(-1, 1);
+      dy[p] = rng.uniform(-1, 1);
+      moves.add(dx[p] * dx[p] + dy[p] * dy[p]);
+    }
+    const double scale = 0.999 * skin / (std::sqrt(moves.first_cm2) + std::sqrt(moves.second_cm2));
+    for (std::size_t p = 0; p < c.x.size(); ++p) {
+      c.x[p] += scale * dx[p];
+      c.y[p] += scale * dy[p];
+    }
+    ASSERT_FALSE(list.needsRebuild(c.x.data(), c.y.data()));
+    for (const auto& pair : bruteForce(c, 0.0))
+      EXPECT_TRUE(before.count(pair))
+          << "seed " << seed << ": " << pair.first << "-" << pair.second;
+  }
 }
 
 TEST(Neighbor, CommonVerticalShiftNeedsNoRebuild) {
@@ -106,23 +155,40 @@ TEST(Neighbor, CommonVerticalShiftNeedsNoRebuild) {
   EXPECT_TRUE(list.needsRebuild(c.x.data(), c.y.data(), 3.5));
 }
 
-TEST(Neighbor, IncidenceListsEveryPairOnBothSidesInOrder) {
-  const Cloud c = makeCloud(3, 300, 4.0);
+TEST(Neighbor, PairsAreInCanonicalOrderOnAnyThreadCount) {
+  for (const double big : {0.0, 4.0, 12.0}) {
+    const Cloud c = makeCloud(3, 600, big);
+    NeighborList one, two;
+    one.configure(c.r, c.fixed, 0.3);
+    two.configure(c.r, c.fixed, 0.3);
+    one.build(c.x.data(), c.y.data(), 0.0, 1);
+    two.build(c.x.data(), c.y.data(), 0.0, 2);
+    ASSERT_GT(one.pairCount(), 0u);
+    EXPECT_EQ(one.first(), two.first());
+    EXPECT_EQ(one.second(), two.second());
+    for (std::size_t k = 0; k < one.pairCount(); ++k) {
+      const std::uint32_t i = one.first()[k], j = one.second()[k];
+      EXPECT_LT(i, j) << "pair " << k;
+      if (k > 0) {
+        const std::uint32_t pi = one.first()[k - 1], pj = one.second()[k - 1];
+        EXPECT_TRUE(pi < i || (pi == i && pj < j)) << "pair " << k << " out of order";
+      }
+    }
+  }
+}
+
+TEST(Neighbor, RestoreRefusesPairsOutOfOrder) {
+  const Cloud c = makeCloud(5, 100, 0.0);
   NeighborList list;
   list.configure(c.r, c.fixed, 0.2);
   list.build(c.x.data(), c.y.data());
-  const auto& off = list.incidenceOffset();
-  const auto& inc = list.incidence();
-  ASSERT_EQ(inc.size(), 2 * list.pairCount());
-  for (std::size_t p = 0; p + 1 < off.size(); ++p)
-    for (std::uint32_t e = off[p]; e < off[p + 1]; ++e) {
-      const std::uint32_t k = inc[e] >> 1;
-      const std::uint32_t who = (inc[e] & 1u) ? list.second()[k] : list.first()[k];
-      EXPECT_EQ(who, p);
-      if (e > off[p]) {
-        EXPECT_LT(inc[e - 1] >> 1, k);
-      }
-    }
+  NeighborList::State s = list.state();
+  ASSERT_GT(s.first.size(), 2u);
+  NeighborList copy;
+  copy.configure(c.r, c.fixed, 0.2);
+  EXPECT_NO_THROW(copy.restore(s));
+  std::swap(s.first[0], s.second[0]);
+  EXPECT_THROW(copy.restore(s), std::invalid_argument);
 }
 
 TEST(Neighbor, FarFlungParticleKeepsTheGridSmall) {

@@ -1,0 +1,69 @@
+// The force sums follow the pair list, whose order is canonical: the same
+// trajectory, to the last bit, whatever the skin (and so the moments of the
+// rebuilds and the cell grid) and whatever the thread count.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <vector>
+
+#include "core/config.h"
+#include "core/packing.h"
+#include "core/run.h"
+#include "core/simulation.h"
+
+namespace shakebox {
+namespace {
+
+struct Outcome {
+  std::vector<double> xy, v, spin, force;
+  double wall_work_erg = 0, dissipated_erg = 0;
+  std::size_t builds = 0;
+};
+
+// 150 grains and an intruder dropped from their lattice into a 20 cm box
+// shaken at Γ = 1.5 (1.5 cm at 5 Hz): falling, colliding, sliding on the walls.
+Outcome shake(double skin_cm, int threads) {
+  const Config c = parseConfig(
+      "[box]\nwidth_cm = 20.0\namplitude_cm = 1.5\nfrequency_hz = 5.0\n[grains]\ncount = 150\n"
+      "[intruder]\nradius_cm = 3.0\n[run]\nmax_overlap_ratio = 0.9\n",
+      "pair_order.toml");
+  SimulationOptions o = simulationOptions(c, threads);
+  o.skin_cm = skin_cm;
+  Simulation sim(buildSystem(c), o);
+  for (int k = 0; k < 12000; ++k) sim.step();
+  Outcome out;
+  sim.positions(out.xy);
+  sim.velocities(out.v);
+  sim.spins(out.spin);
+  sim.contactForces(out.force);
+  out.wall_work_erg = sim.audit().wall_work_erg;
+  out.dissipated_erg = sim.audit().dissipated_erg();
+  out.builds = sim.neighbors().builds();
+  return out;
+}
+
+bool sameBytes(const std::vector<double>& a, const std::vector<double>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+}
+
+TEST(PairOrder, TrajectoryDoesNotDependOnSkinOrThreads) {
+  const Outcome reference = shake(0.4, 1);
+  ASSERT_GT(reference.dissipated_erg, 0.0) << "the grains collide";
+  for (const auto& [skin, threads] :
+       std::vector<std::pair<double, int>>{{0.15, 1}, {1.2, 1}, {0.4, 2}, {0.7, 2}}) {
+    const Outcome o = shake(skin, threads);
+    SCOPED_TRACE("skin " + std::to_string(skin) + " cm, " + std::to_string(threads) + " threads");
+    if (skin != 0.4) {
+      EXPECT_NE(o.builds, reference.builds) << "the skin changed the rebuilds";
+    }
+    EXPECT_TRUE(sameBytes(o.xy, reference.xy));
+    EXPECT_TRUE(sameBytes(o.v, reference.v));
+    EXPECT_TRUE(sameBytes(o.spin, reference.spin));
+    EXPECT_TRUE(sameBytes(o.force, reference.force));
+    EXPECT_EQ(std::memcmp(&o.wall_work_erg, &reference.wall_work_erg, sizeof(double)), 0);
+    EXPECT_EQ(std::memcmp(&o.dissipated_erg, &reference.dissipated_erg, sizeof(double)), 0);
+  }
+}
+
+}  // namespace
+}  // namespace shakebox
