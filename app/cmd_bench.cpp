@@ -23,6 +23,12 @@ namespace shakebox::app {
 
 namespace {
 
+std::string formatSkin(double skin_cm) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", skin_cm);
+  return text;
+}
+
 struct BenchArgs {
   int threads = 1;
   bool json = false;
@@ -175,7 +181,8 @@ void addBenchCommand(CLI::App& app) {
                   "study: same layer height, width grown)")
       ->check(CLI::Range(1L, 10000000L));
   cmd->add_option("--skin-cm", args->skin_cm,
-                  "Pair-list skin for the timed steps (default: the engine's, 0.4 cm)")
+                  "Pair-list skin for the timed steps, cm (default: the engine's, " +
+                      formatSkin(SimulationOptions{}.skin_cm) + " cm; results do not depend on it)")
       ->check(CLI::Range(0.01, 10.0));
   cmd->callback([args] { execute(*args); });
 }
