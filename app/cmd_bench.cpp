@@ -130,11 +130,11 @@ void execute(const BenchArgs& args) {
   const double particles = static_cast<double>(sim.size());
   const long steps = args.steps > 0 ? args.steps : std::max(100L, std::lround(2.4e8 / particles));
   const long warm_up = std::min(1000L, std::max(20L, steps / 5));
-  for (long k = 0; k < warm_up; ++k) sim.step();  // caches, pair list capacity
+  sim.advance(warm_up);  // caches, pair list capacity
   const double memory_after = residentBytes();
   const std::size_t builds_before = sim.neighbors().builds();
   const auto start = std::chrono::steady_clock::now();
-  for (long k = 0; k < steps; ++k) sim.step();
+  sim.advance(steps);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const double steps_per_s = static_cast<double>(steps) / seconds;

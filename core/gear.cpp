@@ -1,5 +1,7 @@
 #include "core/gear.h"
 
+#include <type_traits>
+
 namespace shakebox {
 
 namespace {
@@ -37,7 +39,7 @@ void correct(double* __restrict r0, double* __restrict r1, double* __restrict r2
 // The corrector of one step from the forces, then the predictor of the next,
 // in one pass over memory, with the arithmetic of correct() and predict().
 // `rate` holds the predicted rate (for the drag) and receives the next one.
-template <bool kValue>
+template <bool kValue, bool kDrag, bool kCorrected>
 void correctThenPredict(double* __restrict r0, double* __restrict r1, double* __restrict r2,
                         double* __restrict r3, double* __restrict r4, double* __restrict r5,
                         const double* __restrict force, const double* __restrict inv_mass, double g,
@@ -47,12 +49,18 @@ void correctThenPredict(double* __restrict r0, double* __restrict r1, double* __
                         std::size_t n) {
   const double c0 = c[0], c1 = c[1], c2 = c[2], c3 = c[3], c4 = c[4], c5 = c[5];
   for (std::size_t i = 0; i < n; ++i) {
-    const double a = force[i] * inv_mass[i] - g - drag * rate[i];
+    // Without drag (every measured run) the predicted rate is not read: for a
+    // finite rate drag·rate = ±0 changes no acceleration (the force sum is
+    // never −0, so neither is the acceleration).
+    double a = force[i] * inv_mass[i] - g;
+    if constexpr (kDrag) a -= drag * rate[i];
     const double delta = half_dt2 * a - r2[i];
     const double x0 = r0[i] + c0 * delta, x1 = r1[i] + c1 * delta, x2 = r2[i] + c2 * delta,
                  x3 = r3[i] + c3 * delta, x4 = r4[i] + c4 * delta, x5 = r5[i] + c5 * delta;
-    corrected_value[i] = x0;
-    corrected_rate[i] = x1 * inv_dt;
+    if constexpr (kCorrected) {
+      corrected_value[i] = x0;
+      corrected_rate[i] = x1 * inv_dt;
+    }
     const double p0 = x0 + (x1 + x2 + x3 + x4 + x5);
     const double p1 = x1 + (2.0 * x2 + 3.0 * x3 + 4.0 * x4 + 5.0 * x5);
     r0[i] = p0;
@@ -76,16 +84,31 @@ void gearCorrectThenPredict(GearState& s, const GearForcing& in, double dt_s,
                         s.r[3].data() + begin, s.r[4].data() + begin, s.r[5].data() + begin};
   const double half_dt2 = 0.5 * dt_s * dt_s, inv_dt = 1.0 / dt_s;
   const double* c = coefficients.c.data();
+  // The loop for this combination of outputs and drag, chosen once.
+  auto run = [&](auto value, auto with_drag, auto corrected) {
+    correctThenPredict<decltype(value)::value, decltype(with_drag)::value,
+                       decltype(corrected)::value>(
+        r[0], r[1], r[2], r[3], r[4], r[5], in.force + begin, in.inv_mass + begin, in.g, in.drag,
+        half_dt2, c, inv_dt, in.rate + begin, corrected ? in.corrected_value + begin : nullptr,
+        corrected ? in.corrected_rate + begin : nullptr,
+        value ? in.predicted_value + begin : nullptr, end - begin);
+  };
+  auto withCorrected = [&](auto value, auto with_drag) {
+    if (in.corrected_value != nullptr)
+      run(value, with_drag, std::true_type{});
+    else
+      run(value, with_drag, std::false_type{});
+  };
+  auto withDrag = [&](auto value) {
+    if (in.drag != 0.0)
+      withCorrected(value, std::true_type{});
+    else
+      withCorrected(value, std::false_type{});
+  };
   if (in.predicted_value != nullptr)
-    correctThenPredict<true>(r[0], r[1], r[2], r[3], r[4], r[5], in.force + begin,
-                             in.inv_mass + begin, in.g, in.drag, half_dt2, c, inv_dt,
-                             in.rate + begin, in.corrected_value + begin, in.corrected_rate + begin,
-                             in.predicted_value + begin, end - begin);
+    withDrag(std::true_type{});
   else
-    correctThenPredict<false>(r[0], r[1], r[2], r[3], r[4], r[5], in.force + begin,
-                              in.inv_mass + begin, in.g, in.drag, half_dt2, c, inv_dt,
-                              in.rate + begin, in.corrected_value + begin,
-                              in.corrected_rate + begin, nullptr, end - begin);
+    withDrag(std::false_type{});
 }
 
 void gearPredict(GearState& s) {

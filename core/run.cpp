@@ -142,7 +142,11 @@ SettleResult settle(Simulation& sim, const RunConfig& run,
       result.interrupted = true;
       break;
     }
-    sim.step();
+    // Nothing looks at the state between the checks and progress reports.
+    const std::int64_t done_before = sim.stepCount() - first;
+    const std::int64_t until_check = check_every - done_before % check_every;
+    const std::int64_t until_report = 1000 - done_before % 1000;
+    sim.advance(std::min({until_check, until_report, settle_steps - done_before}));
     const std::int64_t done = sim.stepCount() - first;
     if (done % check_every == 0) {
       result.ke_per_grain_erg = sim.meanKineticEnergyPerDynamic_erg();
@@ -512,9 +516,22 @@ RunSummary runSimulation(const RunRequest& request) {
         if (checkpoint_interval_s > 0.0) saveState(true);
         break;
       }
-      sim.step();
-      ++loop.total_steps;
-      summary.max_overlap_ratio = std::max(summary.max_overlap_ratio, sim.maxOverlapRatio());
+      // Steps up to the next one whose state the loop looks at: a frame or
+      // track sample due, a possible checkpoint (every 256 steps), a
+      // progress report (every 1000), the end.
+      const std::int64_t now = sim.stepCount();
+      std::int64_t ahead =
+          std::min<std::int64_t>({shake_steps - now, 256 - (now & 255), 1000 - now % 1000});
+      for (std::int64_t k = 1; k < ahead; ++k) {
+        const double t_k = static_cast<double>(now + k) * c.run.dt_s;
+        if (frames.due(driven ? sim.drive().phase_rad(t_k) : t_k) || track.due(t_k)) {
+          ahead = k;
+          break;
+        }
+      }
+      const double overlap = sim.advance(ahead);
+      loop.total_steps += ahead;
+      summary.max_overlap_ratio = std::max(summary.max_overlap_ratio, overlap);
       if (request.progress && sim.stepCount() % 1000 == 0)
         request.progress(
             {"shaking", sim.time_s(), c.run.duration_s, loop.total_steps, writer->framesWritten()});

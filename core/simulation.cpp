@@ -74,6 +74,10 @@ Simulation::Simulation(const System& system, const SimulationOptions& options)
   const FlushSubnormals flush;
   loadCurrent(0.0);
   computeForces();
+  if (check_after_step_) {
+    check_after_step_ = false;
+    checkState();
+  }
   for (std::size_t p = 0; p < dynamic_; ++p) {
     gx_.r[2][p] = 0.5 * dt * dt * fx_[p] * system_.inv_mass_per_g[p];
     gy_.r[2][p] = 0.5 * dt * dt * (fy_[p] * system_.inv_mass_per_g[p] - options_.g_cm_per_s2);
@@ -207,9 +211,10 @@ void Simulation::computeForces() {
     rebuild = neighbors_.needsRebuild(px_.data(), py_.data(), current_offset_cm_);
   }
   if (rebuild) {
-    // A state gone NaN or a grain gone far must stop the run before it
-    // reaches the pair search.
-    checkState();
+    // A state gone NaN or a grain gone far must stop the run: the pair search
+    // copes with it (the grid is clamped), and the step reports it once its
+    // corrected state is there to describe.
+    if (!predictedStateOk()) check_after_step_ = true;
     neighbors_.build(px_.data(), py_.data(), current_offset_cm_, threads);
     resizePairArrays();
   }
@@ -486,6 +491,33 @@ void Simulation::resizePairArrays() {
 }
 
 void Simulation::step() {
+  stepKeeping(true);
+}
+
+double Simulation::advance(std::int64_t steps) {
+  double worst = 0.0;
+  for (std::int64_t k = 0; k < steps; ++k) {
+    // The periodic check below reads the corrected state.
+    stepKeeping(k + 1 == steps || ((step_ + 1) & 63) == 0);
+    worst = std::max(worst, max_overlap_ratio_);
+  }
+  return worst;
+}
+
+bool Simulation::predictedStateOk() const {
+  const Container& box = system_.container;
+  const double offset = current_offset_cm_;
+  bool ok = true;
+  for (std::size_t p = 0; p < dynamic_; ++p) {
+    const double x = px_[p], y = py_[p] - offset;
+    ok = ok && std::isfinite(x) && std::isfinite(y) && std::isfinite(pvx_[p]) &&
+         std::isfinite(pvy_[p]) && std::isfinite(pw_[p]) &&
+         !(box.present && (x < box.x_min_cm || x > box.x_max_cm || y < box.y_min_cm));
+  }
+  return ok;
+}
+
+void Simulation::stepKeeping(bool keep_corrected) {
   const FlushSubnormals flush;
   const int threads = options_.threads;
   const std::size_t dynamic = dynamic_;
@@ -493,6 +525,9 @@ void Simulation::step() {
   // step, the constructor or restore()): walls, then forces.
   loadWalls(static_cast<double>(step_ + 1) * options_.dt_s);
   computeForces();
+  // A step that fails keeps its corrected state for the report.
+  const bool keep =
+      keep_corrected || check_after_step_ || max_overlap_ratio_ > options_.max_overlap_ratio;
   // The drag's power (preparation only) from the predicted velocities,
   // before the corrector changes them.
   const double drag = options_.drag_per_s;
@@ -509,15 +544,16 @@ void Simulation::step() {
     const double g = options_.g_cm_per_s2, dt = options_.dt_s;
     const double* inv_mass = system_.inv_mass_per_g.data();
     const GearCoefficients& k = options_.gear;
+    auto kept = [&](std::vector<double>& v) { return keep ? v.data() : nullptr; };
     gearCorrectThenPredict(
-        gx_, {fx_.data(), inv_mass, 0.0, drag, pvx_.data(), cx_.data(), cvx_.data(), px_.data()},
-        dt, k, begin, end);
-    gearCorrectThenPredict(
-        gy_, {fy_.data(), inv_mass, g, drag, pvy_.data(), cy_.data(), cvy_.data(), py_.data()}, dt,
+        gx_, {fx_.data(), inv_mass, 0.0, drag, pvx_.data(), kept(cx_), kept(cvx_), px_.data()}, dt,
         k, begin, end);
+    gearCorrectThenPredict(
+        gy_, {fy_.data(), inv_mass, g, drag, pvy_.data(), kept(cy_), kept(cvy_), py_.data()}, dt, k,
+        begin, end);
     gearCorrectThenPredict(ga_,
                            {torque_.data(), system_.inv_inertia_per_g_cm2.data(), 0.0, drag,
-                            pw_.data(), ca_.data(), cw_.data(), nullptr},
+                            pw_.data(), kept(ca_), kept(cw_), nullptr},
                            dt, k, begin, end);
   };
   if (threads > 1) {
@@ -545,7 +581,10 @@ void Simulation::step() {
   }
   // NaN spreads from one particle to all within a few steps; a check every
   // 64 steps (and before every frame, by the caller) catches it in time.
-  if ((step_ & 63) == 0) checkState();
+  if (check_after_step_ || (step_ & 63) == 0) {
+    check_after_step_ = false;
+    checkState();
+  }
 }
 
 std::string Simulation::describe(std::size_t p) const {

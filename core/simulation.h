@@ -85,6 +85,12 @@ class Simulation {
 
   // Advances one Δt. Throws RunFailure when the state has gone bad.
   void step();
+  // Advances `steps` Δt (the same as as many step() calls, to the last bit)
+  // and returns the largest overlap ratio met on the way. The corrected
+  // state that positions(), energies(), state() ... report is written only
+  // at the last step (and where a check needs it): between observations
+  // that saves a tenth of the Gear pass's memory traffic.
+  double advance(std::int64_t steps);
   // Restarts the clock at t = 0 with another drive (after settling): the
   // state is kept, the box is at its rest position at φ = 0.
   void restartClock(const DriveSpec& drive);
@@ -122,6 +128,11 @@ class Simulation {
   void checkState() const;
 
  private:
+  void stepKeeping(bool keep_corrected);
+  // Whether the predicted state (before a pair-list build) is finite and in
+  // the box; when not, the step keeps its corrected state and checkState()
+  // reports after it.
+  bool predictedStateOk() const;
   void loadCurrent(double t_s);
   void loadDynamic(std::size_t begin, std::size_t end);
   void loadWalls(double t_s);
@@ -174,6 +185,7 @@ class Simulation {
   EnergyAudit audit_;
   std::array<double, 4> power_{}, last_power_{};  // wall, normal, shear, drag (erg/s)
   bool have_last_power_ = false;
+  bool check_after_step_ = false;
 };
 
 }  // namespace shakebox

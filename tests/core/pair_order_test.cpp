@@ -3,6 +3,8 @@
 // rebuilds and the cell grid) and whatever the thread count.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cstring>
 #include <vector>
 
@@ -16,13 +18,14 @@ namespace {
 
 struct Outcome {
   std::vector<double> xy, v, spin, force;
-  double wall_work_erg = 0, dissipated_erg = 0;
+  double wall_work_erg = 0, dissipated_erg = 0, energy_erg = 0, max_overlap_ratio = 0;
   std::size_t builds = 0;
+  std::array<std::vector<double>, 6> gear;
 };
 
 // 150 grains and an intruder dropped from their lattice into a 20 cm box
 // shaken at Γ = 1.5 (1.5 cm at 5 Hz): falling, colliding, sliding on the walls.
-Outcome shake(double skin_cm, int threads) {
+Outcome shake(double skin_cm, int threads, std::int64_t chunk = 1) {
   const Config c = parseConfig(
       "[box]\nwidth_cm = 20.0\namplitude_cm = 1.5\nfrequency_hz = 5.0\n[grains]\ncount = 150\n"
       "[intruder]\nradius_cm = 3.0\n[run]\nmax_overlap_ratio = 0.9\n",
@@ -30,8 +33,16 @@ Outcome shake(double skin_cm, int threads) {
   SimulationOptions o = simulationOptions(c, threads);
   o.skin_cm = skin_cm;
   Simulation sim(buildSystem(c), o);
-  for (int k = 0; k < 12000; ++k) sim.step();
   Outcome out;
+  for (std::int64_t k = 0; k < 12000; k += chunk) {
+    if (chunk == 1) {
+      sim.step();
+      out.max_overlap_ratio = std::max(out.max_overlap_ratio, sim.maxOverlapRatio());
+    } else {
+      out.max_overlap_ratio =
+          std::max(out.max_overlap_ratio, sim.advance(std::min<std::int64_t>(chunk, 12000 - k)));
+    }
+  }
   sim.positions(out.xy);
   sim.velocities(out.v);
   sim.spins(out.spin);
@@ -39,6 +50,10 @@ Outcome shake(double skin_cm, int threads) {
   out.wall_work_erg = sim.audit().wall_work_erg;
   out.dissipated_erg = sim.audit().dissipated_erg();
   out.builds = sim.neighbors().builds();
+  const Energies e = sim.energies();
+  out.energy_erg = e.kinetic_translational_erg + e.kinetic_rotational_erg +
+                   e.potential_gravitational_erg + e.potential_elastic_erg;
+  out.gear = sim.state().gear_x;
   return out;
 }
 
@@ -62,6 +77,30 @@ TEST(PairOrder, TrajectoryDoesNotDependOnSkinOrThreads) {
     EXPECT_TRUE(sameBytes(o.force, reference.force));
     EXPECT_EQ(std::memcmp(&o.wall_work_erg, &reference.wall_work_erg, sizeof(double)), 0);
     EXPECT_EQ(std::memcmp(&o.dissipated_erg, &reference.dissipated_erg, sizeof(double)), 0);
+  }
+}
+
+}  // namespace
+}  // namespace shakebox
+
+namespace shakebox {
+namespace {
+
+// advance(n) skips writing the corrected state between observations; what
+// it leaves, and every later step, is what n calls of step() leave.
+TEST(Advance, GivesTheBytesOfSingleSteps) {
+  const Outcome one = shake(0.8, 1);
+  ASSERT_GT(one.max_overlap_ratio, 0.0);
+  for (const std::int64_t chunk : {37, 1000}) {
+    SCOPED_TRACE("chunks of " + std::to_string(chunk) + " steps");
+    const Outcome o = shake(0.8, 1, chunk);
+    EXPECT_TRUE(sameBytes(o.xy, one.xy));
+    EXPECT_TRUE(sameBytes(o.v, one.v));
+    EXPECT_TRUE(sameBytes(o.spin, one.spin));
+    EXPECT_TRUE(sameBytes(o.force, one.force));
+    for (std::size_t k = 0; k < 6; ++k) EXPECT_TRUE(sameBytes(o.gear[k], one.gear[k])) << k;
+    EXPECT_EQ(std::memcmp(&o.energy_erg, &one.energy_erg, sizeof(double)), 0);
+    EXPECT_EQ(o.max_overlap_ratio, one.max_overlap_ratio);
   }
 }
 
