@@ -23,6 +23,10 @@ struct Outcome {
   std::array<std::vector<double>, 6> gear;
 };
 
+// 0.3 s: the grains fall from their lattice, land and collide; long enough
+// for the skins below to rebuild at different moments.
+constexpr std::int64_t kSteps = 6000;
+
 // 150 grains and an intruder dropped from their lattice into a 20 cm box
 // shaken at Γ = 1.5 (1.5 cm at 5 Hz): falling, colliding, sliding on the walls.
 Outcome shake(double skin_cm, int threads, std::int64_t chunk = 1) {
@@ -34,13 +38,13 @@ Outcome shake(double skin_cm, int threads, std::int64_t chunk = 1) {
   o.skin_cm = skin_cm;
   Simulation sim(buildSystem(c), o);
   Outcome out;
-  for (std::int64_t k = 0; k < 12000; k += chunk) {
+  for (std::int64_t k = 0; k < kSteps; k += chunk) {
     if (chunk == 1) {
       sim.step();
       out.max_overlap_ratio = std::max(out.max_overlap_ratio, sim.maxOverlapRatio());
     } else {
       out.max_overlap_ratio =
-          std::max(out.max_overlap_ratio, sim.advance(std::min<std::int64_t>(chunk, 12000 - k)));
+          std::max(out.max_overlap_ratio, sim.advance(std::min<std::int64_t>(chunk, kSteps - k)));
     }
   }
   sim.positions(out.xy);
