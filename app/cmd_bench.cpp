@@ -1,8 +1,10 @@
 // shakebox bench [--threads N] [--json] [--steps S] [--from settled.h5] [--grains N]
+//                [--scaling [--sizes N,N,...]]
 // Whole-step throughput on the paper scenario: 950 grains, walls, intruder
 // R1 = 4 cm, f = 2.8 Hz, Δt = 5e-5 s, from a settled packing. With --grains
 // the settled box is repeated side by side (same layer height, width grown)
-// for the scaling study.
+// for the scaling study; --scaling runs it over several sizes, each in a
+// process of its own (so that its memory is its own), and prints the table.
 #include <unistd.h>
 
 #include <algorithm>
@@ -12,6 +14,7 @@
 #include <fstream>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "app/commands.h"
 #include "core/config.h"
@@ -37,7 +40,113 @@ struct BenchArgs {
   double settle_s = 5.0;
   long grains = 0;       // 0: the paper box itself
   double skin_cm = 0.0;  // 0: the engine's default
+  bool scaling = false;
+  std::vector<long> sizes{950, 10000, 100000, 1000000};
 };
+
+struct Measured {
+  double particle_steps_per_s = 0, bytes_per_particle = 0;
+  long particles = 0;
+};
+
+double jsonNumber(const std::string& json, const std::string& key) {
+  const std::string quoted = "\"" + key + "\": ";
+  const auto at = json.find(quoted);
+  if (at == std::string::npos)
+    throw std::runtime_error("bench --scaling: no " + key + " in " + json);
+  return std::stod(json.substr(at + quoted.size()));
+}
+
+std::string shellQuoted(const std::string& text) {
+  std::string q = "'";
+  for (const char ch : text) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+  return q + "'";
+}
+
+// One size on `threads` threads, in a child process: this executable's
+// `bench --json`.
+Measured measureInChild(const BenchArgs& args, long grains, int threads) {
+  char exe[4096];
+  const ssize_t length = readlink("/proc/self/exe", exe, sizeof exe - 1);
+  if (length <= 0) throw std::runtime_error("bench --scaling: cannot find this executable");
+  exe[length] = '\0';
+  std::string command = shellQuoted(exe) + " bench --json --threads " + std::to_string(threads) +
+                        " --settle-s " + std::to_string(args.settle_s);
+  if (grains != 950) command += " --grains " + std::to_string(grains);
+  if (args.steps > 0) command += " --steps " + std::to_string(args.steps);
+  if (args.skin_cm > 0.0) command += " --skin-cm " + formatSkin(args.skin_cm);
+  if (!args.from_path.empty()) command += " --from " + shellQuoted(args.from_path);
+  FILE* child = popen(command.c_str(), "r");
+  if (child == nullptr) throw std::runtime_error("bench --scaling: cannot run " + command);
+  std::string out;
+  char buffer[512];
+  while (std::fgets(buffer, sizeof buffer, child) != nullptr) out += buffer;
+  if (pclose(child) != 0) throw std::runtime_error("bench --scaling: failed: " + command);
+  Measured m;
+  m.particle_steps_per_s = jsonNumber(out, "particle_steps_per_s");
+  m.bytes_per_particle = jsonNumber(out, "bytes_per_particle");
+  m.particles = std::lround(jsonNumber(out, "particles"));
+  return m;
+}
+
+std::string cpuModel() {
+  std::ifstream info("/proc/cpuinfo");
+  for (std::string line; std::getline(info, line);)
+    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
+  return "unknown CPU";
+}
+
+// One core's memory bandwidth now, GB/s: the best of three passes of the
+// triad c = a + 1.5 b over arrays far larger than any cache, counting the
+// three streams (not the write-allocate read of c). On a shared machine it
+// varies from minute to minute, and the large sizes follow it.
+double triadGBps() {
+  const std::size_t n = std::size_t{1} << 25;  // 256 MiB per array
+  std::vector<double> a(n, 1.0), b(n, 2.0), c(n, 0.0);
+  double best = 0.0;
+  for (int pass = 0; pass < 3; ++pass) {
+    const auto start = std::chrono::steady_clock::now();
+    for (std::size_t i = 0; i < n; ++i) c[i] = a[i] + 1.5 * b[i];
+    const double s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    best = std::max(best, 3.0 * 8.0 * static_cast<double>(n) / s / 1e9);
+    a[pass] = c[n - 1 - static_cast<std::size_t>(pass)];  // keeps the loop
+  }
+  return best;
+}
+
+// The README's table: each size on one thread and on --threads threads,
+// and the cost per particle-step against the first size.
+void scaling(const BenchArgs& args) {
+  const bool two = args.threads > 1;
+  std::printf("shakebox bench --scaling: %s, %u hardware threads; particle-steps/s\n\n",
+              cpuModel().c_str(), std::thread::hardware_concurrency());
+  std::printf(
+      "| grains (particles) | 1 thread |%s cost per particle-step vs %ld grains | bytes "
+      "per particle |\n",
+      two ? (" " + std::to_string(args.threads) + " threads | ratio |").c_str() : "",
+      args.sizes.front());
+  std::printf("|---|---|%s---|---|\n", two ? "---|---|" : "");
+  const double bandwidth_before = triadGBps();
+  double reference = 0.0;
+  for (const long grains : args.sizes) {
+    std::fprintf(stderr, "shakebox bench --scaling: %ld grains...\n", grains);
+    const Measured one = measureInChild(args, grains, 1);
+    if (reference == 0.0) reference = one.particle_steps_per_s;
+    std::printf("| %ld (%ld) | %.3g |", grains, one.particles, one.particle_steps_per_s);
+    if (two) {
+      const Measured many = measureInChild(args, grains, args.threads);
+      std::printf(" %.3g | %.2f |", many.particle_steps_per_s,
+                  many.particle_steps_per_s / one.particle_steps_per_s);
+    }
+    std::printf(" %.2f | %.0f |\n", reference / one.particle_steps_per_s, one.bytes_per_particle);
+    std::fflush(stdout);
+  }
+  std::printf(
+      "\none core's memory bandwidth (triad, best of 3): %.1f GB/s before, %.1f GB/s after; the "
+      "largest sizes are bound by it\n",
+      bandwidth_before, triadGBps());
+}
 
 double residentBytes() {
   std::ifstream statm("/proc/self/statm");
@@ -97,6 +206,7 @@ System repeatSideBySide(const System& box, int copies, double box_width_cm) {
 }
 
 void execute(const BenchArgs& args) {
+  if (args.scaling) return scaling(args);
   Config c;  // the paper's defaults
   c.intruder.radius_cm = 4.0;
   c.box.frequency_hz = 2.8;
@@ -184,6 +294,13 @@ void addBenchCommand(CLI::App& app) {
                   "Pair-list skin for the timed steps, cm (default: the engine's, " +
                       formatSkin(SimulationOptions{}.skin_cm) + " cm; results do not depend on it)")
       ->check(CLI::Range(0.01, 10.0));
+  cmd->add_flag("--scaling", args->scaling,
+                "Run the scaling study: each of --sizes on 1 thread and on --threads threads, "
+                "each in a process of its own; prints a Markdown table");
+  cmd->add_option("--sizes", args->sizes,
+                  "Grain counts of --scaling (default 950,10000,100000,1000000)")
+      ->delimiter(',')
+      ->check(CLI::Range(1L, 10000000L));
   cmd->callback([args] { execute(*args); });
 }
 

@@ -1,0 +1,55 @@
+// `shakebox bench` through the real executable: its JSON and the scaling
+// table (tiny sizes and few steps: the format and the arithmetic, not speed).
+#include <gtest/gtest.h>
+
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "../common/command.h"
+
+namespace shakebox {
+namespace {
+
+using testing::runCommand;
+using testing::shakebox;
+
+std::vector<std::string> tableRows(const std::string& output) {
+  std::vector<std::string> rows;
+  std::istringstream in(output);
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("| ", 0) == 0) rows.push_back(line);
+  return rows;
+}
+
+TEST(BenchCommand, JsonNamesTheRunAndItsSpeed) {
+  const auto r = runCommand(shakebox() + " bench --json --steps 30 --settle-s 0.05 --grains 1900");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* key : {"\"particle_steps_per_s\": ", "\"particles\": ", "\"copies\": 2",
+                          "\"threads\": 1", "\"steps\": 30", "\"bytes_per_particle\": "})
+    EXPECT_NE(r.output.find(key), std::string::npos) << key << " in " << r.output;
+}
+
+TEST(BenchCommand, ScalingPrintsOneRowPerSizeWithBothThreadCounts) {
+  const auto r = runCommand(shakebox() +
+                            " bench --scaling --sizes 950,1900 --threads 2 --steps 30 --settle-s "
+                            "0.05 2>/dev/null");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto rows = tableRows(r.output);
+  ASSERT_EQ(rows.size(), 3u) << r.output;  // header and two sizes
+  EXPECT_NE(rows[0].find("| 2 threads | ratio |"), std::string::npos) << rows[0];
+  EXPECT_EQ(rows[1].rfind("| 950 (1171) |", 0), 0u) << rows[1];
+  // Cost relative to the first size: exactly 1 there.
+  EXPECT_NE(rows[1].find("| 1.00 |"), std::string::npos) << rows[1];
+  EXPECT_EQ(rows[2].rfind("| 1900 (", 0), 0u) << rows[2];
+  EXPECT_NE(r.output.find("memory bandwidth (triad, best of 3): "), std::string::npos) << r.output;
+}
+
+TEST(BenchCommand, BadSizesAreRefused) {
+  const auto r = runCommand(shakebox() + " bench --scaling --sizes 950,0");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--sizes"), std::string::npos) << r.output;
+}
+
+}  // namespace
+}  // namespace shakebox
