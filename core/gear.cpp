@@ -74,6 +74,16 @@ void correctThenPredict(double* __restrict r0, double* __restrict r1, double* __
   }
 }
 
+// Calls f with std::true_type or std::false_type, as `flag` says: a run-time
+// choice turned into a template argument.
+template <class F>
+void withFlag(bool flag, F&& f) {
+  if (flag)
+    f(std::true_type{});
+  else
+    f(std::false_type{});
+}
+
 }  // namespace
 
 void gearCorrectThenPredict(GearState& s, const GearForcing& in, double dt_s,
@@ -85,30 +95,19 @@ void gearCorrectThenPredict(GearState& s, const GearForcing& in, double dt_s,
   const double half_dt2 = 0.5 * dt_s * dt_s, inv_dt = 1.0 / dt_s;
   const double* c = coefficients.c.data();
   // The loop for this combination of outputs and drag, chosen once.
-  auto run = [&](auto value, auto with_drag, auto corrected) {
-    correctThenPredict<decltype(value)::value, decltype(with_drag)::value,
-                       decltype(corrected)::value>(
-        r[0], r[1], r[2], r[3], r[4], r[5], in.force + begin, in.inv_mass + begin, in.g, in.drag,
-        half_dt2, c, inv_dt, in.rate + begin, corrected ? in.corrected_value + begin : nullptr,
-        corrected ? in.corrected_rate + begin : nullptr,
-        value ? in.predicted_value + begin : nullptr, end - begin);
-  };
-  auto withCorrected = [&](auto value, auto with_drag) {
-    if (in.corrected_value != nullptr)
-      run(value, with_drag, std::true_type{});
-    else
-      run(value, with_drag, std::false_type{});
-  };
-  auto withDrag = [&](auto value) {
-    if (in.drag != 0.0)
-      withCorrected(value, std::true_type{});
-    else
-      withCorrected(value, std::false_type{});
-  };
-  if (in.predicted_value != nullptr)
-    withDrag(std::true_type{});
-  else
-    withDrag(std::false_type{});
+  withFlag(in.predicted_value != nullptr, [&](auto value) {
+    withFlag(in.drag != 0.0, [&](auto with_drag) {
+      withFlag(in.corrected_value != nullptr, [&](auto corrected) {
+        correctThenPredict<decltype(value)::value, decltype(with_drag)::value,
+                           decltype(corrected)::value>(
+            r[0], r[1], r[2], r[3], r[4], r[5], in.force + begin, in.inv_mass + begin, in.g,
+            in.drag, half_dt2, c, inv_dt, in.rate + begin,
+            corrected ? in.corrected_value + begin : nullptr,
+            corrected ? in.corrected_rate + begin : nullptr,
+            value ? in.predicted_value + begin : nullptr, end - begin);
+      });
+    });
+  });
 }
 
 void gearPredict(GearState& s) {

@@ -6,6 +6,15 @@
 
 namespace shakebox {
 
+namespace {
+// The cell, along one axis, of coordinate p on a grid from lo with `cells`
+// cells of size `cell`; positions off the grid go to its edge cells.
+std::size_t cellAlong(double p, double lo, double cell, std::size_t cells) {
+  const double f = std::floor((p - lo) / cell);
+  return static_cast<std::size_t>(std::clamp(f, 0.0, static_cast<double>(cells - 1)));
+}
+}  // namespace
+
 void NeighborList::configure(const std::vector<double>& radius_cm,
                              const std::vector<std::uint8_t>& fixed, double skin_cm) {
   radius_ = radius_cm;
@@ -66,17 +75,13 @@ void NeighborList::findLargePairs(const double* x, const double* y, double xmin,
     if (dx * dx + dy * dy >= reach * reach) return;
     large_pairs_.emplace_back(std::min(i, j), std::max(i, j));
   };
-  auto cellIndex = [&](double p, double lo, std::size_t cells) {
-    const double f = std::floor((p - lo) / cell);
-    return static_cast<std::size_t>(std::clamp(f, 0.0, static_cast<double>(cells - 1)));
-  };
   if (!ordinary_.empty())
     for (std::uint32_t big : large_) {
       const double reach = radius_[big] + ordinary_max_radius_ + skin_cm_;
-      const std::size_t x0 = cellIndex(x[big] - reach, xmin, nx);
-      const std::size_t x1 = cellIndex(x[big] + reach, xmin, nx);
-      const std::size_t y0 = cellIndex(y[big] - reach, ymin, ny);
-      const std::size_t y1 = cellIndex(y[big] + reach, ymin, ny);
+      const std::size_t x0 = cellAlong(x[big] - reach, xmin, cell, nx);
+      const std::size_t x1 = cellAlong(x[big] + reach, xmin, cell, nx);
+      const std::size_t y0 = cellAlong(y[big] - reach, ymin, cell, ny);
+      const std::size_t y1 = cellAlong(y[big] + reach, ymin, cell, ny);
       for (std::size_t yy = y0; yy <= y1; ++yy)
         for (std::uint32_t k = cell_start_[yy * nx + x0]; k < cell_start_[yy * nx + x1 + 1]; ++k)
           keep(big, cell_items_[k]);
@@ -123,10 +128,8 @@ void NeighborList::build(const double* x, const double* y, double frame_dy, int 
   cell_start_.assign(cells + 1, 0);
   cell_of_.assign(n, 0);
   for (std::uint32_t p : ordinary_) {
-    const double fx = std::floor((x[p] - xmin) / cell), fy = std::floor((y[p] - ymin) / cell);
-    const auto cx = static_cast<std::size_t>(std::clamp(fx, 0.0, static_cast<double>(nx - 1)));
-    const auto cy = static_cast<std::size_t>(std::clamp(fy, 0.0, static_cast<double>(ny - 1)));
-    cell_of_[p] = static_cast<std::uint32_t>(cy * nx + cx);
+    cell_of_[p] = static_cast<std::uint32_t>(cellAlong(y[p], ymin, cell, ny) * nx +
+                                             cellAlong(x[p], xmin, cell, nx));
     ++cell_start_[cell_of_[p] + 1];
   }
   for (std::size_t c = 0; c < cells; ++c) cell_start_[c + 1] += cell_start_[c];

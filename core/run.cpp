@@ -44,6 +44,12 @@ namespace {
 // 10/s a grain caught in a floor corner once reached an overlap of 0.5 R.
 constexpr double kSettleDrag_per_s = 20.0;
 
+// Progress reports fall on multiples of this many steps, checkpoints (when
+// their wall-clock interval has passed) on multiples of the other: the loops
+// advance in stretches that end on them.
+constexpr std::int64_t kProgressEvery = 1000;
+constexpr std::int64_t kCheckpointEvery = 256;
+
 // Steps at which periodic events fall: the first step at or after each
 // target, targets k·interval (time) or k·2π/fpp (phase).
 struct Schedule {
@@ -145,7 +151,7 @@ SettleResult settle(Simulation& sim, const RunConfig& run,
     // Nothing looks at the state between the checks and progress reports.
     const std::int64_t done_before = sim.stepCount() - first;
     const std::int64_t until_check = check_every - done_before % check_every;
-    const std::int64_t until_report = 1000 - done_before % 1000;
+    const std::int64_t until_report = kProgressEvery - done_before % kProgressEvery;
     sim.advance(std::min({until_check, until_report, settle_steps - done_before}));
     const std::int64_t done = sim.stepCount() - first;
     if (done % check_every == 0) {
@@ -161,7 +167,7 @@ SettleResult settle(Simulation& sim, const RunConfig& run,
         sim.setDrag(0.0);
       }
     }
-    if (progress && done % 1000 == 0)
+    if (progress && done % kProgressEvery == 0)
       progress({"settling", static_cast<double>(done) * run.dt_s, run.settle_s, done, 0});
   }
   sim.setDrag(0.0);
@@ -490,7 +496,7 @@ RunSummary runSimulation(const RunRequest& request) {
       if (checkpoint_interval_s > 0.0) {
         const bool due =
             (first_iteration && !resume) ||
-            ((sim.stepCount() & 255) == 0 &&
+            (sim.stepCount() % kCheckpointEvery == 0 &&
              std::chrono::duration<double>(std::chrono::steady_clock::now() - last_checkpoint)
                      .count() >= checkpoint_interval_s);
         if (due || stopRequested(request)) saveState(false);
@@ -517,11 +523,11 @@ RunSummary runSimulation(const RunRequest& request) {
         break;
       }
       // Steps up to the next one whose state the loop looks at: a frame or
-      // track sample due, a possible checkpoint (every 256 steps), a
-      // progress report (every 1000), the end.
+      // track sample due, a possible checkpoint, a progress report, the end.
       const std::int64_t now = sim.stepCount();
       std::int64_t ahead =
-          std::min<std::int64_t>({shake_steps - now, 256 - (now & 255), 1000 - now % 1000});
+          std::min<std::int64_t>({shake_steps - now, kCheckpointEvery - now % kCheckpointEvery,
+                                  kProgressEvery - now % kProgressEvery});
       for (std::int64_t k = 1; k < ahead; ++k) {
         const double t_k = static_cast<double>(now + k) * c.run.dt_s;
         if (frames.due(driven ? sim.drive().phase_rad(t_k) : t_k) || track.due(t_k)) {
@@ -532,7 +538,7 @@ RunSummary runSimulation(const RunRequest& request) {
       const double overlap = sim.advance(ahead);
       loop.total_steps += ahead;
       summary.max_overlap_ratio = std::max(summary.max_overlap_ratio, overlap);
-      if (request.progress && sim.stepCount() % 1000 == 0)
+      if (request.progress && sim.stepCount() % kProgressEvery == 0)
         request.progress(
             {"shaking", sim.time_s(), c.run.duration_s, loop.total_steps, writer->framesWritten()});
     }

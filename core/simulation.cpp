@@ -18,6 +18,9 @@ namespace {
 constexpr std::size_t kParticleBlock = 512;
 // A block's pairs are screened for touching ones this many at a time.
 constexpr std::size_t kPairBlock = 1024;
+// NaN spreads from one particle to all within a few steps: the state is
+// checked every this many steps (and before every frame, by the caller).
+constexpr std::int64_t kCheckEvery = 64;
 // Owner of a particle with threads: a part's number, or one of these.
 constexpr std::uint16_t kShared = 0xFFFF, kNobody = 0xFFFE;
 
@@ -277,6 +280,30 @@ void Simulation::computeForces() {
     return f;
   };
 
+  // Block b's touching pairs in pair order, each handed to add(k, f, ratio)
+  // with its force and overlap ratio; the block's dissipation recorded.
+  auto sumBlock = [&](std::size_t b, std::size_t slot, auto&& add) {
+    const std::uint32_t* pair = touch_pair_.data() + slot * kPairBlock;
+    const double* sep_x = touch_dx_.data() + slot * kPairBlock;
+    const double* sep_y = touch_dy_.data() + slot * kPairBlock;
+    const double* sep2 = touch_d2_.data() + slot * kPairBlock;
+    double normal = 0.0, shear = 0.0;
+    for (std::size_t lo = block_start[b]; lo < block_start[b + 1]; lo += kPairBlock) {
+      const std::size_t touching =
+          selectTouching(lo, std::min(block_start[b + 1], lo + kPairBlock), slot);
+      for (std::size_t t = 0; t < touching; ++t) {
+        const std::size_t k = pair[t];
+        double ratio;
+        const ContactForce f = evaluate(k, sep_x[t], sep_y[t], sep2[t], ratio);
+        add(k, f, ratio);
+        normal += normalDissipation_erg_per_s(law, f);
+        shear += shearDissipation_erg_per_s(f);
+      }
+    }
+    block_normal_[b] = normal;
+    block_shear_[b] = shear;
+  };
+
   if (threads <= 1) {
     // One thread: forces go straight to the particles, in ascending pair
     // order, which is exactly the order of the gather below; the bytes are
@@ -286,27 +313,14 @@ void Simulation::computeForces() {
     std::fill(fy_.begin(), fy_.end(), 0.0);
     std::fill(torque_.begin(), torque_.end(), 0.0);
     std::size_t worst_pair = 0;
-    for (std::size_t b = 0; b < blocks; ++b) {
-      double normal = 0.0, shear = 0.0;
-      for (std::size_t lo = block_start[b]; lo < block_start[b + 1]; lo += kPairBlock) {
-        const std::size_t touching =
-            selectTouching(lo, std::min(block_start[b + 1], lo + kPairBlock), 0);
-        for (std::size_t t = 0; t < touching; ++t) {
-          const std::size_t k = touch_pair_[t];
-          double ratio;
-          const ContactForce f = evaluate(k, touch_dx_[t], touch_dy_[t], touch_d2_[t], ratio);
-          addToParticles(first[k], second[k], f, true, true);
-          normal += normalDissipation_erg_per_s(law, f);
-          shear += shearDissipation_erg_per_s(f);
-          if (ratio > worst) {
-            worst = ratio;
-            worst_pair = k;
-          }
+    for (std::size_t b = 0; b < blocks; ++b)
+      sumBlock(b, 0, [&](std::size_t k, const ContactForce& f, double ratio) {
+        addToParticles(first[k], second[k], f, true, true);
+        if (ratio > worst) {
+          worst = ratio;
+          worst_pair = k;
         }
-      }
-      block_normal_[b] = normal;
-      block_shear_[b] = shear;
-    }
+      });
     worst_pair_ = static_cast<std::uint32_t>(worst_pair);
   } else {
     // Threads: the pairs are cut into `threads` parts of whole blocks. A
@@ -322,10 +336,6 @@ void Simulation::computeForces() {
     {
       const FlushSubnormals flush_here;  // each thread, so results match any thread count
       const auto slot = static_cast<std::size_t>(omp_get_thread_num());
-      const std::uint32_t* pair = touch_pair_.data() + slot * kPairBlock;
-      const double* sep_x = touch_dx_.data() + slot * kPairBlock;
-      const double* sep_y = touch_dy_.data() + slot * kPairBlock;
-      const double* sep2 = touch_d2_.data() + slot * kPairBlock;
 #pragma omp for schedule(static) nowait
       for (std::size_t p = 0; p < n_; ++p) {
         fx_[p] = 0.0;
@@ -339,29 +349,16 @@ void Simulation::computeForces() {
         // thread, whatever number of threads the runtime gives.
 #pragma omp for schedule(static, 1)
       for (std::size_t part = 0; part < parts; ++part)
-        for (std::size_t b = part_block_[part]; b < part_block_[part + 1]; ++b) {
-          double normal = 0.0, shear = 0.0;
-          for (std::size_t lo = block_start[b]; lo < block_start[b + 1]; lo += kPairBlock) {
-            const std::size_t touching =
-                selectTouching(lo, std::min(block_start[b + 1], lo + kPairBlock), slot);
-            for (std::size_t t = 0; t < touching; ++t) {
-              const std::size_t k = pair[t];
-              double ratio;
-              const ContactForce f = evaluate(k, sep_x[t], sep_y[t], sep2[t], ratio);
-              const std::uint32_t i = first[k], j = second[k];
-              const bool shared_i = owner[i] == kShared, shared_j = owner[j] == kShared;
-              if (shared_i || shared_j) [[unlikely]]
-                shared_force_[shared_slot[k]] =
-                    PairForce{f.fx_dyn, f.fy_dyn, f.torque_i_dyn_cm, f.torque_j_dyn_cm};
-              addToParticles(i, j, f, !shared_i, !shared_j);
-              normal += normalDissipation_erg_per_s(law, f);
-              shear += shearDissipation_erg_per_s(f);
-              worst = std::max(worst, ratio);
-            }
-          }
-          block_normal_[b] = normal;
-          block_shear_[b] = shear;
-        }
+        for (std::size_t b = part_block_[part]; b < part_block_[part + 1]; ++b)
+          sumBlock(b, slot, [&](std::size_t k, const ContactForce& f, double ratio) {
+            const std::uint32_t i = first[k], j = second[k];
+            const bool shared_i = owner[i] == kShared, shared_j = owner[j] == kShared;
+            if (shared_i || shared_j) [[unlikely]]
+              shared_force_[shared_slot[k]] =
+                  PairForce{f.fx_dyn, f.fy_dyn, f.torque_i_dyn_cm, f.torque_j_dyn_cm};
+            addToParticles(i, j, f, !shared_i, !shared_j);
+            worst = std::max(worst, ratio);
+          });
 
       // Gather of the shared particles, in ascending pair order.
       const std::uint32_t* offset = shared_offset_.data();
@@ -498,23 +495,29 @@ double Simulation::advance(std::int64_t steps) {
   double worst = 0.0;
   for (std::int64_t k = 0; k < steps; ++k) {
     // The periodic check below reads the corrected state.
-    stepKeeping(k + 1 == steps || ((step_ + 1) & 63) == 0);
+    stepKeeping(k + 1 == steps || (step_ + 1) % kCheckEvery == 0);
     worst = std::max(worst, max_overlap_ratio_);
   }
   return worst;
 }
 
 bool Simulation::predictedStateOk() const {
+  for (std::size_t p = 0; p < dynamic_; ++p)
+    if (stateProblem(px_[p], py_[p] - current_offset_cm_, pvx_[p], pvy_[p], pw_[p]) !=
+        StateProblem::kNone)
+      return false;
+  return true;
+}
+
+Simulation::StateProblem Simulation::stateProblem(double x_cm, double y_box_cm, double vx,
+                                                  double vy, double spin) const {
+  if (!std::isfinite(x_cm) || !std::isfinite(y_box_cm) || !std::isfinite(vx) ||
+      !std::isfinite(vy) || !std::isfinite(spin))
+    return StateProblem::kNotFinite;
   const Container& box = system_.container;
-  const double offset = current_offset_cm_;
-  bool ok = true;
-  for (std::size_t p = 0; p < dynamic_; ++p) {
-    const double x = px_[p], y = py_[p] - offset;
-    ok = ok && std::isfinite(x) && std::isfinite(y) && std::isfinite(pvx_[p]) &&
-         std::isfinite(pvy_[p]) && std::isfinite(pw_[p]) &&
-         !(box.present && (x < box.x_min_cm || x > box.x_max_cm || y < box.y_min_cm));
-  }
-  return ok;
+  if (box.present && (x_cm < box.x_min_cm || x_cm > box.x_max_cm || y_box_cm < box.y_min_cm))
+    return StateProblem::kOutsideBox;
+  return StateProblem::kNone;
 }
 
 void Simulation::stepKeeping(bool keep_corrected) {
@@ -579,9 +582,7 @@ void Simulation::stepKeeping(bool keep_corrected) {
       << "); the time step may be too large or the stiffness too low for this load";
     throw RunFailure(m.str());
   }
-  // NaN spreads from one particle to all within a few steps; a check every
-  // 64 steps (and before every frame, by the caller) catches it in time.
-  if (check_after_step_ || (step_ & 63) == 0) {
+  if (check_after_step_ || step_ % kCheckEvery == 0) {
     check_after_step_ = false;
     checkState();
   }
@@ -601,15 +602,14 @@ void Simulation::checkState() const {
   const double offset = drive_.offset_cm(time_s());
   const Container& box = system_.container;
   for (std::size_t p = 0; p < dynamic_; ++p) {
-    const double x = cx_[p], y = cy_[p] - offset;
-    if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(cvx_[p]) ||
-        !std::isfinite(cvy_[p]) || !std::isfinite(cw_[p])) {
+    const StateProblem problem = stateProblem(cx_[p], cy_[p] - offset, cvx_[p], cvy_[p], cw_[p]);
+    if (problem == StateProblem::kNotFinite) {
       std::ostringstream m;
       m << "the state became NaN or infinite at t = " << time_s() << " s (step " << step_
         << "), first at " << speciesName(system_.species[p]) << " id " << p;
       throw RunFailure(m.str());
     }
-    if (box.present && (x < box.x_min_cm || x > box.x_max_cm || y < box.y_min_cm)) {
+    if (problem == StateProblem::kOutsideBox) {
       std::ostringstream m;
       m << describe(p) << " left the box (x in [" << box.x_min_cm << ", " << box.x_max_cm
         << "], y >= " << box.y_min_cm << ") at t = " << time_s() << " s (step " << step_ << ")";

@@ -133,6 +133,10 @@ class Simulation {
   // the box; when not, the step keeps its corrected state and checkState()
   // reports after it.
   bool predictedStateOk() const;
+  enum class StateProblem { kNone, kNotFinite, kOutsideBox };
+  // What is wrong with one dynamic particle's state (y in the box frame).
+  StateProblem stateProblem(double x_cm, double y_box_cm, double vx_cm_per_s, double vy_cm_per_s,
+                            double spin_rad_per_s) const;
   void loadCurrent(double t_s);
   void loadDynamic(std::size_t begin, std::size_t end);
   void loadWalls(double t_s);
