@@ -6,6 +6,7 @@
 
 #include "core/config.h"
 #include "core/contact.h"
+#include "core/fpu.h"
 #include "core/gear.h"
 #include "core/neighbor.h"
 #include "core/packing.h"
@@ -79,6 +80,42 @@ void BM_GearPredictCorrect(benchmark::State& state) {
       benchmark::Counter(double(state.iterations() * n), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_GearPredictCorrect);
+
+// The engine's pass (corrector, then predictor, rates out) for x, y and the
+// angle of n bodies, on each instruction set this CPU has: 951 bodies (the
+// paper box, in L2) and 10^6 (from memory).
+void BM_GearPass(benchmark::State& state) {
+  const std::vector<GearIsa> isas = gearIsasSupported();
+  const auto which = static_cast<std::size_t>(state.range(0));
+  if (which >= isas.size()) {
+    state.SkipWithError("instruction set not supported by this CPU");
+    return;
+  }
+  const auto n = static_cast<std::size_t>(state.range(1));
+  GearState g[3];
+  std::vector<double> force[3], rate[3], value[2];
+  for (int k = 0; k < 3; ++k) {
+    g[k].resize(n);
+    force[k].assign(n, 1.0);
+    rate[k].assign(n, 0.0);
+  }
+  for (auto& v : value) v.assign(n, 0.0);
+  const std::vector<double> inv_mass(n, 1.0);
+  const auto c = GearCoefficients::velocityDependent();
+  const FlushSubnormals flush;  // as the engine: r_3 ... r_5 decay towards zero
+  for (auto _ : state) {
+    for (int k = 0; k < 3; ++k)
+      gearCorrectThenPredict(g[k],
+                             {force[k].data(), inv_mass.data(), k == 1 ? 981.0 : 0.0, 0.0,
+                              rate[k].data(), nullptr, nullptr, k < 2 ? value[k].data() : nullptr},
+                             5e-5, c, 0, n, isas[which]);
+    benchmark::DoNotOptimize(g[0].r[0].data());
+  }
+  state.SetLabel(gearIsaName(isas[which]));
+  state.counters["particles_per_s"] =
+      benchmark::Counter(double(state.iterations() * n), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_GearPass)->ArgsProduct({{0, 1}, {951, 1000000}});
 
 void BM_Step(benchmark::State& state) {
   Config c;

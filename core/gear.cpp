@@ -1,7 +1,5 @@
 #include "core/gear.h"
 
-#include <type_traits>
-
 namespace shakebox {
 
 namespace {
@@ -40,13 +38,12 @@ void correct(double* __restrict r0, double* __restrict r1, double* __restrict r2
 // in one pass over memory, with the arithmetic of correct() and predict().
 // `rate` holds the predicted rate (for the drag) and receives the next one.
 template <bool kValue, bool kDrag, bool kCorrected>
-void correctThenPredict(double* __restrict r0, double* __restrict r1, double* __restrict r2,
-                        double* __restrict r3, double* __restrict r4, double* __restrict r5,
-                        const double* __restrict force, const double* __restrict inv_mass, double g,
-                        double drag, double half_dt2, const double* c, double inv_dt,
-                        double* __restrict rate, double* __restrict corrected_value,
-                        double* __restrict corrected_rate, double* __restrict predicted_value,
-                        std::size_t n) {
+[[gnu::always_inline]] inline void correctThenPredict(
+    double* __restrict r0, double* __restrict r1, double* __restrict r2, double* __restrict r3,
+    double* __restrict r4, double* __restrict r5, const double* __restrict force,
+    const double* __restrict inv_mass, double g, double drag, double half_dt2, const double* c,
+    double inv_dt, double* __restrict rate, double* __restrict corrected_value,
+    double* __restrict corrected_rate, double* __restrict predicted_value, std::size_t n) {
   const double c0 = c[0], c1 = c[1], c2 = c[2], c3 = c[3], c4 = c[4], c5 = c[5];
   for (std::size_t i = 0; i < n; ++i) {
     // Without drag (every measured run) the predicted rate is not read: for a
@@ -74,40 +71,107 @@ void correctThenPredict(double* __restrict r0, double* __restrict r1, double* __
   }
 }
 
-// Calls f with std::true_type or std::false_type, as `flag` says: a run-time
-// choice turned into a template argument.
-template <class F>
-void withFlag(bool flag, F&& f) {
-  if (flag)
-    f(std::true_type{});
-  else
-    f(std::false_type{});
+// One range of gearCorrectThenPredict, its outputs chosen (null: not written).
+struct PassArgs {
+  double* r[6];
+  const double* force;
+  const double* inv_mass;
+  double g, drag, half_dt2;
+  const double* c;
+  double inv_dt;
+  double* rate;
+  double* corrected_value;
+  double* corrected_rate;
+  double* predicted_value;
+  std::size_t n;
+};
+
+template <bool kValue, bool kDrag, bool kCorrected>
+[[gnu::always_inline]] inline void run(const PassArgs& a) {
+  correctThenPredict<kValue, kDrag, kCorrected>(
+      a.r[0], a.r[1], a.r[2], a.r[3], a.r[4], a.r[5], a.force, a.inv_mass, a.g, a.drag, a.half_dt2,
+      a.c, a.inv_dt, a.rate, a.corrected_value, a.corrected_rate, a.predicted_value, a.n);
+}
+
+// The loop for this combination of outputs and drag. Written out rather than
+// built from lambdas: it is inlined into each ISA's entry below, and a lambda
+// would be compiled for the baseline ISA only.
+[[gnu::always_inline]] inline void dispatch(const PassArgs& a) {
+  const bool value = a.predicted_value != nullptr, drag = a.drag != 0.0,
+             corrected = a.corrected_value != nullptr;
+  if (value) {
+    if (drag)
+      corrected ? run<true, true, true>(a) : run<true, true, false>(a);
+    else
+      corrected ? run<true, false, true>(a) : run<true, false, false>(a);
+  } else {
+    if (drag)
+      corrected ? run<false, true, true>(a) : run<false, true, false>(a);
+    else
+      corrected ? run<false, false, true>(a) : run<false, false, false>(a);
+  }
+}
+
+// The same loops compiled for 4 doubles per instruction. Every operation is
+// one IEEE multiply or add per element (no fused multiply-add:
+// -ffp-contract=off), so both give the same bytes. (AVX-512 measured slower
+// than AVX2 on the paper box: 5-7 vs 4 us per pass, bench/micro BM_GearPass.)
+void passBaseline(const PassArgs& a) {
+  dispatch(a);
+}
+__attribute__((target("avx2"))) void passAvx2(const PassArgs& a) {
+  dispatch(a);
 }
 
 }  // namespace
 
+std::vector<GearIsa> gearIsasSupported() {
+  std::vector<GearIsa> isas{GearIsa::kBaseline};
+  __builtin_cpu_init();
+  if (__builtin_cpu_supports("avx2")) isas.push_back(GearIsa::kAvx2);
+  return isas;
+}
+
+GearIsa gearIsaBest() {
+  static const GearIsa best = gearIsasSupported().back();
+  return best;
+}
+
+const char* gearIsaName(GearIsa isa) {
+  switch (isa) {
+    case GearIsa::kAvx2:
+      return "avx2";
+    default:
+      return "baseline";
+  }
+}
+
 void gearCorrectThenPredict(GearState& s, const GearForcing& in, double dt_s,
                             const GearCoefficients& coefficients, std::size_t begin,
-                            std::size_t end) {
+                            std::size_t end, GearIsa isa) {
   if (end <= begin) return;
-  double* const r[6] = {s.r[0].data() + begin, s.r[1].data() + begin, s.r[2].data() + begin,
-                        s.r[3].data() + begin, s.r[4].data() + begin, s.r[5].data() + begin};
-  const double half_dt2 = 0.5 * dt_s * dt_s, inv_dt = 1.0 / dt_s;
-  const double* c = coefficients.c.data();
-  // The loop for this combination of outputs and drag, chosen once.
-  withFlag(in.predicted_value != nullptr, [&](auto value) {
-    withFlag(in.drag != 0.0, [&](auto with_drag) {
-      withFlag(in.corrected_value != nullptr, [&](auto corrected) {
-        correctThenPredict<decltype(value)::value, decltype(with_drag)::value,
-                           decltype(corrected)::value>(
-            r[0], r[1], r[2], r[3], r[4], r[5], in.force + begin, in.inv_mass + begin, in.g,
-            in.drag, half_dt2, c, inv_dt, in.rate + begin,
-            corrected ? in.corrected_value + begin : nullptr,
-            corrected ? in.corrected_rate + begin : nullptr,
-            value ? in.predicted_value + begin : nullptr, end - begin);
-      });
-    });
-  });
+  const bool corrected = in.corrected_value != nullptr, value = in.predicted_value != nullptr;
+  const PassArgs a{{s.r[0].data() + begin, s.r[1].data() + begin, s.r[2].data() + begin,
+                    s.r[3].data() + begin, s.r[4].data() + begin, s.r[5].data() + begin},
+                   in.force + begin,
+                   in.inv_mass + begin,
+                   in.g,
+                   in.drag,
+                   0.5 * dt_s * dt_s,
+                   coefficients.c.data(),
+                   1.0 / dt_s,
+                   in.rate + begin,
+                   corrected ? in.corrected_value + begin : nullptr,
+                   corrected ? in.corrected_rate + begin : nullptr,
+                   value ? in.predicted_value + begin : nullptr,
+                   end - begin};
+  switch (isa) {
+    case GearIsa::kAvx2:
+      passAvx2(a);
+      break;
+    default:
+      passBaseline(a);
+  }
 }
 
 void gearPredict(GearState& s) {

@@ -50,8 +50,15 @@ struct GearForcing {
   double* corrected_rate;
   double* predicted_value;
 };
+// The instruction sets the pass is compiled for, chosen at run time: on the
+// paper box its ~400 bytes per particle come from L2, and AVX2 moves them
+// in ~0.55x the time of the SSE2 baseline. Both give the same bytes.
+enum class GearIsa { kBaseline, kAvx2 };
+std::vector<GearIsa> gearIsasSupported();  // by this CPU, baseline first
+GearIsa gearIsaBest();                     // the widest of them
+const char* gearIsaName(GearIsa isa);
 void gearCorrectThenPredict(GearState& s, const GearForcing& forcing, double dt_s,
                             const GearCoefficients& coefficients, std::size_t begin,
-                            std::size_t end);
+                            std::size_t end, GearIsa isa = gearIsaBest());
 
 }  // namespace shakebox

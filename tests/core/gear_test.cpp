@@ -5,6 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <random>
+#include <vector>
 
 namespace shakebox {
 namespace {
@@ -80,6 +83,55 @@ TEST(Gear, SetsAgreeWithinFactorTwoOnDampedOscillator) {
     std::printf("damped, dt = %g: error c0 = 3/16 %.3g, c0 = 3/20 %.3g\n", dt, e316, e320);
     EXPECT_LT(e320 / e316, 2.0);
     EXPECT_GT(e320 / e316, 0.25);
+  }
+}
+
+// The engine's pass on random values (subnormals and signed zeros among
+// them) with every choice of outputs and drag, once per instruction set: the
+// bytes must not depend on which one the CPU has.
+TEST(Gear, EveryInstructionSetGivesTheSameBytes) {
+  const std::size_t n = 1003;  // not a multiple of any vector width
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  auto randomValues = [&](double scale) {
+    std::vector<double> v(n);
+    for (auto& x : v) x = scale * u(rng);
+    v[3] = 1e-310;  // subnormal
+    v[4] = -0.0;
+    return v;
+  };
+  GearState start;
+  start.resize(n);
+  for (int k = 0; k < 6; ++k) start.r[static_cast<std::size_t>(k)] = randomValues(std::pow(0.1, k));
+  const std::vector<double> force = randomValues(1e4), inv_mass = randomValues(1.0),
+                            rate = randomValues(10.0);
+  const std::vector<GearIsa> isas = gearIsasSupported();
+  std::printf("instruction sets on this CPU:");
+  for (GearIsa isa : isas) std::printf(" %s", gearIsaName(isa));
+  std::printf("\n");
+  for (int combination = 0; combination < 8; ++combination) {
+    const bool value = combination & 1, corrected = combination & 2;
+    const double drag = combination & 4 ? 0.3 : 0.0;
+    std::vector<std::vector<double>> reference;
+    for (GearIsa isa : isas) {
+      GearState s = start;
+      std::vector<double> r = rate, cv(n, 0.0), cr(n, 0.0), pv(n, 0.0);
+      gearCorrectThenPredict(
+          s,
+          {force.data(), inv_mass.data(), 981.0, drag, r.data(), corrected ? cv.data() : nullptr,
+           corrected ? cr.data() : nullptr, value ? pv.data() : nullptr},
+          5e-5, GearCoefficients::velocityDependent(), 1, n, isa);
+      std::vector<std::vector<double>> out(s.r.begin(), s.r.end());
+      for (const auto* v : {&r, &cv, &cr, &pv}) out.push_back(*v);
+      if (reference.empty()) {
+        reference = out;
+        continue;
+      }
+      for (std::size_t a = 0; a < out.size(); ++a)
+        EXPECT_EQ(std::memcmp(out[a].data(), reference[a].data(), n * sizeof(double)), 0)
+            << gearIsaName(isa) << " differs from baseline in output " << a << ", combination "
+            << combination;
+    }
   }
 }
 
