@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "tests/common/temp_dir.h"
+
 namespace shakebox {
 namespace {
 
@@ -87,31 +89,10 @@ void expectSame(const Config& a, const Config& b) {
 #undef SHAKEBOX_EXPECT_SAME_DOUBLE
 }
 
-// A fresh directory under the system temp dir, removed at the end.
-class TempDir {
+// A fresh directory for each test, removed at the end.
+class TempDir : public shakebox::testing::TempDir {
  public:
-  TempDir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = fs::temp_directory_path() /
-            (std::string("shakebox_config_") + info->test_suite_name() + "_" + info->name());
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const fs::path& path() const { return path_; }
-  fs::path write(const std::string& name, const std::string& text) const {
-    const fs::path p = path_ / name;
-    std::ofstream(p, std::ios::binary) << text;
-    return p;
-  }
-
- private:
-  fs::path path_;
+  TempDir() : shakebox::testing::TempDir("shakebox_config_") {}
 };
 
 // ---------------------------------------------------------------------------

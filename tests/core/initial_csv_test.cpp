@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "tests/common/temp_dir.h"
+
 namespace shakebox {
 namespace {
 
@@ -15,31 +17,10 @@ namespace fs = std::filesystem;
 
 const fs::path kSourceDir = fs::path(__FILE__).parent_path();  // tests/core
 
-// A fresh directory under the system temp dir, removed at the end.
-class TempDir {
+// A fresh directory for each test, removed at the end.
+class TempDir : public shakebox::testing::TempDir {
  public:
-  TempDir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = fs::temp_directory_path() /
-            (std::string("shakebox_csv_") + info->test_suite_name() + "_" + info->name());
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const fs::path& path() const { return path_; }
-  std::string write(const std::string& name, const std::string& text) const {
-    const fs::path p = path_ / name;
-    std::ofstream(p, std::ios::binary) << text;
-    return p.string();
-  }
-
- private:
-  fs::path path_;
+  TempDir() : shakebox::testing::TempDir("shakebox_csv_") {}
 };
 
 // The ConfigError message of loading `text` as p.csv, or "" (with a failure).
