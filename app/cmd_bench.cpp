@@ -1,5 +1,5 @@
 // shakebox bench [--threads N] [--json] [--steps S] [--from settled.h5] [--grains N]
-//                [--scaling [--sizes N,N,...]]
+//                [--order settled|rows|shuffled] [--scaling [--sizes N,N,...]]
 // Whole-step throughput on the paper scenario: 950 grains, walls, intruder
 // R1 = 4 cm, f = 2.8 Hz, Δt = 5e-5 s, from a settled packing. With --grains
 // the settled box is repeated side by side (same layer height, width grown)
@@ -12,6 +12,8 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <numeric>
+#include <random>
 #include <string>
 #include <thread>
 #include <vector>
@@ -42,6 +44,7 @@ struct BenchArgs {
   double skin_cm = 0.0;  // 0: the engine's default
   bool scaling = false;
   std::vector<long> sizes{950, 10000, 100000, 1000000};
+  std::string order = "settled";
 };
 
 struct Measured {
@@ -76,6 +79,7 @@ Measured measureInChild(const BenchArgs& args, long grains, int threads) {
   if (args.steps > 0) command += " --steps " + std::to_string(args.steps);
   if (args.skin_cm > 0.0) command += " --skin-cm " + formatSkin(args.skin_cm);
   if (!args.from_path.empty()) command += " --from " + shellQuoted(args.from_path);
+  command += " --order " + args.order;
   FILE* child = popen(command.c_str(), "r");
   if (child == nullptr) throw std::runtime_error("bench --scaling: cannot run " + command);
   std::string out;
@@ -119,8 +123,10 @@ double triadGBps() {
 // and the cost per particle-step against the first size.
 void scaling(const BenchArgs& args) {
   const bool two = args.threads > 1;
-  std::printf("shakebox bench --scaling: %s, %u hardware threads; particle-steps/s\n\n",
-              cpuModel().c_str(), std::thread::hardware_concurrency());
+  std::printf(
+      "shakebox bench --scaling: %s, %u hardware threads; particle-steps/s; grains numbered "
+      "%s\n\n",
+      cpuModel().c_str(), std::thread::hardware_concurrency(), args.order.c_str());
   std::printf(
       "| grains (particles) | 1 thread |%s cost per particle-step vs %ld grains | bytes "
       "per particle |\n",
@@ -205,6 +211,55 @@ System repeatSideBySide(const System& box, int copies, double box_width_cm) {
   return s;
 }
 
+// The dynamic particles renumbered: "rows" sorts them by rows of 2 cm across
+// the whole width, then by x (as a wide box's lattice would number them);
+// "shuffled" in random order (seed 1), the limit a long shaken run's mixing
+// drifts towards; "settled" keeps the numbering, box by box.
+System renumbered(const System& system, const std::string& order) {
+  std::vector<std::size_t> from(system.dynamic);
+  std::iota(from.begin(), from.end(), std::size_t{0});
+  if (order == "shuffled") {
+    std::mt19937_64 rng(1);
+    std::shuffle(from.begin(), from.end(), rng);
+  } else if (order == "rows") {
+    std::stable_sort(from.begin(), from.end(), [&](std::size_t a, std::size_t b) {
+      const double row_a = std::floor(system.y_cm[a] / 2.0),
+                   row_b = std::floor(system.y_cm[b] / 2.0);
+      return row_a != row_b ? row_a < row_b : system.x_cm[a] < system.x_cm[b];
+    });
+  } else {
+    return system;
+  }
+  System out = system;
+  auto gather = [&from](auto& to, const auto& source) {
+    for (std::size_t p = 0; p < from.size(); ++p) to[p] = source[from[p]];
+  };
+  gather(out.radius_cm, system.radius_cm);
+  gather(out.mass_g, system.mass_g);
+  gather(out.inv_mass_per_g, system.inv_mass_per_g);
+  gather(out.inv_inertia_per_g_cm2, system.inv_inertia_per_g_cm2);
+  gather(out.species, system.species);
+  gather(out.x_cm, system.x_cm);
+  gather(out.y_cm, system.y_cm);
+  gather(out.vx_cm_per_s, system.vx_cm_per_s);
+  gather(out.vy_cm_per_s, system.vy_cm_per_s);
+  gather(out.angle_rad, system.angle_rad);
+  gather(out.omega_rad_per_s, system.omega_rad_per_s);
+  return out;
+}
+
+// Median of (higher id − lower id) over the listed pairs of two grains: how
+// far apart in memory the pair loop's partners lie.
+long medianPartnerGap(const NeighborList& list, std::size_t dynamic) {
+  std::vector<long> gaps;
+  for (std::size_t k = 0; k < list.pairCount(); ++k)
+    if (list.second()[k] < dynamic)
+      gaps.push_back(static_cast<long>(list.second()[k]) - static_cast<long>(list.first()[k]));
+  if (gaps.empty()) return 0;
+  std::nth_element(gaps.begin(), gaps.begin() + static_cast<long>(gaps.size() / 2), gaps.end());
+  return gaps[gaps.size() / 2];
+}
+
 void execute(const BenchArgs& args) {
   if (args.scaling) return scaling(args);
   Config c;  // the paper's defaults
@@ -233,6 +288,7 @@ void execute(const BenchArgs& args) {
         1, std::lround(static_cast<double>(args.grains) / static_cast<double>(per_box))));
     system = repeatSideBySide(system, copies, c.box.width_cm);
   }
+  system = renumbered(system, args.order);
   SimulationOptions options = simulationOptions(c, args.threads);
   if (args.skin_cm > 0.0) options.skin_cm = args.skin_cm;
   Simulation sim(system, options);
@@ -256,10 +312,11 @@ void execute(const BenchArgs& args) {
         "{\"particle_steps_per_s\": %.6g, \"steps_per_s\": %.6g, \"particles\": %zu, "
         "\"dynamic\": %zu, \"copies\": %d, \"threads\": %d, \"steps\": %ld, \"seconds\": %.6g, "
         "\"neighbor_builds\": %zu, \"pairs\": %zu, \"bytes_per_particle\": %.0f, "
-        "\"hardware_threads\": %u}\n",
+        "\"hardware_threads\": %u, \"order\": \"%s\", \"median_partner_gap\": %ld}\n",
         particle_steps_per_s, steps_per_s, sim.size(), system.dynamic, copies, args.threads, steps,
         seconds, builds, sim.neighbors().pairCount(), bytes_per_particle,
-        std::thread::hardware_concurrency());
+        std::thread::hardware_concurrency(), args.order.c_str(),
+        medianPartnerGap(sim.neighbors(), system.dynamic));
   } else {
     std::printf(
         "paper scenario%s: %zu particles (%zu dynamic, %zu wall), %ld steps on %d thread%s\n",
@@ -268,8 +325,9 @@ void execute(const BenchArgs& args) {
         args.threads == 1 ? "" : "s");
     std::printf(
         "  %.3g particle-steps/s   %.0f steps/s   (%.2f s; %zu pair-list builds; %.0f bytes "
-        "per particle)\n",
-        particle_steps_per_s, steps_per_s, seconds, builds, bytes_per_particle);
+        "per particle; ids %s, partners %ld ids apart at the median)\n",
+        particle_steps_per_s, steps_per_s, seconds, builds, bytes_per_particle, args.order.c_str(),
+        medianPartnerGap(sim.neighbors(), system.dynamic));
   }
 }
 
@@ -294,6 +352,11 @@ void addBenchCommand(CLI::App& app) {
                   "Pair-list skin for the timed steps, cm (default: the engine's, " +
                       formatSkin(SimulationOptions{}.skin_cm) + " cm; results do not depend on it)")
       ->check(CLI::Range(0.01, 10.0));
+  cmd->add_option("--order", args->order,
+                  "Numbering of the grains in memory: settled (as placed, box by box), rows (rows "
+                  "across the whole width), shuffled (random: where a long shaken run's mixing "
+                  "drifts to)")
+      ->check(CLI::IsMember({"settled", "rows", "shuffled"}));
   cmd->add_flag("--scaling", args->scaling,
                 "Run the scaling study: each of --sizes on 1 thread and on --threads threads, "
                 "each in a process of its own; prints a Markdown table");

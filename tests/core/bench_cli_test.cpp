@@ -45,6 +45,35 @@ TEST(BenchCommand, ScalingPrintsOneRowPerSizeWithBothThreadCounts) {
   EXPECT_NE(r.output.find("memory bandwidth (triad, best of 3): "), std::string::npos) << r.output;
 }
 
+// The same packing renumbered: its grains' pair partners lie far apart in
+// memory once shuffled, close when numbered as placed or by rows.
+TEST(BenchCommand, OrderRenumbersTheGrains) {
+  auto gapOf = [](const std::string& order) {
+    const auto r =
+        runCommand(shakebox() + " bench --json --steps 20 --settle-s 0.05 --order " + order);
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_NE(r.output.find("\"order\": \"" + order + "\""), std::string::npos) << r.output;
+    const auto at = r.output.find("\"median_partner_gap\": ");
+    if (at == std::string::npos) {
+      ADD_FAILURE() << "no median_partner_gap in " << r.output;
+      return -1L;
+    }
+    return std::stol(r.output.substr(at + 22));
+  };
+  const long settled = gapOf("settled"), rows = gapOf("rows"), shuffled = gapOf("shuffled");
+  // 950 grains in rows of ~24: a random numbering puts partners ~300 ids apart.
+  EXPECT_GT(settled, 0);
+  EXPECT_LT(settled, 60);
+  EXPECT_LT(rows, 60);
+  EXPECT_GT(shuffled, 4 * settled);
+}
+
+TEST(BenchCommand, BadOrderIsRefused) {
+  const auto r = runCommand(shakebox() + " bench --order sideways");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--order"), std::string::npos) << r.output;
+}
+
 TEST(BenchCommand, BadSizesAreRefused) {
   const auto r = runCommand(shakebox() + " bench --scaling --sizes 950,0");
   EXPECT_EQ(r.exit_code, 2) << r.output;
