@@ -1,5 +1,7 @@
 #include "core/gear.h"
 
+#include <stdexcept>
+
 namespace shakebox {
 
 namespace {
@@ -167,6 +169,9 @@ void gearCorrectThenPredict(GearState& s, const GearForcing& in, double dt_s,
                    end - begin};
   switch (isa) {
     case GearIsa::kAvx2:
+      // An instruction this CPU lacks would kill the process without a word.
+      if (gearIsaBest() != GearIsa::kAvx2)
+        throw std::invalid_argument("gearCorrectThenPredict: this CPU has no AVX2");
       passAvx2(a);
       break;
     default:
