@@ -16,6 +16,7 @@
 #include <random>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "app/commands.h"
@@ -161,6 +162,21 @@ double residentBytes() {
   return resident * static_cast<double>(sysconf(_SC_PAGESIZE));
 }
 
+// Appends particle p of `from` to every per-particle array of `to`.
+void appendParticle(System& to, const System& from, std::size_t p) {
+  to.radius_cm.push_back(from.radius_cm[p]);
+  to.mass_g.push_back(from.mass_g[p]);
+  to.inv_mass_per_g.push_back(from.inv_mass_per_g[p]);
+  to.inv_inertia_per_g_cm2.push_back(from.inv_inertia_per_g_cm2[p]);
+  to.species.push_back(from.species[p]);
+  to.x_cm.push_back(from.x_cm[p]);
+  to.y_cm.push_back(from.y_cm[p]);
+  to.vx_cm_per_s.push_back(from.vx_cm_per_s[p]);
+  to.vy_cm_per_s.push_back(from.vy_cm_per_s[p]);
+  to.angle_rad.push_back(from.angle_rad[p]);
+  to.omega_rad_per_s.push_back(from.omega_rad_per_s[p]);
+}
+
 // The settled box `copies` times side by side: its grains shifted by the
 // box width plus the side walls' thickness (grains poke into the pockets
 // between wall particles), the intruder of the first copy only, one floor
@@ -173,18 +189,14 @@ System repeatSideBySide(const System& box, int copies, double box_width_cm) {
     wall_r = std::max(wall_r, box.radius_cm[p]);
   const double width_cm = box_width_cm + 2.0 * wall_r;
   System s;
+  // Particle p of the box at (x, y), angle 0; wall particles at rest.
   auto add = [&s, &box](std::size_t p, double x, double y) {
-    s.radius_cm.push_back(box.radius_cm[p]);
-    s.mass_g.push_back(box.mass_g[p]);
-    s.inv_mass_per_g.push_back(box.inv_mass_per_g[p]);
-    s.inv_inertia_per_g_cm2.push_back(box.inv_inertia_per_g_cm2[p]);
-    s.species.push_back(box.species[p]);
-    s.x_cm.push_back(x);
-    s.y_cm.push_back(y);
-    s.vx_cm_per_s.push_back(p < box.dynamic ? box.vx_cm_per_s[p] : 0.0);
-    s.vy_cm_per_s.push_back(p < box.dynamic ? box.vy_cm_per_s[p] : 0.0);
-    s.angle_rad.push_back(0.0);
-    s.omega_rad_per_s.push_back(p < box.dynamic ? box.omega_rad_per_s[p] : 0.0);
+    appendParticle(s, box, p);
+    s.x_cm.back() = x;
+    s.y_cm.back() = y;
+    s.angle_rad.back() = 0.0;
+    if (p >= box.dynamic)
+      s.vx_cm_per_s.back() = s.vy_cm_per_s.back() = s.omega_rad_per_s.back() = 0.0;
   };
   const long intruder = box.intruder();
   for (int c = 0; c < copies; ++c)
@@ -211,11 +223,11 @@ System repeatSideBySide(const System& box, int copies, double box_width_cm) {
   return s;
 }
 
-// The dynamic particles renumbered: "rows" sorts them by rows of 2 cm across
+// Renumbers the dynamic particles: "rows" sorts them by rows of 2 cm across
 // the whole width, then by x (as a wide box's lattice would number them);
 // "shuffled" in random order (seed 1), the limit a long shaken run's mixing
 // drifts towards; "settled" keeps the numbering, box by box.
-System renumbered(const System& system, const std::string& order) {
+void renumber(System& system, const std::string& order) {
   std::vector<std::size_t> from(system.dynamic);
   std::iota(from.begin(), from.end(), std::size_t{0});
   if (order == "shuffled") {
@@ -228,24 +240,14 @@ System renumbered(const System& system, const std::string& order) {
       return row_a != row_b ? row_a < row_b : system.x_cm[a] < system.x_cm[b];
     });
   } else {
-    return system;
+    return;
   }
-  System out = system;
-  auto gather = [&from](auto& to, const auto& source) {
-    for (std::size_t p = 0; p < from.size(); ++p) to[p] = source[from[p]];
-  };
-  gather(out.radius_cm, system.radius_cm);
-  gather(out.mass_g, system.mass_g);
-  gather(out.inv_mass_per_g, system.inv_mass_per_g);
-  gather(out.inv_inertia_per_g_cm2, system.inv_inertia_per_g_cm2);
-  gather(out.species, system.species);
-  gather(out.x_cm, system.x_cm);
-  gather(out.y_cm, system.y_cm);
-  gather(out.vx_cm_per_s, system.vx_cm_per_s);
-  gather(out.vy_cm_per_s, system.vy_cm_per_s);
-  gather(out.angle_rad, system.angle_rad);
-  gather(out.omega_rad_per_s, system.omega_rad_per_s);
-  return out;
+  System out;
+  for (const std::size_t p : from) appendParticle(out, system, p);
+  for (std::size_t p = system.dynamic; p < system.size(); ++p) appendParticle(out, system, p);
+  out.dynamic = system.dynamic;
+  out.container = system.container;
+  system = std::move(out);
 }
 
 // Median of (higher id − lower id) over the listed pairs of two grains: how
@@ -288,7 +290,7 @@ void execute(const BenchArgs& args) {
         1, std::lround(static_cast<double>(args.grains) / static_cast<double>(per_box))));
     system = repeatSideBySide(system, copies, c.box.width_cm);
   }
-  system = renumbered(system, args.order);
+  renumber(system, args.order);
   SimulationOptions options = simulationOptions(c, args.threads);
   if (args.skin_cm > 0.0) options.skin_cm = args.skin_cm;
   Simulation sim(system, options);

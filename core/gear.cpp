@@ -88,6 +88,9 @@ struct PassArgs {
   std::size_t n;
 };
 
+// Unpacked into restrict-qualified parameters: GCC honours restrict there,
+// not on local pointers (taking PassArgs directly lost the vectorisation:
+// 13 instead of 4 us per BM_GearPass on the paper box).
 template <bool kValue, bool kDrag, bool kCorrected>
 [[gnu::always_inline]] inline void run(const PassArgs& a) {
   correctThenPredict<kValue, kDrag, kCorrected>(
