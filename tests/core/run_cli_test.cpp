@@ -163,7 +163,10 @@ class RunCommandRefuses : public ::testing::TestWithParam<BadInput> {};
 
 TEST_P(RunCommandRefuses, WithAClearMessage) {
   const BadInput& bad = GetParam();
-  writeFile("outside.csv", "5,5,0,0,0,1.0,grain\n-30,5,0,0,0,1.0,grain\n");
+  // Only the case that reads it writes it: ctest runs the cases as parallel
+  // processes, and a rewrite under a reader's feet made that case flaky.
+  if (bad.config.find("outside.csv") != std::string::npos)
+    writeFile("outside.csv", "5,5,0,0,0,1.0,grain\n-30,5,0,0,0,1.0,grain\n");
   const std::string config = writeFile(std::string(bad.name) + ".toml", bad.config);
   const std::string out = outputDir() + "/" + bad.name + ".h5";
   const auto r = runCommand(shakebox() + " run " + config + " -o " + out + " -q " + bad.extra);
