@@ -226,7 +226,9 @@ System repeatSideBySide(const System& box, int copies, double box_width_cm) {
 // Renumbers the dynamic particles: "rows" sorts them by rows of 2 cm across
 // the whole width, then by x (as a wide box's lattice would number them);
 // "shuffled" in random order (seed 1), the limit a long shaken run's mixing
-// drifts towards; "settled" keeps the numbering, box by box.
+// drifts towards; "settled" keeps the numbering, box by box. The engine
+// sorts them in memory by position whatever their ids (core/memory_order.h):
+// the timings show that it does.
 void renumber(System& system, const std::string& order) {
   std::vector<std::size_t> from(system.dynamic);
   std::iota(from.begin(), from.end(), std::size_t{0});
@@ -250,8 +252,8 @@ void renumber(System& system, const std::string& order) {
   system = std::move(out);
 }
 
-// Median of (higher id − lower id) over the listed pairs of two grains: how
-// far apart in memory the pair loop's partners lie.
+// Median of (higher place − lower place) over the listed pairs of two grains:
+// how far apart in memory the pair loop's partners lie.
 long medianPartnerGap(const NeighborList& list, std::size_t dynamic) {
   std::vector<long> gaps;
   for (std::size_t k = 0; k < list.pairCount(); ++k)
@@ -327,7 +329,7 @@ void execute(const BenchArgs& args) {
         args.threads == 1 ? "" : "s");
     std::printf(
         "  %.3g particle-steps/s   %.0f steps/s   (%.2f s; %zu pair-list builds; %.0f bytes "
-        "per particle; ids %s, partners %ld ids apart at the median)\n",
+        "per particle; numbered %s, partners %ld places apart in memory at the median)\n",
         particle_steps_per_s, steps_per_s, seconds, builds, bytes_per_particle, args.order.c_str(),
         medianPartnerGap(sim.neighbors(), system.dynamic));
   }
@@ -355,9 +357,10 @@ void addBenchCommand(CLI::App& app) {
                       formatSkin(SimulationOptions{}.skin_cm) + " cm; results do not depend on it)")
       ->check(CLI::Range(0.01, 10.0));
   cmd->add_option("--order", args->order,
-                  "Numbering of the grains in memory: settled (as placed, box by box), rows (rows "
-                  "across the whole width), shuffled (random: where a long shaken run's mixing "
-                  "drifts to)")
+                  "Numbering of the grains handed to the engine: settled (as placed, box by box), "
+                  "rows (rows across the whole width), shuffled (random: where a long shaken run's "
+                  "mixing drifts to). The engine sorts them in memory by position, so the "
+                  "results should not depend on it")
       ->check(CLI::IsMember({"settled", "rows", "shuffled"}));
   cmd->add_flag("--scaling", args->scaling,
                 "Run the scaling study: each of --sizes on 1 thread and on --threads threads, "

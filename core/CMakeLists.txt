@@ -8,6 +8,7 @@ add_library(shakebox_core STATIC
   packing.cpp
   rng.cpp
   run.cpp
+  memory_order.cpp
   simulation.cpp
 )
 add_library(shakebox::core ALIAS shakebox_core)

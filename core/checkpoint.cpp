@@ -9,7 +9,7 @@ namespace shakebox {
 
 namespace {
 
-constexpr std::int64_t kFormat = 3;  // 3: the last step's contact forces
+constexpr std::int64_t kFormat = 4;  // 3: the last step's contact forces; 4: the memory order
 
 std::vector<std::int64_t> widen(const std::vector<std::uint32_t>& v) {
   return {v.begin(), v.end()};
@@ -85,6 +85,7 @@ void saveCheckpoint(const std::string& path, const Checkpoint& c) {
   r.put("pairs_first", widen(m.neighbors.first));
   r.put("pairs_second", widen(m.neighbors.second));
   r.putInt("pairs_builds", static_cast<std::int64_t>(m.neighbors.builds));
+  r.put("id_of_place", widen(m.id_of_place));
   r.put("audit", std::vector<double>{m.audit.wall_work_erg, m.audit.dissipated_normal_erg,
                                      m.audit.dissipated_shear_erg, m.audit.dissipated_drag_erg});
   r.put("audit_last_power", std::vector<double>(m.last_power.begin(), m.last_power.end()));
@@ -156,6 +157,9 @@ Checkpoint loadCheckpoint(const std::string& path) {
   m.neighbors.first = narrow<std::uint32_t>(r.ints("pairs_first"), path, "pairs_first");
   m.neighbors.second = narrow<std::uint32_t>(r.ints("pairs_second"), path, "pairs_second");
   m.neighbors.builds = static_cast<std::size_t>(r.integer("pairs_builds"));
+  m.id_of_place = narrow<std::uint32_t>(r.ints("id_of_place"), path, "id_of_place");
+  if (m.id_of_place.size() != n)
+    throw traj::Error(path + ": entry id_of_place has the wrong length");
   const auto& audit = r.doubles("audit");
   const auto& power = r.doubles("audit_last_power");
   if (audit.size() != 4 || power.size() != 4)

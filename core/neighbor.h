@@ -74,6 +74,8 @@ class NeighborList {
   std::size_t builds() const { return builds_; }
   double skin_cm() const { return skin_cm_; }
   double cellSize_cm() const { return cell_cm_; }
+  // The largest radius among the particles that are not "large" (below).
+  double ordinaryMaxRadius_cm() const { return ordinary_max_radius_; }
 
  private:
   // Pairs of the large particles (search of the cells in their reach), each

@@ -414,6 +414,12 @@ RunSummary runSimulation(const RunRequest& request) {
   RunLoopState loop;
   std::unique_ptr<traj::Writer> writer;
   if (resume) {
+    // Before the trajectory is touched: a checkpoint that does not fit stops here.
+    try {
+      sim.restore(resume->simulation);
+    } catch (const std::invalid_argument& e) {
+      throw ConfigError(checkpoint_path + ": " + e.what() + " (cannot resume from it)");
+    }
     loop = resume->loop;
     loop.complete = false;
     // Built aside and renamed over the old file: a kill meanwhile loses nothing.
@@ -434,7 +440,6 @@ RunSummary runSimulation(const RunRequest& request) {
     writer->flush();
     if (std::rename(rebuilt.c_str(), request.output_path.c_str()) != 0)
       throw ConfigError(request.output_path + ": cannot replace it with " + rebuilt);
-    sim.restore(resume->simulation);
     summary.resumed_at_step = sim.stepCount();
   } else {
     // A checkpoint left by an earlier run of this output would not match

@@ -14,7 +14,7 @@ namespace shakebox {
 
 // Bumped whenever a change makes the engine write different trajectories
 // for the same config: cached figure runs keyed on it are then redone.
-inline constexpr int kEngineRevision = 5;
+inline constexpr int kEngineRevision = 6;
 
 struct RunProgress {
   const char* stage;   // "settling" or "shaking"

@@ -44,21 +44,30 @@ Simulation::Simulation(const System& system, const SimulationOptions& options)
   gx_.resize(dynamic_);
   gy_.resize(dynamic_);
   ga_.resize(dynamic_);
+  fixed_.assign(n_, 0);
+  for (std::size_t p = dynamic_; p < n_; ++p) fixed_[p] = 1;
+  // The strip of the memory order is set by the radii alone (not the skin).
+  neighbors_.configure(system_.radius_cm, fixed_, options_.skin_cm);
+  strip_cm_ = 2.0 * neighbors_.ordinaryMaxRadius_cm();
+  id_of_place_.resize(n_);
+  const std::vector<std::uint32_t>& order =
+      sorter_.sort(system_.x_cm.data(), system_.y_cm.data(), dynamic_, strip_cm_);
+  for (std::size_t p = 0; p < n_; ++p)
+    id_of_place_[p] = p < dynamic_ ? order[p] : static_cast<std::uint32_t>(p);
+  placeConstants();
   for (std::size_t p = 0; p < dynamic_; ++p) {
-    gx_.r[0][p] = system_.x_cm[p];
-    gy_.r[0][p] = system_.y_cm[p];
-    ga_.r[0][p] = system_.angle_rad[p];
-    gx_.r[1][p] = system_.vx_cm_per_s[p] * dt;
-    gy_.r[1][p] = system_.vy_cm_per_s[p] * dt;
-    ga_.r[1][p] = system_.omega_rad_per_s[p] * dt;
+    const std::size_t id = id_of_place_[p];
+    gx_.r[0][p] = system_.x_cm[id];
+    gy_.r[0][p] = system_.y_cm[id];
+    ga_.r[0][p] = system_.angle_rad[id];
+    gx_.r[1][p] = system_.vx_cm_per_s[id] * dt;
+    gy_.r[1][p] = system_.vy_cm_per_s[id] * dt;
+    ga_.r[1][p] = system_.omega_rad_per_s[id] * dt;
   }
   for (auto* v : {&px_, &py_, &pvx_, &pvy_, &pw_, &fx_, &fy_, &torque_}) v->assign(n_, 0.0);
   const auto slots = static_cast<std::size_t>(std::max(1, options_.threads));
   touch_pair_.assign(slots * kPairBlock, 0);
   for (auto* v : {&touch_dx_, &touch_dy_, &touch_d2_}) v->assign(slots * kPairBlock, 0.0);
-  std::vector<std::uint8_t> fixed(n_, 0);
-  for (std::size_t p = dynamic_; p < n_; ++p) fixed[p] = 1;
-  neighbors_.configure(system_.radius_cm, fixed, options_.skin_cm);
   block_start_.assign(1, 0);
 
   // Between steps the Gear values are already predicted for the next step
@@ -82,13 +91,46 @@ Simulation::Simulation(const System& system, const SimulationOptions& options)
     checkState();
   }
   for (std::size_t p = 0; p < dynamic_; ++p) {
-    gx_.r[2][p] = 0.5 * dt * dt * fx_[p] * system_.inv_mass_per_g[p];
-    gy_.r[2][p] = 0.5 * dt * dt * (fy_[p] * system_.inv_mass_per_g[p] - options_.g_cm_per_s2);
-    ga_.r[2][p] = 0.5 * dt * dt * torque_[p] * system_.inv_inertia_per_g_cm2[p];
+    gx_.r[2][p] = 0.5 * dt * dt * fx_[p] * inv_mass_[p];
+    gy_.r[2][p] = 0.5 * dt * dt * (fy_[p] * inv_mass_[p] - options_.g_cm_per_s2);
+    ga_.r[2][p] = 0.5 * dt * dt * torque_[p] * inv_inertia_[p];
   }
   gearPredict(gx_);
   gearPredict(gy_);
   gearPredict(ga_);
+  loadDynamic(0, dynamic_);
+}
+
+void Simulation::placeConstants() {
+  radius_.resize(n_);
+  mass_.resize(n_);
+  inv_mass_.resize(n_);
+  inv_inertia_.resize(n_);
+  for (std::size_t p = 0; p < n_; ++p) {
+    const std::size_t id = id_of_place_[p];
+    radius_[p] = system_.radius_cm[id];
+    mass_[p] = system_.mass_g[id];
+    inv_mass_[p] = system_.inv_mass_per_g[id];
+    inv_inertia_[p] = system_.inv_inertia_per_g_cm2[id];
+  }
+  neighbors_.configure(radius_, fixed_, options_.skin_cm);
+}
+
+void Simulation::reorder(const std::vector<std::uint32_t>& order) {
+  reorder_scratch_.resize(dynamic_);
+  auto move = [&](std::vector<double>& v) {
+    for (std::size_t k = 0; k < dynamic_; ++k) reorder_scratch_[k] = v[order[k]];
+    std::copy(reorder_scratch_.begin(), reorder_scratch_.end(), v.begin());
+  };
+  for (GearState* g : {&gx_, &gy_, &ga_})
+    for (auto& values : g->r) move(values);
+  for (auto* v : {&cx_, &cy_, &ca_, &cvx_, &cvy_, &cw_, &fx_, &fy_, &torque_}) move(*v);
+  reorder_ids_.resize(dynamic_);
+  for (std::size_t k = 0; k < dynamic_; ++k) reorder_ids_[k] = id_of_place_[order[k]];
+  std::copy(reorder_ids_.begin(), reorder_ids_.end(), id_of_place_.begin());
+  // configure() drops the pair list; the next force evaluation rebuilds it,
+  // which changes nothing but the places (the list's order is canonical).
+  placeConstants();
   loadDynamic(0, dynamic_);
 }
 
@@ -125,6 +167,7 @@ SimulationState Simulation::state() const {
   s.force_x = fx_;
   s.force_y = fy_;
   s.neighbors = neighbors_.state();
+  s.id_of_place = id_of_place_;
   s.audit = audit_;
   s.last_power = last_power_;
   s.have_last_power = have_last_power_;
@@ -132,21 +175,33 @@ SimulationState Simulation::state() const {
 }
 
 void Simulation::restore(const SimulationState& s) {
+  // Everything checked before anything changes.
+  auto refuse = [](const char* why) {
+    throw std::invalid_argument(std::string("Simulation::restore: ") + why);
+  };
   for (const auto* g : {&s.gear_x, &s.gear_y, &s.gear_angle})
     for (const auto& order : *g)
-      if (order.size() != dynamic_)
-        throw std::invalid_argument("Simulation::restore: state of another system");
+      if (order.size() != dynamic_) refuse("state of another system");
+  for (const auto& v : s.corrected)
+    if (v.size() != dynamic_) refuse("state of another system");
+  if (s.force_x.size() != n_ || s.force_y.size() != n_ || s.id_of_place.size() != n_)
+    refuse("state of another system");
+  // A permutation of the grains, the walls in place.
+  std::vector<std::uint8_t> seen(n_, 0);
+  for (std::size_t p = 0; p < n_; ++p) {
+    const std::uint32_t id = s.id_of_place[p];
+    if (id >= n_ || seen[id] || (p < dynamic_ ? id >= dynamic_ : id != p))
+      refuse("id_of_place is not a valid memory order");
+    seen[id] = 1;
+  }
+  id_of_place_ = s.id_of_place;
+  placeConstants();
   neighbors_.restore(s.neighbors);
   resizePairArrays();
   step_ = s.step;
   options_.drive = s.drive;
   drive_ = Drive(s.drive);
   options_.drag_per_s = s.drag_per_s;
-  for (const auto& v : s.corrected)
-    if (v.size() != dynamic_)
-      throw std::invalid_argument("Simulation::restore: state of another system");
-  if (s.force_x.size() != n_ || s.force_y.size() != n_)
-    throw std::invalid_argument("Simulation::restore: state of another system");
   gx_.r = s.gear_x;
   gy_.r = s.gear_y;
   ga_.r = s.gear_angle;
@@ -226,8 +281,8 @@ void Simulation::computeForces() {
   const std::size_t* block_start = block_start_.data();
   const std::uint32_t* first = neighbors_.first().data();
   const std::uint32_t* second = neighbors_.second().data();
-  const double* radius = system_.radius_cm.data();
-  const double* inv_mass = system_.inv_mass_per_g.data();
+  const double* radius = radius_.data();
+  const double* inv_mass = inv_mass_.data();
   const ContactLaw law = options_.law;
   double worst = 0.0;
   // Most listed pairs are within the skin but not touching. The touching
@@ -524,6 +579,11 @@ void Simulation::stepKeeping(bool keep_corrected) {
   const FlushSubnormals flush;
   const int threads = options_.threads;
   const std::size_t dynamic = dynamic_;
+  if (step_ > 0 && step_ % kResortEveryStep == 0) {
+    const std::vector<std::uint32_t>& order =
+        sorter_.sort(gx_.r[0].data(), gy_.r[0].data(), dynamic, strip_cm_);
+    if (!isIdentity(order)) reorder(order);
+  }
   // The dynamic particles' predicted state is in place (from the previous
   // step, the constructor or restore()): walls, then forces.
   loadWalls(static_cast<double>(step_ + 1) * options_.dt_s);
@@ -537,15 +597,15 @@ void Simulation::stepKeeping(bool keep_corrected) {
   double drag_power = 0.0;
   if (drag != 0.0)
     for (std::size_t p = 0; p < dynamic; ++p)
-      drag_power += drag * (system_.mass_g[p] * (pvx_[p] * pvx_[p] + pvy_[p] * pvy_[p]) +
-                            pw_[p] * pw_[p] / system_.inv_inertia_per_g_cm2[p]);
+      drag_power += drag * (mass_[p] * (pvx_[p] * pvx_[p] + pvy_[p] * pvy_[p]) +
+                            pw_[p] * pw_[p] / inv_inertia_[p]);
   power_[3] = drag_power;
   // Corrector of this step and predictor of the next in one pass over
   // memory; every operation is per particle, so the ranges threads take
   // change nothing.
   auto correctAndPredict = [&](std::size_t begin, std::size_t end) {
     const double g = options_.g_cm_per_s2, dt = options_.dt_s;
-    const double* inv_mass = system_.inv_mass_per_g.data();
+    const double* inv_mass = inv_mass_.data();
     const GearCoefficients& k = options_.gear;
     auto kept = [&](std::vector<double>& v) { return keep ? v.data() : nullptr; };
     gearCorrectThenPredict(
@@ -554,10 +614,10 @@ void Simulation::stepKeeping(bool keep_corrected) {
     gearCorrectThenPredict(
         gy_, {fy_.data(), inv_mass, g, drag, pvy_.data(), kept(cy_), kept(cvy_), py_.data()}, dt, k,
         begin, end);
-    gearCorrectThenPredict(ga_,
-                           {torque_.data(), system_.inv_inertia_per_g_cm2.data(), 0.0, drag,
-                            pw_.data(), kept(ca_), kept(cw_), nullptr},
-                           dt, k, begin, end);
+    gearCorrectThenPredict(
+        ga_,
+        {torque_.data(), inv_inertia_.data(), 0.0, drag, pw_.data(), kept(ca_), kept(cw_), nullptr},
+        dt, k, begin, end);
   };
   if (threads > 1) {
 #pragma omp parallel num_threads(threads)
@@ -593,28 +653,32 @@ std::string Simulation::describe(std::size_t p) const {
   const double offset = drive_.offset_cm(time_s());
   const double x = p < dynamic_ ? cx_[p] : system_.x_cm[p];
   const double y = p < dynamic_ ? cy_[p] - offset : system_.y_cm[p];
-  m << speciesName(system_.species[p]) << " id " << p << " (R = " << system_.radius_cm[p]
-    << " cm) at (" << x << ", " << y << ") cm in the box frame";
+  m << speciesName(system_.species[id_of_place_[p]]) << " id " << id_of_place_[p]
+    << " (R = " << radius_[p] << " cm) at (" << x << ", " << y << ") cm in the box frame";
   return m.str();
 }
 
 void Simulation::checkState() const {
   const double offset = drive_.offset_cm(time_s());
   const Container& box = system_.container;
-  for (std::size_t p = 0; p < dynamic_; ++p) {
-    const StateProblem problem = stateProblem(cx_[p], cy_[p] - offset, cvx_[p], cvy_[p], cw_[p]);
-    if (problem == StateProblem::kNotFinite) {
-      std::ostringstream m;
+  auto problemAt = [&](std::size_t p) {
+    return stateProblem(cx_[p], cy_[p] - offset, cvx_[p], cvy_[p], cw_[p]);
+  };
+  for (std::size_t first = 0; first < dynamic_; ++first) {
+    if (problemAt(first) == StateProblem::kNone) continue;
+    // The report names the lowest id in trouble, wherever it is in memory.
+    std::size_t p = first;
+    for (std::size_t q = first + 1; q < dynamic_; ++q)
+      if (id_of_place_[q] < id_of_place_[p] && problemAt(q) != StateProblem::kNone) p = q;
+    std::ostringstream m;
+    if (problemAt(p) == StateProblem::kNotFinite)
       m << "the state became NaN or infinite at t = " << time_s() << " s (step " << step_
-        << "), first at " << speciesName(system_.species[p]) << " id " << p;
-      throw RunFailure(m.str());
-    }
-    if (problem == StateProblem::kOutsideBox) {
-      std::ostringstream m;
+        << "), first at " << speciesName(system_.species[id_of_place_[p]]) << " id "
+        << id_of_place_[p];
+    else
       m << describe(p) << " left the box (x in [" << box.x_min_cm << ", " << box.x_max_cm
         << "], y >= " << box.y_min_cm << ") at t = " << time_s() << " s (step " << step_ << ")";
-      throw RunFailure(m.str());
-    }
+    throw RunFailure(m.str());
   }
 }
 
@@ -622,8 +686,8 @@ void Simulation::positions(std::vector<double>& xy) const {
   xy.resize(2 * n_);
   const double offset = drive_.offset_cm(time_s());
   for (std::size_t p = 0; p < dynamic_; ++p) {
-    xy[2 * p] = cx_[p];
-    xy[2 * p + 1] = cy_[p];
+    xy[2 * id_of_place_[p]] = cx_[p];
+    xy[2 * id_of_place_[p] + 1] = cy_[p];
   }
   for (std::size_t p = dynamic_; p < n_; ++p) {
     xy[2 * p] = system_.x_cm[p];
@@ -635,8 +699,8 @@ void Simulation::velocities(std::vector<double>& xy) const {
   xy.resize(2 * n_);
   const double velocity = drive_.velocity_cm_per_s(time_s());
   for (std::size_t p = 0; p < dynamic_; ++p) {
-    xy[2 * p] = cvx_[p];
-    xy[2 * p + 1] = cvy_[p];
+    xy[2 * id_of_place_[p]] = cvx_[p];
+    xy[2 * id_of_place_[p] + 1] = cvy_[p];
   }
   for (std::size_t p = dynamic_; p < n_; ++p) {
     xy[2 * p] = 0.0;
@@ -646,23 +710,24 @@ void Simulation::velocities(std::vector<double>& xy) const {
 
 void Simulation::angles(std::vector<double>& out) const {
   out.assign(n_, 0.0);
-  for (std::size_t p = 0; p < dynamic_; ++p) out[p] = ca_[p];
+  for (std::size_t p = 0; p < dynamic_; ++p) out[id_of_place_[p]] = ca_[p];
 }
 
 void Simulation::spins(std::vector<double>& out) const {
   out.assign(n_, 0.0);
-  for (std::size_t p = 0; p < dynamic_; ++p) out[p] = cw_[p];
+  for (std::size_t p = 0; p < dynamic_; ++p) out[id_of_place_[p]] = cw_[p];
 }
 
 System Simulation::currentSystem() const {
   System s = system_;
   for (std::size_t p = 0; p < dynamic_; ++p) {
-    s.x_cm[p] = cx_[p];
-    s.y_cm[p] = cy_[p];
-    s.angle_rad[p] = ca_[p];
-    s.vx_cm_per_s[p] = cvx_[p];
-    s.vy_cm_per_s[p] = cvy_[p];
-    s.omega_rad_per_s[p] = cw_[p];
+    const std::size_t id = id_of_place_[p];
+    s.x_cm[id] = cx_[p];
+    s.y_cm[id] = cy_[p];
+    s.angle_rad[id] = ca_[p];
+    s.vx_cm_per_s[id] = cvx_[p];
+    s.vy_cm_per_s[id] = cvy_[p];
+    s.omega_rad_per_s[id] = cw_[p];
   }
   return s;
 }
@@ -670,8 +735,8 @@ System Simulation::currentSystem() const {
 void Simulation::contactForces(std::vector<double>& xy) const {
   xy.resize(2 * n_);
   for (std::size_t p = 0; p < n_; ++p) {
-    xy[2 * p] = fx_[p];
-    xy[2 * p + 1] = fy_[p];
+    xy[2 * id_of_place_[p]] = fx_[p];
+    xy[2 * id_of_place_[p] + 1] = fy_[p];
   }
 }
 
@@ -687,9 +752,9 @@ void Simulation::addBodyEnergies(Energies& e) const {
   double rotational = 0.0;
   for (std::size_t p = 0; p < dynamic_; ++p) {
     const double vx = cvx_[p], vy = cvy_[p], w = cw_[p];
-    const double m = system_.mass_g[p];
+    const double m = mass_[p];
     e.kinetic_translational_erg += 0.5 * m * (vx * vx + vy * vy);
-    rotational += w * w / system_.inv_inertia_per_g_cm2[p];
+    rotational += w * w / inv_inertia_[p];
     e.potential_gravitational_erg += m * options_.g_cm_per_s2 * cy_[p];
   }
   e.kinetic_rotational_erg += 0.5 * rotational;
@@ -714,8 +779,7 @@ Energies Simulation::energies() const {
     double xi, yi, xj, yj;
     at(i, xi, yi);
     at(j, xj, yj);
-    const double overlap =
-        system_.radius_cm[i] + system_.radius_cm[j] - std::hypot(xi - xj, yi - yj);
+    const double overlap = radius_[i] + radius_[j] - std::hypot(xi - xj, yi - yj);
     if (overlap > 0.0)
       e.potential_elastic_erg += 0.5 * options_.law.stiffness_g_per_s2 * overlap * overlap;
   }

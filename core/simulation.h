@@ -3,6 +3,10 @@
 // angle of every dynamic particle, walls moving with the box, the contact law
 // over a Verlet pair list, gravity. No allocation inside step() once the pair
 // list has reached its working size; results are the same on any thread count.
+//
+// Particles are kept in memory in their own order (core/memory_order.h),
+// re-sorted along the box every kResortEveryStep steps; everything the class
+// reports is in id order, the order of the System it was built on.
 #include <array>
 #include <cstdint>
 #include <stdexcept>
@@ -12,6 +16,7 @@
 #include "core/contact.h"
 #include "core/drive.h"
 #include "core/gear.h"
+#include "core/memory_order.h"
 #include "core/neighbor.h"
 #include "core/system.h"
 
@@ -61,7 +66,9 @@ struct EnergyAudit {
 
 // Everything that determines the future of a Simulation, for checkpoints:
 // the Gear values, the clock and the pair list (its order fixes the
-// summation order, so it is saved rather than rebuilt).
+// summation order, so it is saved rather than rebuilt). Per-particle arrays
+// are in memory order: place k holds the particle id_of_place[k], and the
+// pair list names places too.
 struct SimulationState {
   std::int64_t step = 0;
   DriveSpec drive;
@@ -74,6 +81,7 @@ struct SimulationState {
   // after a resume writes them).
   std::vector<double> force_x, force_y;
   NeighborList::State neighbors;
+  std::vector<std::uint32_t> id_of_place;  // all particles; walls keep their ids
   EnergyAudit audit;
   std::array<double, 4> last_power{};  // wall, normal, shear, drag at the last force evaluation
   bool have_last_power = false;
@@ -123,12 +131,19 @@ class Simulation {
   double meanKineticEnergyPerDynamic_erg() const;
   // Largest ξ / min(R_i, R_j) seen in the last force evaluation.
   double maxOverlapRatio() const { return max_overlap_ratio_; }
+  // Its pairs name places in memory; idOfPlace() turns them into ids.
   const NeighborList& neighbors() const { return neighbors_; }
+  const std::vector<std::uint32_t>& idOfPlace() const { return id_of_place_; }
   // Throws RunFailure when any dynamic particle is NaN or has left the box.
   void checkState() const;
 
  private:
   void stepKeeping(bool keep_corrected);
+  // Takes the particles into the memory order `order` (place k gets the one
+  // now at order[k]) and drops the pair list, which names places.
+  void reorder(const std::vector<std::uint32_t>& order);
+  // Per-particle constants and the pair search for the current id_of_place_.
+  void placeConstants();
   // Whether the predicted state (before a pair-list build) is finite and in
   // the box; when not, the step keeps its corrected state and checkState()
   // reports after it.
@@ -145,9 +160,19 @@ class Simulation {
   void accumulateAudit();
   // Kinetic and gravitational energy of the dynamic particles, added to e.
   void addBodyEnergies(Energies& e) const;
+  // The particle at place p, by id, species, radius and position.
   std::string describe(std::size_t p) const;
 
-  System system_;
+  System system_;  // in id order, as given
+  // Where each particle is (the walls never move: place = id for them) and
+  // the constants the step reads, in memory order.
+  std::vector<std::uint32_t> id_of_place_;
+  std::vector<double> radius_, mass_, inv_mass_, inv_inertia_;
+  std::vector<std::uint8_t> fixed_;  // the walls, which never interact with each other
+  double strip_cm_ = 0.0;            // of the memory order: one ordinary grain's diameter
+  SpatialOrder sorter_;
+  std::vector<double> reorder_scratch_;
+  std::vector<std::uint32_t> reorder_ids_;
   SimulationOptions options_;
   Drive drive_;
   std::int64_t step_ = 0;
@@ -181,7 +206,6 @@ class Simulation {
   // (cm) and squared distances (cm²), which the contact law then reuses.
   std::vector<std::uint32_t> touch_pair_;
   std::vector<double> touch_dx_, touch_dy_, touch_d2_;
-  std::vector<double> inv_meff_wall_;
   NeighborList neighbors_;
   double current_offset_cm_ = 0.0;  // box offset of the state in px_/py_
   double max_overlap_ratio_ = 0.0;

@@ -47,7 +47,7 @@ TEST(BenchCommand, ScalingPrintsOneRowPerSizeWithBothThreadCounts) {
 
 // The same packing renumbered: its grains' pair partners lie far apart in
 // memory once shuffled, close when numbered as placed or by rows.
-TEST(BenchCommand, OrderRenumbersTheGrains) {
+TEST(BenchCommand, TheEngineSortsTheGrainsWhateverTheirNumbering) {
   auto gapOf = [](const std::string& order) {
     const auto r =
         runCommand(shakebox() + " bench --json --steps 20 --settle-s 0.05 --order " + order);
@@ -60,12 +60,13 @@ TEST(BenchCommand, OrderRenumbersTheGrains) {
     }
     return std::stol(r.output.substr(at + 22));
   };
-  const long settled = gapOf("settled"), rows = gapOf("rows"), shuffled = gapOf("shuffled");
-  // 950 grains in rows of ~24: a random numbering puts partners ~300 ids apart.
+  // 950 grains, ~40 strips of one diameter: ~24 per strip. Numbered at
+  // random, partners would be ~300 ids apart; in memory they are not.
+  const long settled = gapOf("settled");
   EXPECT_GT(settled, 0);
   EXPECT_LT(settled, 60);
-  EXPECT_LT(rows, 60);
-  EXPECT_GT(shuffled, 4 * settled);
+  EXPECT_EQ(gapOf("rows"), settled);
+  EXPECT_EQ(gapOf("shuffled"), settled);
 }
 
 TEST(BenchCommand, BadOrderIsRefused) {

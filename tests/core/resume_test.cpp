@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "../common/command.h"
+#include "core/checkpoint.h"
 #include "traj/reader.h"
 
 extern char** environ;
@@ -228,6 +229,19 @@ TEST(Resume, ACheckpointDoesNotContinueAnotherRun) {
   const auto damaged = runCommand(cmd + " --set run.duration_s=2.0 --resume");
   EXPECT_EQ(damaged.exit_code, 2);
   EXPECT_NE(damaged.output.find(out + ".checkpoint"), std::string::npos) << damaged.output;
+  // One whose memory order names a grain twice: refused before the
+  // trajectory is touched.
+  ASSERT_EQ(runCommand(cmd + " --set run.duration_s=1.0").exit_code, 0);
+  Checkpoint bad = loadCheckpoint(out + ".checkpoint");
+  bad.loop.complete = false;
+  bad.simulation.id_of_place[1] = bad.simulation.id_of_place[0];
+  saveCheckpoint(out + ".checkpoint", bad);
+  const auto before = fs::file_size(out);
+  const auto twice = runCommand(cmd + " --set run.duration_s=2.0 --resume");
+  EXPECT_EQ(twice.exit_code, 2);
+  EXPECT_NE(twice.output.find(out + ".checkpoint"), std::string::npos) << twice.output;
+  EXPECT_NE(twice.output.find("id_of_place"), std::string::npos) << twice.output;
+  EXPECT_EQ(fs::file_size(out), before);
   // No checkpoint at all: --resume starts from the beginning and says so.
   removeRun(out);
   const auto fresh = runCommand(cmd + " --set run.duration_s=1.0 --resume");
