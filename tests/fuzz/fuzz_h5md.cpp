@@ -11,13 +11,13 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
-#include <exception>
 #include <string>
 #include <vector>
 
 #include "analysis/analyze.h"
 #include "analysis/error.h"
 #include "h5md_generator.h"
+#include "read_or_refused.h"
 #include "traj/error.h"
 #include "traj/layout.h"
 #include "traj/reader.h"
@@ -31,27 +31,16 @@ std::string scratchPath() {
   return base + "/shakebox_fuzz_h5md_" + std::to_string(getpid()) + ".h5";
 }
 
+constexpr const char* kTarget = "fuzz_h5md";
+
 [[noreturn]] void failure(const char* what, const std::string& detail) {
-  std::fprintf(stderr, "fuzz_h5md: %s: %s\n", what, detail.c_str());
-  std::abort();
+  shakebox::fuzz::failure(kTarget, what, detail);
 }
 
 template <class Body>
 void expectReadOrRefused(const char* stage, Body body) {
-  try {
-    body();
-  } catch (const shakebox::traj::Error& e) {
-    if (std::string(e.what()).empty()) failure("traj::Error without a message", stage);
-  } catch (const shakebox::analysis::Error& e) {
-    if (std::string(e.what()).empty()) failure("analysis::Error without a message", stage);
-  } catch (const std::exception& e) {
-    failure(
-        (std::string("an exception that is neither traj::Error nor analysis::Error in ") + stage)
-            .c_str(),
-        e.what());
-  } catch (...) {
-    failure("a non-std exception", stage);
-  }
+  shakebox::fuzz::expectReadOrRefused<shakebox::traj::Error, shakebox::analysis::Error>(
+      kTarget, stage, body);
 }
 
 void readEverything(const shakebox::traj::Reader& r) {

@@ -10,29 +10,18 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
-#include <exception>
 #include <string>
 #include <vector>
 
+#include "read_or_refused.h"
 #include "traj/error.h"
 #include "traj/reader.h"
 
 namespace {
 
-[[noreturn]] void failure(const char* what, const std::string& detail) {
-  std::fprintf(stderr, "fuzz_h5md_bytes: %s: %s\n", what, detail.c_str());
-  std::abort();
-}
-
 template <class Body>
 void expectReadOrRefused(const char* stage, Body body) {
-  try {
-    body();
-  } catch (const shakebox::traj::Error& e) {
-    if (std::string(e.what()).empty()) failure("traj::Error without a message", stage);
-  } catch (const std::exception& e) {
-    failure((std::string("an exception other than traj::Error in ") + stage).c_str(), e.what());
-  }
+  shakebox::fuzz::expectReadOrRefused<shakebox::traj::Error>("fuzz_h5md_bytes", stage, body);
 }
 
 }  // namespace
