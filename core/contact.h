@@ -58,13 +58,12 @@ inline ContactForce contactForceAt(const ContactLaw& law, const ContactBody& i,
   const double viscous = law.gamma_s_per_s * m_eff_g * std::fabs(vt);
   const double cap = law.mu * std::fabs(fn);
   const double magnitude = viscous < cap ? viscous : cap;
-  // The sign as a factor, not a branch: the slip's sign is a coin toss from
-  // one pair to the next, and a mispredicted branch per pair cost more than
-  // the product. For a finite magnitude (>= 0) the product is exactly
-  // −magnitude, magnitude or +0 (v_t = 0 or NaN), as the selection was.
-  const double slip_sign =
-      static_cast<double>(static_cast<int>(vt < 0.0) - static_cast<int>(vt > 0.0));
-  const double fs = slip_sign * magnitude;
+  // The slip's sign copied onto the magnitude, not a branch (the sign is a
+  // coin toss from one pair to the next) and not a product with a sign
+  // factor (a longer chain of dependent instructions). At v_t = ±0 the
+  // magnitude is 0 and F_S a zero of either sign, which adds nothing to any
+  // sum.
+  const double fs = -std::copysign(magnitude, vt);
   f.fx_dyn = fn * nx + fs * tx;
   f.fy_dyn = fn * ny + fs * ty;
   f.torque_i_dyn_cm = -i.radius_cm * fs;

@@ -325,18 +325,27 @@ void Simulation::computeForces() {
       torque_[j] += f.torque_j_dyn_cm;
     }
   };
-  auto evaluate = [&](std::size_t k, double dx, double dy, double d2, double& ratio) {
+  auto evaluate = [&](std::size_t k, double dx, double dy, double d2, double& min_radius) {
     const std::uint32_t i = first[k], j = second[k];
     const ContactBody bi{x[i], y[i], pvx_[i], pvy_[i], pw_[i], radius[i]};
     const ContactBody bj{x[j], y[j], pvx_[j], pvy_[j], pw_[j], radius[j]};
     const double m_eff = 1.0 / (inv_mass[i] + inv_mass[j]);
     const ContactForce f = contactForceAt(law, bi, bj, m_eff, dx, dy, d2);
-    ratio = f.overlap_cm / std::min(radius[i], radius[j]);
+    min_radius = std::min(radius[i], radius[j]);
     return f;
   };
 
-  // Block b's touching pairs in pair order, each handed to add(k, f, ratio)
-  // with its force and overlap ratio; the block's dissipation recorded.
+  // The overlap ratio ξ / min(R_i, R_j) is only needed where it might exceed
+  // the largest one so far: a multiplication tells, and the division (one
+  // of four per pair) is done for the few that pass. Exact: when the ratio
+  // exceeds `worst`, ξ > worst·min R, which is above the rounded test value.
+  constexpr double kJustBelowOne = 1.0 - 1e-12;
+  auto mayExceed = [&](const ContactForce& f, double min_radius, double worst_so_far) {
+    return f.overlap_cm >= worst_so_far * min_radius * kJustBelowOne;
+  };
+
+  // Block b's touching pairs in pair order, each handed to add(k, f, min R)
+  // with its force and the smaller radius; the block's dissipation recorded.
   auto sumBlock = [&](std::size_t b, std::size_t slot, auto&& add) {
     const std::uint32_t* pair = touch_pair_.data() + slot * kPairBlock;
     const double* sep_x = touch_dx_.data() + slot * kPairBlock;
@@ -348,9 +357,9 @@ void Simulation::computeForces() {
           selectTouching(lo, std::min(block_start[b + 1], lo + kPairBlock), slot);
       for (std::size_t t = 0; t < touching; ++t) {
         const std::size_t k = pair[t];
-        double ratio;
-        const ContactForce f = evaluate(k, sep_x[t], sep_y[t], sep2[t], ratio);
-        add(k, f, ratio);
+        double min_radius;
+        const ContactForce f = evaluate(k, sep_x[t], sep_y[t], sep2[t], min_radius);
+        add(k, f, min_radius);
         normal += normalDissipation_erg_per_s(law, f);
         shear += shearDissipation_erg_per_s(f);
       }
@@ -369,11 +378,14 @@ void Simulation::computeForces() {
     std::fill(torque_.begin(), torque_.end(), 0.0);
     std::size_t worst_pair = 0;
     for (std::size_t b = 0; b < blocks; ++b)
-      sumBlock(b, 0, [&](std::size_t k, const ContactForce& f, double ratio) {
+      sumBlock(b, 0, [&](std::size_t k, const ContactForce& f, double min_radius) {
         addToParticles(first[k], second[k], f, true, true);
-        if (ratio > worst) {
-          worst = ratio;
-          worst_pair = k;
+        if (mayExceed(f, min_radius, worst)) [[unlikely]] {
+          const double ratio = f.overlap_cm / min_radius;
+          if (ratio > worst) {
+            worst = ratio;
+            worst_pair = k;
+          }
         }
       });
     worst_pair_ = static_cast<std::uint32_t>(worst_pair);
@@ -405,14 +417,15 @@ void Simulation::computeForces() {
 #pragma omp for schedule(static, 1)
       for (std::size_t part = 0; part < parts; ++part)
         for (std::size_t b = part_block_[part]; b < part_block_[part + 1]; ++b)
-          sumBlock(b, slot, [&](std::size_t k, const ContactForce& f, double ratio) {
+          sumBlock(b, slot, [&](std::size_t k, const ContactForce& f, double min_radius) {
             const std::uint32_t i = first[k], j = second[k];
             const bool shared_i = owner[i] == kShared, shared_j = owner[j] == kShared;
             if (shared_i || shared_j) [[unlikely]]
               shared_force_[shared_slot[k]] =
                   PairForce{f.fx_dyn, f.fy_dyn, f.torque_i_dyn_cm, f.torque_j_dyn_cm};
             addToParticles(i, j, f, !shared_i, !shared_j);
-            worst = std::max(worst, ratio);
+            if (mayExceed(f, min_radius, worst)) [[unlikely]]
+              worst = std::max(worst, f.overlap_cm / min_radius);
           });
 
       // Gather of the shared particles, in ascending pair order.
@@ -445,9 +458,10 @@ void Simulation::computeForces() {
       for (std::size_t lo = 0; lo < pairs && k == pairs; lo += kPairBlock) {
         const std::size_t touching = selectTouching(lo, std::min(pairs, lo + kPairBlock), 0);
         for (std::size_t t = 0; t < touching; ++t) {
-          double ratio;
-          evaluate(touch_pair_[t], touch_dx_[t], touch_dy_[t], touch_d2_[t], ratio);
-          if (ratio == worst) {
+          double min_radius;
+          const ContactForce f =
+              evaluate(touch_pair_[t], touch_dx_[t], touch_dy_[t], touch_d2_[t], min_radius);
+          if (f.overlap_cm / min_radius == worst) {
             k = touch_pair_[t];
             break;
           }

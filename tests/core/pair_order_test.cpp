@@ -90,6 +90,29 @@ TEST(PairOrder, TrajectoryDoesNotDependOnSkinOrThreads) {
 namespace shakebox {
 namespace {
 
+// The worst pair of a failing step is found by one thread as it sums, and
+// searched for afterwards with threads: the same pair, the same message.
+TEST(PairOrder, ARunawayOverlapIsReportedTheSameOnAnyThreadCount) {
+  const Config c = parseConfig(
+      "[box]\nwidth_cm = 20.0\namplitude_cm = 1.5\nfrequency_hz = 5.0\n[grains]\ncount = 150\n"
+      "[intruder]\nradius_cm = 3.0\n",
+      "pair_order.toml");
+  auto failure = [&](int threads) {
+    SimulationOptions o = simulationOptions(c, threads);
+    o.max_overlap_ratio = 0.02;  // the first hard landing
+    Simulation sim(buildSystem(c), o);
+    try {
+      sim.advance(kSteps);
+    } catch (const RunFailure& e) {
+      return std::string(e.what());
+    }
+    return std::string("no failure");
+  };
+  const std::string one = failure(1);
+  EXPECT_NE(one.find("runaway overlap"), std::string::npos) << one;
+  EXPECT_EQ(failure(2), one);
+}
+
 // advance(n) skips writing the corrected state between observations; what
 // it leaves, and every later step, is what n calls of step() leave.
 TEST(Advance, GivesTheBytesOfSingleSteps) {
