@@ -34,12 +34,15 @@ struct ContactForce {
 // separation already: dx, dy = r_i − r_j and d2 = dx² + dy², in cm and cm² (the
 // pair loop computes them to tell touching pairs apart first); the positions
 // in i and j are not read.
-inline ContactForce contactForceAt(const ContactLaw& law, const ContactBody& i,
-                                   const ContactBody& j, double m_eff_g, double dx, double dy,
-                                   double d2) {
+//
+// contactForceTouching is the same for a pair already known to touch
+// (d2 < (R_i + R_j)²; the pair loop has tested it), without testing again.
+inline ContactForce contactForceTouching(const ContactLaw& law, const ContactBody& i,
+                                         const ContactBody& j, double m_eff_g, double dx, double dy,
+                                         double d2) {
   ContactForce f;
+  if (d2 == 0.0) return f;  // coincident centres: no normal
   const double reach = i.radius_cm + j.radius_cm;
-  if (d2 >= reach * reach || d2 == 0.0) return f;
   const double d = std::sqrt(d2);
   const double nx = dx / d, ny = dy / d;  // n = (r_i − r_j)/d
   const double tx = -ny, ty = nx;         // t = rotation of n by +90°
@@ -74,6 +77,15 @@ inline ContactForce contactForceAt(const ContactLaw& law, const ContactBody& i,
   f.slip_cm_per_s = vt;
   f.normal_velocity_cm_per_s = vn;
   return f;
+}
+
+// Zeros for a pair apart.
+inline ContactForce contactForceAt(const ContactLaw& law, const ContactBody& i,
+                                   const ContactBody& j, double m_eff_g, double dx, double dy,
+                                   double d2) {
+  const double reach = i.radius_cm + j.radius_cm;
+  if (d2 >= reach * reach) return ContactForce{};
+  return contactForceTouching(law, i, j, m_eff_g, dx, dy, d2);
 }
 
 // Force between i and j; m_eff_g = m_i m_j / (m_i + m_j) (a wall of infinite

@@ -330,7 +330,7 @@ void Simulation::computeForces() {
     const ContactBody bi{x[i], y[i], pvx_[i], pvy_[i], pw_[i], radius[i]};
     const ContactBody bj{x[j], y[j], pvx_[j], pvy_[j], pw_[j], radius[j]};
     const double m_eff = 1.0 / (inv_mass[i] + inv_mass[j]);
-    const ContactForce f = contactForceAt(law, bi, bj, m_eff, dx, dy, d2);
+    const ContactForce f = contactForceTouching(law, bi, bj, m_eff, dx, dy, d2);
     min_radius = std::min(radius[i], radius[j]);
     return f;
   };
