@@ -1,5 +1,7 @@
 #include "core/neighbor.h"
 
+#include <immintrin.h>
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -43,20 +45,71 @@ void NeighborList::configure(const std::vector<double>& radius_cm,
   x_at_build_.clear();
 }
 
+namespace {
+// The four leaders of largestDisplacements as one AVX2 register each, lane l
+// taking elements p + l as the portable loop does; max_pd(v, m) and
+// min_pd(v, m) are exactly std::max(m, v) and std::min(m, v), NaN included.
+// Returns where the whole groups of four end.
+__attribute__((target("avx2"))) std::size_t largestInLanesAvx2(const double* x, const double* y,
+                                                               const double* x0, const double* y0,
+                                                               double frame_dy, std::size_t begin,
+                                                               std::size_t end,
+                                                               NeighborList::Largest lane[4]) {
+  __m256d first = _mm256_setzero_pd(), second = _mm256_setzero_pd();
+  const __m256d shift = _mm256_set1_pd(frame_dy);
+  std::size_t p = begin;
+  for (; p + 4 <= end; p += 4) {
+    const __m256d dx = _mm256_sub_pd(_mm256_loadu_pd(x + p), _mm256_loadu_pd(x0 + p));
+    const __m256d dy =
+        _mm256_sub_pd(_mm256_sub_pd(_mm256_loadu_pd(y + p), shift), _mm256_loadu_pd(y0 + p));
+    const __m256d d2 = _mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy));
+    second = _mm256_max_pd(_mm256_min_pd(d2, first), second);
+    first = _mm256_max_pd(d2, first);
+  }
+  alignas(32) double f[4], s[4];
+  _mm256_store_pd(f, first);
+  _mm256_store_pd(s, second);
+  for (int l = 0; l < 4; ++l) lane[l] = {f[l], s[l]};
+  return p;
+}
+}  // namespace
+
+bool NeighborList::haveAvx2() {
+  // Asked at first use: a static initialiser may run before the CPU model
+  // that __builtin_cpu_supports reads is set up.
+  static const bool have = [] {
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("avx2") != 0;
+  }();
+  return have;
+}
+
 NeighborList::Largest NeighborList::largestDisplacements(const double* x, const double* y,
                                                          double frame_dy, std::size_t begin,
                                                          std::size_t end) const {
+  return largestDisplacements(x, y, frame_dy, begin, end, haveAvx2());
+}
+
+NeighborList::Largest NeighborList::largestDisplacements(const double* x, const double* y,
+                                                         double frame_dy, std::size_t begin,
+                                                         std::size_t end, bool avx2) const {
   // Four independent leaders, so that the max/min chains overlap; merged at
   // the end (max and min are exact: the order does not matter).
   Largest lane[4];
   const double* x0 = x_at_build_.data();
   const double* y0 = y_at_build_.data();
   std::size_t p = begin;
-  for (; p + 4 <= end; p += 4)
-    for (std::size_t l = 0; l < 4; ++l) {
-      const double dx = x[p + l] - x0[p + l], dy = (y[p + l] - frame_dy) - y0[p + l];
-      lane[l].add(dx * dx + dy * dy);
-    }
+  if (avx2 && !haveAvx2())
+    throw std::invalid_argument("NeighborList::largestDisplacements: this CPU has no AVX2");
+  if (avx2) {
+    p = largestInLanesAvx2(x, y, x0, y0, frame_dy, begin, end, lane);
+  } else {
+    for (; p + 4 <= end; p += 4)
+      for (std::size_t l = 0; l < 4; ++l) {
+        const double dx = x[p + l] - x0[p + l], dy = (y[p + l] - frame_dy) - y0[p + l];
+        lane[l].add(dx * dx + dy * dy);
+      }
+  }
   for (; p < end; ++p) {
     const double dx = x[p] - x0[p], dy = (y[p] - frame_dy) - y0[p];
     lane[0].add(dx * dx + dy * dy);

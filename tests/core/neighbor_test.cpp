@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cstring>
+
 #include <algorithm>
 #include <cmath>
 #include <set>
@@ -107,6 +109,45 @@ TEST(Neighbor, RebuildsWhenTheTwoLargestDisplacementsReachTheSkin) {
     all.add(
         list.largestDisplacements(c.x.data(), c.y.data(), 0.0, lo, std::min(c.x.size(), lo + 37)));
   EXPECT_TRUE(list.needsRebuild(all));
+}
+
+// The AVX2 displacement pass gives the portable one's two leaders bit for
+// bit: any range (whole groups of four and a tail), a frame shift, and NaN
+// positions (after which both keep the largest as the second largest too:
+// a rebuild comes sooner, never later).
+TEST(Neighbor, DisplacementsAreTheSameWithAndWithoutAvx2) {
+  if (!NeighborList::haveAvx2()) GTEST_SKIP() << "this CPU has no AVX2";
+  Cloud c = makeCloud(11, 300, 4.0);
+  NeighborList list;
+  list.configure(c.r, c.fixed, 0.2);
+  list.build(c.x.data(), c.y.data(), 0.25);
+  Rng rng(5);
+  for (std::size_t p = 0; p < c.x.size(); ++p) {
+    c.x[p] += rng.uniform(-0.3, 0.3);
+    c.y[p] += rng.uniform(-0.3, 0.3);
+  }
+  // The two largest come before the NaNs in their lanes (20 and 40 share
+  // lane 0, 21 and 77 lane 1): a NaN taken for a maximum would lose them.
+  // (random moves reach 0.18 cm² at most).
+  c.x[20] += 1.0;
+  c.y[21] += 0.9;
+  c.x[40] = std::nan("");
+  c.y[77] = std::nan("");
+  auto same = [](const NeighborList::Largest& a, const NeighborList::Largest& b) {
+    return std::memcmp(&a.first_cm2, &b.first_cm2, sizeof(double)) == 0 &&
+           std::memcmp(&a.second_cm2, &b.second_cm2, sizeof(double)) == 0;
+  };
+  for (const auto& [lo, hi] : std::vector<std::pair<std::size_t, std::size_t>>{
+           {0, c.x.size()}, {3, 250}, {41, 46}, {0, 3}, {100, 100}}) {
+    const auto portable = list.largestDisplacements(c.x.data(), c.y.data(), 0.3, lo, hi, false);
+    const auto avx2 = list.largestDisplacements(c.x.data(), c.y.data(), 0.3, lo, hi, true);
+    EXPECT_TRUE(same(portable, avx2))
+        << lo << ".." << hi << ": " << portable.first_cm2 << ", " << portable.second_cm2 << " vs "
+        << avx2.first_cm2 << ", " << avx2.second_cm2;
+    if (hi - lo > 8) {
+      EXPECT_GT(portable.second_cm2, 0.0);
+    }
+  }
 }
 
 // No contact is missed under the rule: particles pushed towards each other
