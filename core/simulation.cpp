@@ -282,7 +282,7 @@ void Simulation::computeForces() {
   const std::uint32_t* first = neighbors_.first().data();
   const std::uint32_t* second = neighbors_.second().data();
   const double* radius = radius_.data();
-  const double* inv_mass = inv_mass_.data();
+  const double* m_eff_of_pair = pair_m_eff_.data();
   const ContactLaw law = options_.law;
   double worst = 0.0;
   // Most listed pairs are within the skin but not touching. The touching
@@ -329,7 +329,7 @@ void Simulation::computeForces() {
     const std::uint32_t i = first[k], j = second[k];
     const ContactBody bi{x[i], y[i], pvx_[i], pvy_[i], pw_[i], radius[i]};
     const ContactBody bj{x[j], y[j], pvx_[j], pvy_[j], pw_[j], radius[j]};
-    const double m_eff = 1.0 / (inv_mass[i] + inv_mass[j]);
+    const double m_eff = m_eff_of_pair[k];
     const ContactForce f = contactForceTouching(law, bi, bj, m_eff, dx, dy, d2);
     min_radius = std::min(radius[i], radius[j]);
     return f;
@@ -500,6 +500,11 @@ void Simulation::resizePairArrays() {
   block_start_[blocks] = pairs;
   for (auto* v : {&block_normal_, &block_shear_})
     if (v->size() < blocks) v->resize(blocks);
+  // Each listed pair's effective mass, once per build instead of a division
+  // per touching pair and step (the same expression, so the same bytes).
+  pair_m_eff_.resize(pairs);
+  for (std::size_t k = 0; k < pairs; ++k)
+    pair_m_eff_[k] = 1.0 / (inv_mass_[first[k]] + inv_mass_[second[k]]);
   if (options_.threads <= 1) return;
 
   // Parts of whole blocks with about equal numbers of pairs, and who owns

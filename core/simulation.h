@@ -201,6 +201,7 @@ class Simulation {
   std::vector<PairForce> shared_force_;
   std::vector<std::size_t> block_start_;            // first pair of each block
   std::vector<double> block_normal_, block_shear_;  // dissipation per block of pairs
+  std::vector<double> pair_m_eff_;                  // m_i m_j / (m_i + m_j) of each listed pair, g
   std::vector<NeighborList::Largest> leaders_;      // displacements per range (threads)
   // Per thread, one block's touching pairs and their separations r_i − r_j
   // (cm) and squared distances (cm²), which the contact law then reuses.
