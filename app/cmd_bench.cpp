@@ -16,7 +16,6 @@
 #include <random>
 #include <string>
 #include <thread>
-#include <utility>
 #include <vector>
 
 #include "app/commands.h"
@@ -244,24 +243,7 @@ void renumber(System& system, const std::string& order) {
   } else {
     return;
   }
-  System out;
-  for (const std::size_t p : from) appendParticle(out, system, p);
-  for (std::size_t p = system.dynamic; p < system.size(); ++p) appendParticle(out, system, p);
-  out.dynamic = system.dynamic;
-  out.container = system.container;
-  system = std::move(out);
-}
-
-// Median of (higher place − lower place) over the listed pairs of two grains:
-// how far apart in memory the pair loop's partners lie.
-long medianPartnerGap(const NeighborList& list, std::size_t dynamic) {
-  std::vector<long> gaps;
-  for (std::size_t k = 0; k < list.pairCount(); ++k)
-    if (list.second()[k] < dynamic)
-      gaps.push_back(static_cast<long>(list.second()[k]) - static_cast<long>(list.first()[k]));
-  if (gaps.empty()) return 0;
-  std::nth_element(gaps.begin(), gaps.begin() + static_cast<long>(gaps.size() / 2), gaps.end());
-  return gaps[gaps.size() / 2];
+  system = renumberedGrains(system, from);
 }
 
 void execute(const BenchArgs& args) {
@@ -320,7 +302,7 @@ void execute(const BenchArgs& args) {
         particle_steps_per_s, steps_per_s, sim.size(), system.dynamic, copies, args.threads, steps,
         seconds, builds, sim.neighbors().pairCount(), bytes_per_particle,
         std::thread::hardware_concurrency(), args.order.c_str(),
-        medianPartnerGap(sim.neighbors(), system.dynamic));
+        sim.neighbors().medianGap(system.dynamic));
   } else {
     std::printf(
         "paper scenario%s: %zu particles (%zu dynamic, %zu wall), %ld steps on %d thread%s\n",
@@ -331,7 +313,7 @@ void execute(const BenchArgs& args) {
         "  %.3g particle-steps/s   %.0f steps/s   (%.2f s; %zu pair-list builds; %.0f bytes "
         "per particle; numbered %s, partners %ld places apart in memory at the median)\n",
         particle_steps_per_s, steps_per_s, seconds, builds, bytes_per_particle, args.order.c_str(),
-        medianPartnerGap(sim.neighbors(), system.dynamic));
+        sim.neighbors().medianGap(system.dynamic));
   }
 }
 

@@ -286,6 +286,16 @@ void NeighborList::build(const double* x, const double* y, double frame_dy, int 
   }
 }
 
+long NeighborList::medianGap(std::size_t below) const {
+  std::vector<long> gaps;
+  for (std::size_t k = 0; k < first_.size(); ++k)
+    if (second_[k] < below)
+      gaps.push_back(static_cast<long>(second_[k]) - static_cast<long>(first_[k]));
+  if (gaps.empty()) return 0;
+  std::nth_element(gaps.begin(), gaps.begin() + static_cast<long>(gaps.size() / 2), gaps.end());
+  return gaps[gaps.size() / 2];
+}
+
 void NeighborList::restore(const State& state) {
   const std::size_t n = radius_.size();
   if (state.x_at_build.size() != n || state.y_at_build.size() != n ||

@@ -78,6 +78,10 @@ class NeighborList {
   const std::vector<std::uint32_t>& first() const { return first_; }
   const std::vector<std::uint32_t>& second() const { return second_; }
   std::size_t builds() const { return builds_; }
+  // Median of (second − first) over the listed pairs whose second is below
+  // `below` (the grains): how far apart in memory the pair loop's partners
+  // lie. 0 for no such pair.
+  long medianGap(std::size_t below) const;
   double skin_cm() const { return skin_cm_; }
   double cellSize_cm() const { return cell_cm_; }
   // The largest radius among the particles that are not "large" (below).

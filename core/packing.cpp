@@ -19,6 +19,25 @@ long System::intruder() const {
   return -1;
 }
 
+System renumberedGrains(const System& s, const std::vector<std::size_t>& from) {
+  System r = s;
+  auto take = [&](auto& to, const auto& of) {
+    for (std::size_t k = 0; k < s.dynamic; ++k) to[k] = of[from[k]];
+  };
+  take(r.radius_cm, s.radius_cm);
+  take(r.mass_g, s.mass_g);
+  take(r.inv_mass_per_g, s.inv_mass_per_g);
+  take(r.inv_inertia_per_g_cm2, s.inv_inertia_per_g_cm2);
+  take(r.species, s.species);
+  take(r.x_cm, s.x_cm);
+  take(r.y_cm, s.y_cm);
+  take(r.vx_cm_per_s, s.vx_cm_per_s);
+  take(r.vy_cm_per_s, s.vy_cm_per_s);
+  take(r.angle_rad, s.angle_rad);
+  take(r.omega_rad_per_s, s.omega_rad_per_s);
+  return r;
+}
+
 namespace {
 
 constexpr std::int32_t kGrain = static_cast<std::int32_t>(traj::Species::Grain);

@@ -33,4 +33,8 @@ struct System {
   long intruder() const;
 };
 
+// The same particles with the dynamic ones renumbered: new particle k is old
+// particle from[k] (a permutation of [0, dynamic)); walls keep their ids.
+System renumberedGrains(const System& system, const std::vector<std::size_t>& from);
+
 }  // namespace shakebox

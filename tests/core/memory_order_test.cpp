@@ -64,39 +64,16 @@ SimulationOptions shakenOptions() {
   return simulationOptions(shakenConfig(), 1);
 }
 
-// The same grains numbered in another order (walls keep theirs).
+// The same grains numbered in another order: old grain p becomes
+// new_of_old[p] (walls keep their ids).
 System renumbered(const System& s, const std::vector<std::uint32_t>& new_of_old) {
-  System r = s;
-  auto move = [&](auto& v, const auto& from) {
-    for (std::size_t p = 0; p < s.dynamic; ++p) v[new_of_old[p]] = from[p];
-  };
-  move(r.radius_cm, s.radius_cm);
-  move(r.mass_g, s.mass_g);
-  move(r.inv_mass_per_g, s.inv_mass_per_g);
-  move(r.inv_inertia_per_g_cm2, s.inv_inertia_per_g_cm2);
-  move(r.species, s.species);
-  move(r.x_cm, s.x_cm);
-  move(r.y_cm, s.y_cm);
-  move(r.vx_cm_per_s, s.vx_cm_per_s);
-  move(r.vy_cm_per_s, s.vy_cm_per_s);
-  move(r.angle_rad, s.angle_rad);
-  move(r.omega_rad_per_s, s.omega_rad_per_s);
-  return r;
+  std::vector<std::size_t> from(s.dynamic);
+  for (std::size_t p = 0; p < s.dynamic; ++p) from[new_of_old[p]] = p;
+  return renumberedGrains(s, from);
 }
 
 bool sameBytes(const std::vector<double>& a, const std::vector<double>& b) {
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
-}
-
-// Median distance in memory of listed pairs of grains.
-long medianPlaceGap(const Simulation& sim) {
-  std::vector<long> gaps;
-  const auto& first = sim.neighbors().first();
-  const auto& second = sim.neighbors().second();
-  for (std::size_t k = 0; k < first.size(); ++k)
-    if (second[k] < sim.system().dynamic) gaps.push_back(static_cast<long>(second[k] - first[k]));
-  std::nth_element(gaps.begin(), gaps.begin() + gaps.size() / 2, gaps.end());
-  return gaps[gaps.size() / 2];
 }
 
 // 2.5 re-sorts: the grains fall, land, collide and slide.
@@ -151,12 +128,12 @@ TEST(MemoryOrder, NeighboursStayCloseInMemoryWhateverTheNumbering) {
   // 151 grains in a 20 cm box, strips of one diameter: about 8 per strip
   // (6 at the median here); the scattered numbering itself puts listed
   // partners ~50 ids apart.
-  const long at_start = medianPlaceGap(sim);
+  const long at_start = sim.neighbors().medianGap(sim.system().dynamic);
   EXPECT_LE(at_start, 20);
   std::vector<std::uint32_t> ids = sim.idOfPlace();
   sim.advance(kSteps);
   EXPECT_NE(sim.idOfPlace(), ids) << "the grains moved, the order followed";
-  EXPECT_LE(medianPlaceGap(sim), 20);
+  EXPECT_LE(sim.neighbors().medianGap(sim.system().dynamic), 20);
   // Every id once, the walls in place.
   ids = sim.idOfPlace();
   std::sort(ids.begin(), ids.end());
