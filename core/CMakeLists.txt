@@ -9,6 +9,8 @@ add_library(shakebox_core STATIC
   rng.cpp
   run.cpp
   memory_order.cpp
+  pair_kernel.cpp
+  cpu.cpp
   simulation.cpp
 )
 add_library(shakebox::core ALIAS shakebox_core)

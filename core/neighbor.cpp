@@ -1,5 +1,7 @@
 #include "core/neighbor.h"
 
+#include "core/cpu.h"
+
 #include <immintrin.h>
 
 #include <algorithm>
@@ -74,20 +76,10 @@ __attribute__((target("avx2"))) std::size_t largestInLanesAvx2(const double* x, 
 }
 }  // namespace
 
-bool NeighborList::haveAvx2() {
-  // Asked at first use: a static initialiser may run before the CPU model
-  // that __builtin_cpu_supports reads is set up.
-  static const bool have = [] {
-    __builtin_cpu_init();
-    return __builtin_cpu_supports("avx2") != 0;
-  }();
-  return have;
-}
-
 NeighborList::Largest NeighborList::largestDisplacements(const double* x, const double* y,
                                                          double frame_dy, std::size_t begin,
                                                          std::size_t end) const {
-  return largestDisplacements(x, y, frame_dy, begin, end, haveAvx2());
+  return largestDisplacements(x, y, frame_dy, begin, end, cpuHasAvx2());
 }
 
 NeighborList::Largest NeighborList::largestDisplacements(const double* x, const double* y,
@@ -99,7 +91,7 @@ NeighborList::Largest NeighborList::largestDisplacements(const double* x, const 
   const double* x0 = x_at_build_.data();
   const double* y0 = y_at_build_.data();
   std::size_t p = begin;
-  if (avx2 && !haveAvx2())
+  if (avx2 && !cpuHasAvx2())
     throw std::invalid_argument("NeighborList::largestDisplacements: this CPU has no AVX2");
   if (avx2) {
     p = largestInLanesAvx2(x, y, x0, y0, frame_dy, begin, end, lane);
@@ -245,11 +237,14 @@ void NeighborList::build(const double* x, const double* y, double frame_dy, int 
             // Spelled so that NaN compares as in the large particles' test.
             const double reach = ri + radius_[j] + skin;
             const double dx = xi - x[j], dy = yi - y[j];
-            const bool keep =
-                j > i && !(fixed_i && fixed_[j] != 0) && !(dx * dx + dy * dy >= reach * reach);
+            // The three tests combined bitwise, not with && (which GCC
+            // turned into branches that mispredict: j > i is a coin toss).
+            const unsigned keep = static_cast<unsigned>(j > i) &
+                                  static_cast<unsigned>(!(fixed_i && fixed_[j] != 0)) &
+                                  static_cast<unsigned>(!(dx * dx + dy * dy >= reach * reach));
             pf[m] = i;
             ps[m] = j;
-            m += keep ? 1 : 0;
+            m += keep;
           }
         }
       }

@@ -66,7 +66,6 @@ class NeighborList {
   // std::invalid_argument.
   Largest largestDisplacements(const double* x_cm, const double* y_cm, double frame_dy_cm,
                                std::size_t begin, std::size_t end, bool avx2) const;
-  static bool haveAvx2();
   bool needsRebuild(const Largest& all) const {
     return std::sqrt(all.first_cm2) + std::sqrt(all.second_cm2) >= skin_cm_;
   }

@@ -1,5 +1,6 @@
 #include "core/simulation.h"
 
+#include "core/cpu.h"
 #include "core/fpu.h"
 
 #include <omp.h>
@@ -17,7 +18,7 @@ namespace {
 // nothing), without a serial pass over all pairs.
 constexpr std::size_t kParticleBlock = 512;
 // A block's pairs are screened for touching ones this many at a time.
-constexpr std::size_t kPairBlock = 1024;
+constexpr std::size_t kPairBlock = 256;
 // NaN spreads from one particle to all within a few steps: the state is
 // checked every this many steps (and before every frame, by the caller).
 constexpr std::int64_t kCheckEvery = 64;
@@ -66,8 +67,7 @@ Simulation::Simulation(const System& system, const SimulationOptions& options)
   }
   for (auto* v : {&px_, &py_, &pvx_, &pvy_, &pw_, &fx_, &fy_, &torque_}) v->assign(n_, 0.0);
   const auto slots = static_cast<std::size_t>(std::max(1, options_.threads));
-  touch_pair_.assign(slots * kPairBlock, 0);
-  for (auto* v : {&touch_dx_, &touch_dy_, &touch_d2_}) v->assign(slots * kPairBlock, 0.0);
+  touching_.assign(slots, TouchingChunk(kPairBlock));
   block_start_.assign(1, 0);
 
   // Between steps the Gear values are already predicted for the next step
@@ -276,7 +276,6 @@ void Simulation::computeForces() {
     neighbors_.build(px_.data(), py_.data(), current_offset_cm_, threads);
     resizePairArrays();
   }
-  const std::size_t pairs = neighbors_.pairCount();
   const std::size_t blocks = block_start_.size() - 1;
   const std::size_t* block_start = block_start_.data();
   const std::uint32_t* first = neighbors_.first().data();
@@ -284,85 +283,30 @@ void Simulation::computeForces() {
   const double* radius = radius_.data();
   const double* m_eff_of_pair = pair_m_eff_.data();
   const ContactLaw law = options_.law;
-  double worst = 0.0;
+  WorstOverlap worst;
   // Most listed pairs are within the skin but not touching. The touching
   // pairs of a block are picked out first, without a branch (a mispredicted
   // one per pair cost more than the test), with the separations the contact
-  // law needs, into the scratch of `slot` (one per thread).
+  // law needs, into the chunk of `slot` (one per thread); the law then runs
+  // over the whole chunk (touchingForces), and the forces are added in pair
+  // order.
   const double* x = px_.data();
   const double* y = py_.data();
-  auto selectTouching = [&](std::size_t begin, std::size_t end, std::size_t slot) {
-    std::uint32_t* pair = touch_pair_.data() + slot * kPairBlock;
-    double* sep_x = touch_dx_.data() + slot * kPairBlock;
-    double* sep_y = touch_dy_.data() + slot * kPairBlock;
-    double* sep2 = touch_d2_.data() + slot * kPairBlock;
-    std::size_t m = 0;
-    for (std::size_t k = begin; k < end; ++k) {
-      const std::uint32_t i = first[k], j = second[k];
-      const double dx = x[i] - x[j], dy = y[i] - y[j];
-      const double d2 = dx * dx + dy * dy;
-      const double reach = radius[i] + radius[j];
-      pair[m] = static_cast<std::uint32_t>(k);
-      sep_x[m] = dx;
-      sep_y[m] = dy;
-      sep2[m] = d2;
-      m += d2 < reach * reach ? 1 : 0;
-    }
-    return m;
-  };
-  // The pair's force on i and its reaction on j, where asked (a shared
-  // particle's sum is gathered instead).
-  auto addToParticles = [&](std::uint32_t i, std::uint32_t j, const ContactForce& f, bool to_i,
-                            bool to_j) {
-    if (to_i) {
-      fx_[i] += f.fx_dyn;
-      fy_[i] += f.fy_dyn;
-      torque_[i] += f.torque_i_dyn_cm;
-    }
-    if (to_j) {
-      fx_[j] -= f.fx_dyn;
-      fy_[j] -= f.fy_dyn;
-      torque_[j] += f.torque_j_dyn_cm;
-    }
-  };
-  auto evaluate = [&](std::size_t k, double dx, double dy, double d2, double& min_radius) {
-    const std::uint32_t i = first[k], j = second[k];
-    const ContactBody bi{x[i], y[i], pvx_[i], pvy_[i], pw_[i], radius[i]};
-    const ContactBody bj{x[j], y[j], pvx_[j], pvy_[j], pw_[j], radius[j]};
-    const double m_eff = m_eff_of_pair[k];
-    const ContactForce f = contactForceTouching(law, bi, bj, m_eff, dx, dy, d2);
-    min_radius = std::min(radius[i], radius[j]);
-    return f;
-  };
+  const PairKernelInput in{x, y, pvx_.data(), pvy_.data(), pw_.data(), radius, m_eff_of_pair};
+  const bool avx2 = cpuHasAvx2();
 
-  // The overlap ratio ξ / min(R_i, R_j) is only needed where it might exceed
-  // the largest one so far: a multiplication tells, and the division (one
-  // of four per pair) is done for the few that pass. Exact: when the ratio
-  // exceeds `worst`, ξ > worst·min R, which is above the rounded test value.
-  constexpr double kJustBelowOne = 1.0 - 1e-12;
-  auto mayExceed = [&](const ContactForce& f, double min_radius, double worst_so_far) {
-    return f.overlap_cm >= worst_so_far * min_radius * kJustBelowOne;
-  };
-
-  // Block b's touching pairs in pair order, each handed to add(k, f, min R)
-  // with its force and the smaller radius; the block's dissipation recorded.
-  auto sumBlock = [&](std::size_t b, std::size_t slot, auto&& add) {
-    const std::uint32_t* pair = touch_pair_.data() + slot * kPairBlock;
-    const double* sep_x = touch_dx_.data() + slot * kPairBlock;
-    const double* sep_y = touch_dy_.data() + slot * kPairBlock;
-    const double* sep2 = touch_d2_.data() + slot * kPairBlock;
+  // Block b's touching pairs in pair order, chunk by chunk handed to
+  // add(c, count, normal, shear) with their forces, which adds them and their
+  // dissipation to the block's (in the same loop, where the two sums' latency
+  // hides behind the rest); met in `met`.
+  auto sumBlock = [&](std::size_t b, std::size_t slot, WorstOverlap& met, auto&& add) {
+    TouchingChunk& c = touching_[slot];
     double normal = 0.0, shear = 0.0;
     for (std::size_t lo = block_start[b]; lo < block_start[b + 1]; lo += kPairBlock) {
-      const std::size_t touching =
-          selectTouching(lo, std::min(block_start[b + 1], lo + kPairBlock), slot);
-      for (std::size_t t = 0; t < touching; ++t) {
-        const std::size_t k = pair[t];
-        double min_radius;
-        const ContactForce f = evaluate(k, sep_x[t], sep_y[t], sep2[t], min_radius);
-        add(k, f, min_radius);
-        normal += normalDissipation_erg_per_s(law, f);
-        shear += shearDissipation_erg_per_s(f);
-      }
+      const std::size_t touching = selectTouching(
+          in, first, second, lo, std::min(block_start[b + 1], lo + kPairBlock), c, avx2);
+      touchingForces(law, in, c, touching, met, avx2);
+      add(c, touching, normal, shear);
     }
     block_normal_[b] = normal;
     block_shear_[b] = shear;
@@ -376,19 +320,35 @@ void Simulation::computeForces() {
     std::fill(fx_.begin(), fx_.end(), 0.0);
     std::fill(fy_.begin(), fy_.end(), 0.0);
     std::fill(torque_.begin(), torque_.end(), 0.0);
-    std::size_t worst_pair = 0;
+    double* fx = fx_.data();
+    double* fy = fy_.data();
+    double* torque = torque_.data();
     for (std::size_t b = 0; b < blocks; ++b)
-      sumBlock(b, 0, [&](std::size_t k, const ContactForce& f, double min_radius) {
-        addToParticles(first[k], second[k], f, true, true);
-        if (mayExceed(f, min_radius, worst)) [[unlikely]] {
-          const double ratio = f.overlap_cm / min_radius;
-          if (ratio > worst) {
-            worst = ratio;
-            worst_pair = k;
-          }
-        }
-      });
-    worst_pair_ = static_cast<std::uint32_t>(worst_pair);
+      sumBlock(b, 0, worst,
+               [&](TouchingChunk& c, std::size_t count, double& normal, double& shear) {
+                 const std::uint32_t* pi = c.i();
+                 const std::uint32_t* pj = c.j();
+                 const double* f_x = c.fx_dyn();
+                 const double* f_y = c.fy_dyn();
+                 const double* torque_i = c.torque_i_dyn_cm();
+                 const double* torque_j = c.torque_j_dyn_cm();
+                 const double* normal_power = c.normal_power_erg_per_s();
+                 const double* shear_power = c.shear_power_erg_per_s();
+                 double normal_sum = normal, shear_sum = shear;
+                 for (std::size_t t = 0; t < count; ++t) {
+                   normal_sum += normal_power[t];
+                   shear_sum += shear_power[t];
+                   const std::uint32_t i = pi[t], j = pj[t];
+                   fx[i] += f_x[t];
+                   fy[i] += f_y[t];
+                   torque[i] += torque_i[t];
+                   fx[j] -= f_x[t];
+                   fy[j] -= f_y[t];
+                   torque[j] += torque_j[t];
+                 }
+                 normal = normal_sum;
+                 shear = shear_sum;
+               });
   } else {
     // Threads: the pairs are cut into `threads` parts of whole blocks. A
     // particle whose pairs all lie in one part is owned by it and gets its
@@ -399,10 +359,12 @@ void Simulation::computeForces() {
     const std::size_t parts = part_block_.size() - 1;
     const std::uint16_t* owner = owner_.data();
     const std::uint32_t* shared_slot = shared_slot_.data();
-#pragma omp parallel num_threads(threads) reduction(max : worst)
+    worst_of_slot_.assign(touching_.size(), WorstOverlap{});
+#pragma omp parallel num_threads(threads)
     {
       const FlushSubnormals flush_here;  // each thread, so results match any thread count
       const auto slot = static_cast<std::size_t>(omp_get_thread_num());
+      WorstOverlap& worst_here = worst_of_slot_[slot];
 #pragma omp for schedule(static) nowait
       for (std::size_t p = 0; p < n_; ++p) {
         fx_[p] = 0.0;
@@ -417,16 +379,31 @@ void Simulation::computeForces() {
 #pragma omp for schedule(static, 1)
       for (std::size_t part = 0; part < parts; ++part)
         for (std::size_t b = part_block_[part]; b < part_block_[part + 1]; ++b)
-          sumBlock(b, slot, [&](std::size_t k, const ContactForce& f, double min_radius) {
-            const std::uint32_t i = first[k], j = second[k];
-            const bool shared_i = owner[i] == kShared, shared_j = owner[j] == kShared;
-            if (shared_i || shared_j) [[unlikely]]
-              shared_force_[shared_slot[k]] =
-                  PairForce{f.fx_dyn, f.fy_dyn, f.torque_i_dyn_cm, f.torque_j_dyn_cm};
-            addToParticles(i, j, f, !shared_i, !shared_j);
-            if (mayExceed(f, min_radius, worst)) [[unlikely]]
-              worst = std::max(worst, f.overlap_cm / min_radius);
-          });
+          sumBlock(b, slot, worst_here,
+                   [&](TouchingChunk& c, std::size_t count, double& normal, double& shear) {
+                     for (std::size_t t = 0; t < count; ++t) {
+                       normal += c.normal_power_erg_per_s()[t];
+                       shear += c.shear_power_erg_per_s()[t];
+                       const std::uint32_t i = c.i()[t], j = c.j()[t];
+                       const double f_x = c.fx_dyn()[t], f_y = c.fy_dyn()[t];
+                       const double torque_i = c.torque_i_dyn_cm()[t],
+                                    torque_j = c.torque_j_dyn_cm()[t];
+                       const bool shared_i = owner[i] == kShared, shared_j = owner[j] == kShared;
+                       if (shared_i || shared_j) [[unlikely]]
+                         shared_force_[shared_slot[c.pair()[t]]] =
+                             PairForce{f_x, f_y, torque_i, torque_j};
+                       if (!shared_i) {
+                         fx_[i] += f_x;
+                         fy_[i] += f_y;
+                         torque_[i] += torque_i;
+                       }
+                       if (!shared_j) {
+                         fx_[j] -= f_x;
+                         fy_[j] -= f_y;
+                         torque_[j] += torque_j;
+                       }
+                     }
+                   });
 
       // Gather of the shared particles, in ascending pair order.
       const std::uint32_t* offset = shared_offset_.data();
@@ -452,25 +429,12 @@ void Simulation::computeForces() {
         torque_[p] = t;
       }
     }
-    if (worst > options_.max_overlap_ratio) {
-      // The first pair at the worst overlap, as one thread finds it.
-      std::size_t k = pairs;
-      for (std::size_t lo = 0; lo < pairs && k == pairs; lo += kPairBlock) {
-        const std::size_t touching = selectTouching(lo, std::min(pairs, lo + kPairBlock), 0);
-        for (std::size_t t = 0; t < touching; ++t) {
-          double min_radius;
-          const ContactForce f =
-              evaluate(touch_pair_[t], touch_dx_[t], touch_dy_[t], touch_d2_[t], min_radius);
-          if (f.overlap_cm / min_radius == worst) {
-            k = touch_pair_[t];
-            break;
-          }
-        }
-      }
-      worst_pair_ = static_cast<std::uint32_t>(k);
-    }
+    // Each slot has the first pair at its largest ratio, so the first at the
+    // largest of all is the one-thread answer.
+    for (const WorstOverlap& w : worst_of_slot_) worst.add(w);
   }
-  max_overlap_ratio_ = worst;
+  worst_pair_ = worst.pair;
+  max_overlap_ratio_ = worst.ratio;
 
   // Audit powers. The walls move only vertically, all with the box
   // velocity: their work on the grains is −v_box Σ F_y(wall).

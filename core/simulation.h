@@ -18,6 +18,7 @@
 #include "core/gear.h"
 #include "core/memory_order.h"
 #include "core/neighbor.h"
+#include "core/pair_kernel.h"
 #include "core/system.h"
 
 namespace shakebox {
@@ -203,10 +204,10 @@ class Simulation {
   std::vector<double> block_normal_, block_shear_;  // dissipation per block of pairs
   std::vector<double> pair_m_eff_;                  // m_i m_j / (m_i + m_j) of each listed pair, g
   std::vector<NeighborList::Largest> leaders_;      // displacements per range (threads)
-  // Per thread, one block's touching pairs and their separations r_i − r_j
-  // (cm) and squared distances (cm²), which the contact law then reuses.
-  std::vector<std::uint32_t> touch_pair_;
-  std::vector<double> touch_dx_, touch_dy_, touch_d2_;
+  // Per thread, a chunk of one block's touching pairs: their separations
+  // (which the contact law reuses), then their forces.
+  std::vector<TouchingChunk> touching_;
+  std::vector<WorstOverlap> worst_of_slot_;
   NeighborList neighbors_;
   double current_offset_cm_ = 0.0;  // box offset of the state in px_/py_
   double max_overlap_ratio_ = 0.0;

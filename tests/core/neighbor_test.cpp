@@ -2,6 +2,8 @@
 // brute-force O(N²) search finds within R_i + R_j + skin.
 #include "core/neighbor.h"
 
+#include "core/cpu.h"
+
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -116,7 +118,7 @@ TEST(Neighbor, RebuildsWhenTheTwoLargestDisplacementsReachTheSkin) {
 // positions (after which both keep the largest as the second largest too:
 // a rebuild comes sooner, never later).
 TEST(Neighbor, DisplacementsAreTheSameWithAndWithoutAvx2) {
-  if (!NeighborList::haveAvx2()) GTEST_SKIP() << "this CPU has no AVX2";
+  if (!cpuHasAvx2()) GTEST_SKIP() << "this CPU has no AVX2";
   Cloud c = makeCloud(11, 300, 4.0);
   NeighborList list;
   list.configure(c.r, c.fixed, 0.2);
