@@ -6,10 +6,13 @@
 
 #include "core/config.h"
 #include "core/contact.h"
+#include "core/cpu.h"
 #include "core/fpu.h"
 #include "core/gear.h"
 #include "core/neighbor.h"
 #include "core/packing.h"
+#include "core/pair_kernel.h"
+#include "core/rng.h"
 #include "core/run.h"
 #include "core/simulation.h"
 
@@ -48,6 +51,69 @@ void BM_PairKernel(benchmark::State& state) {
       benchmark::Counter(double(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_PairKernel);
+
+// The paper packing's pair list (skin 0.8 cm) with the engine's pair
+// inputs and random velocities and spins, for the chunked pair loop.
+struct PairScene {
+  std::vector<double> vx, vy, spin, m_eff;
+  NeighborList list;
+  PairKernelInput input;
+  TouchingChunk chunk;
+  std::size_t touching = 0;
+  explicit PairScene(bool avx2) {
+    const System& s = paperPacking();
+    std::vector<std::uint8_t> fixed(s.size(), 0);
+    for (std::size_t p = s.dynamic; p < s.size(); ++p) fixed[p] = 1;
+    list.configure(s.radius_cm, fixed, 0.8);
+    list.build(s.x_cm.data(), s.y_cm.data());
+    Rng rng(1);
+    for (std::size_t p = 0; p < s.size(); ++p) {
+      vx.push_back(rng.uniform(-20.0, 20.0));
+      vy.push_back(rng.uniform(-20.0, 20.0));
+      spin.push_back(rng.uniform(-40.0, 40.0));
+    }
+    for (std::size_t k = 0; k < list.pairCount(); ++k)
+      m_eff.push_back(1.0 /
+                      (s.inv_mass_per_g[list.first()[k]] + s.inv_mass_per_g[list.second()[k]]));
+    input = {s.x_cm.data(), s.y_cm.data(),      vx.data(),   vy.data(),
+             spin.data(),   s.radius_cm.data(), m_eff.data()};
+    chunk = TouchingChunk(list.pairCount());
+    touching = select(avx2);
+  }
+  std::size_t select(bool avx2) {
+    return selectTouching(input, list.first().data(), list.second().data(), 0, list.pairCount(),
+                          chunk, avx2);
+  }
+};
+
+// Arg 0: portable, 1: AVX2. Counters per listed pair.
+void BM_SelectTouching(benchmark::State& state) {
+  const bool avx2 = state.range(0) != 0;
+  if (avx2 && !cpuHasAvx2()) return state.SkipWithError("no AVX2");
+  PairScene scene(avx2);
+  for (auto _ : state) benchmark::DoNotOptimize(scene.select(avx2));
+  state.counters["pairs_per_s"] = benchmark::Counter(
+      double(state.iterations() * scene.list.pairCount()), benchmark::Counter::kIsRate);
+  state.counters["touching"] = double(scene.touching);
+}
+BENCHMARK(BM_SelectTouching)->Arg(0)->Arg(1);
+
+// Arg 0: portable, 1: AVX2. Counters per touching pair.
+void BM_TouchingForces(benchmark::State& state) {
+  const bool avx2 = state.range(0) != 0;
+  if (avx2 && !cpuHasAvx2()) return state.SkipWithError("no AVX2");
+  PairScene scene(avx2);
+  const ContactLaw law;
+  for (auto _ : state) {
+    WorstOverlap worst;
+    touchingForces(law, scene.input, scene.chunk, scene.touching, worst, avx2);
+    benchmark::DoNotOptimize(worst);
+    benchmark::DoNotOptimize(scene.chunk.fx_dyn());
+  }
+  state.counters["pairs_per_s"] =
+      benchmark::Counter(double(state.iterations() * scene.touching), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_TouchingForces)->Arg(0)->Arg(1);
 
 void BM_NeighborRebuild(benchmark::State& state) {
   const System& s = paperPacking();
