@@ -285,11 +285,10 @@ void Simulation::computeForces() {
   const ContactLaw law = options_.law;
   WorstOverlap worst;
   // Most listed pairs are within the skin but not touching. The touching
-  // pairs of a block are picked out first, without a branch (a mispredicted
-  // one per pair cost more than the test), with the separations the contact
-  // law needs, into the chunk of `slot` (one per thread); the law then runs
-  // over the whole chunk (touchingForces), and the forces are added in pair
-  // order.
+  // pairs of a block are picked out first, chunk by chunk, without a branch
+  // (selectTouching, into the chunk of `slot`, one per thread); the law then
+  // runs over the whole chunk (touchingForces), and the forces are added in
+  // pair order.
   const double* x = px_.data();
   const double* y = py_.data();
   const PairKernelInput in{x, y, pvx_.data(), pvy_.data(), pw_.data(), radius, m_eff_of_pair};
