@@ -183,12 +183,17 @@ void NeighborList::build(const double* x, const double* y, double frame_dy, int 
   for (std::uint32_t p : ordinary_) cell_items_[fill_[cell_of_[p]]++] = p;
   findLargePairs(x, y, xmin, ymin, cell, nx, ny);
 
-  // Each particle's pairs with higher ids: the ordinary ones from the 3x3
-  // block of cells around it (the cells of a row are consecutive in the
-  // grid, so each row of the block is one run of cell_items_), the large
-  // ones merged in from their sorted list, the run then sorted by id. Threads
-  // take contiguous ranges of ids and their pairs are joined in range order:
-  // the list is the one a single thread makes.
+  if (threads <= 1) {
+    buildHalfStencil(x, y, nx, ny);
+    return;
+  }
+  // With threads, each particle's pairs with higher ids: the ordinary ones
+  // from the 3x3 block of cells around it (the cells of a row are
+  // consecutive in the grid, so each row of the block is one run of
+  // cell_items_), the large ones merged in from their sorted list, the run
+  // then sorted by id. Threads take contiguous ranges of ids and their pairs
+  // are joined in range order: the canonical list, the one buildHalfStencil
+  // makes on one thread (tests).
   const int chunks = std::max(1, threads);
   if (chunk_first_.size() < static_cast<std::size_t>(chunks)) {
     chunk_first_.resize(chunks);
@@ -277,6 +282,89 @@ void NeighborList::build(const double* x, const double* y, double frame_dy, int 
                 first_.begin() + static_cast<std::ptrdiff_t>(chunk_count_[chunk]));
       std::copy(chunk_second_[chunk].begin(), chunk_second_[chunk].end(),
                 second_.begin() + static_cast<std::ptrdiff_t>(chunk_count_[chunk]));
+    }
+  }
+}
+
+void NeighborList::buildHalfStencil(const double* x, const double* y, std::size_t nx,
+                                    std::size_t ny) {
+  // Every particle against the later ones of its own cell, all of the cell
+  // to its right and the three cells above: each two neighbouring cells are
+  // met once, half the candidates of the 3x3 block that build() with threads
+  // scans for every particle (where half of them fail j > i). The test is
+  // the same to the bit with the roles of the two swapped (R_p + R_q is
+  // R_q + R_p, and (x_p − x_q)² is (x_q − x_p)²), and, as there, candidates
+  // are written whether kept or not.
+  const std::size_t n = radius_.size();
+  const double skin = skin_cm_;
+  std::size_t m = 0;
+  if (met_low_.size() < 1024) {
+    met_low_.resize(1024);
+    met_high_.resize(1024);
+  }
+  auto reserve = [&](std::size_t more) {
+    if (m + more > met_low_.size()) {
+      met_low_.resize(2 * (m + more));
+      met_high_.resize(met_low_.size());
+    }
+  };
+  for (std::size_t cy = 0; cy < ny; ++cy)
+    for (std::size_t cx = 0; cx < nx; ++cx) {
+      const std::size_t c = cy * nx + cx;
+      // The own cell's later items and the cell to the right are one run of
+      // cell_items_; the three cells above another.
+      const std::uint32_t same_row_end = cell_start_[cx + 1 < nx ? c + 2 : c + 1];
+      const bool above = cy + 1 < ny;
+      const std::size_t up = (cy + 1) * nx;
+      const std::uint32_t above_begin = above ? cell_start_[up + (cx > 0 ? cx - 1 : 0)] : 0;
+      const std::uint32_t above_end = above ? cell_start_[up + std::min(cx + 1, nx - 1) + 1] : 0;
+      for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
+        const std::uint32_t p = cell_items_[k];
+        const double xp = x[p], yp = y[p], rp = radius_[p];
+        const bool fixed_p = fixed_[p] != 0;
+        auto scan = [&](std::uint32_t begin, std::uint32_t end) {
+          reserve(end - begin);
+          std::uint32_t* low = met_low_.data();
+          std::uint32_t* high = met_high_.data();
+          for (std::uint32_t e = begin; e < end; ++e) {
+            const std::uint32_t q = cell_items_[e];
+            const double reach = rp + radius_[q] + skin;
+            const double dx = xp - x[q], dy = yp - y[q];
+            const unsigned keep = static_cast<unsigned>(!(fixed_p && fixed_[q] != 0)) &
+                                  static_cast<unsigned>(!(dx * dx + dy * dy >= reach * reach));
+            low[m] = std::min(p, q);
+            high[m] = std::max(p, q);
+            m += keep;
+          }
+        };
+        scan(k + 1, same_row_end);
+        scan(above_begin, above_end);
+      }
+    }
+  reserve(large_pairs_.size());
+  for (const auto& [i, j] : large_pairs_) {
+    met_low_[m] = i;
+    met_high_[m] = j;
+    ++m;
+  }
+  // Canonical order: a counting sort on the first id, then each particle's
+  // handful of partners by insertion.
+  run_start_.assign(n + 1, 0);
+  for (std::size_t e = 0; e < m; ++e) ++run_start_[met_low_[e] + 1];
+  for (std::size_t i = 0; i < n; ++i) run_start_[i + 1] += run_start_[i];
+  first_.resize(m);
+  second_.resize(m);
+  fill_.assign(run_start_.begin(), run_start_.end() - 1);
+  for (std::size_t e = 0; e < m; ++e) second_[fill_[met_low_[e]]++] = met_high_[e];
+  std::uint32_t* ps = second_.data();
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const std::uint32_t run = run_start_[i], end = run_start_[i + 1];
+    for (std::uint32_t a = run; a < end; ++a) first_[a] = i;
+    for (std::uint32_t a = run + 1; a < end; ++a) {
+      const std::uint32_t j = ps[a];
+      std::uint32_t b = a;
+      for (; b > run && ps[b - 1] > j; --b) ps[b] = ps[b - 1];
+      ps[b] = j;
     }
   }
 }

@@ -91,6 +91,9 @@ class NeighborList {
   // as (min, max) id, sorted.
   void findLargePairs(const double* x, const double* y, double xmin, double ymin, double cell,
                       std::size_t nx, std::size_t ny);
+  // The ordinary pairs and the large ones in canonical order, one thread:
+  // each two neighbouring cells are met once (build()).
+  void buildHalfStencil(const double* x, const double* y, std::size_t nx, std::size_t ny);
   std::vector<double> radius_;
   std::vector<std::uint8_t> fixed_, large_flag_;
   std::vector<std::uint32_t> ordinary_, large_;
@@ -101,6 +104,7 @@ class NeighborList {
   std::vector<std::pair<std::uint32_t, std::uint32_t>> large_pairs_;
   std::vector<std::vector<std::uint32_t>> chunk_first_, chunk_second_;  // per thread
   std::vector<std::size_t> chunk_count_;  // pairs per thread, then where each run starts
+  std::vector<std::uint32_t> met_low_, met_high_, run_start_;  // of buildHalfStencil
   std::size_t builds_ = 0;
 };
 
