@@ -48,6 +48,20 @@ void NeighborList::configure(const std::vector<double>& radius_cm,
 }
 
 namespace {
+// 1 where the pair-list build keeps the candidate pair (a, b): not both walls
+// and closer than R_a + R_b + skin, spelled so that a NaN distance is kept
+// as in the large particles' test; 0 otherwise. The same bits with a and b
+// swapped (R_a + R_b = R_b + R_a, (x_a − x_b)² = (x_b − x_a)²). The tests
+// are combined bitwise, not with && (which GCC turned into branches that
+// mispredict: the build's j > i is a coin toss).
+inline unsigned listable(double xa, double ya, double ra, bool fixed_a, double xb, double yb,
+                         double rb, bool fixed_b, double skin) {
+  const double reach = ra + rb + skin;
+  const double dx = xa - xb, dy = ya - yb;
+  return static_cast<unsigned>(!(fixed_a && fixed_b)) &
+         static_cast<unsigned>(!(dx * dx + dy * dy >= reach * reach));
+}
+
 // The four leaders of largestDisplacements as one AVX2 register each, lane l
 // taking elements p + l as the portable loop does; max_pd(v, m) and
 // min_pd(v, m) are exactly std::max(m, v) and std::min(m, v), NaN included.
@@ -239,14 +253,9 @@ void NeighborList::build(const double* x, const double* y, double frame_dy, int 
           std::uint32_t* ps = out_second.data();
           for (std::uint32_t k = begin; k < end; ++k) {
             const std::uint32_t j = cell_items_[k];
-            // Spelled so that NaN compares as in the large particles' test.
-            const double reach = ri + radius_[j] + skin;
-            const double dx = xi - x[j], dy = yi - y[j];
-            // The three tests combined bitwise, not with && (which GCC
-            // turned into branches that mispredict: j > i is a coin toss).
-            const unsigned keep = static_cast<unsigned>(j > i) &
-                                  static_cast<unsigned>(!(fixed_i && fixed_[j] != 0)) &
-                                  static_cast<unsigned>(!(dx * dx + dy * dy >= reach * reach));
+            const unsigned keep =
+                static_cast<unsigned>(j > i) &
+                listable(xi, yi, ri, fixed_i, x[j], y[j], radius_[j], fixed_[j] != 0, skin);
             pf[m] = i;
             ps[m] = j;
             m += keep;
@@ -291,10 +300,9 @@ void NeighborList::buildHalfStencil(const double* x, const double* y, std::size_
   // Every particle against the later ones of its own cell, all of the cell
   // to its right and the three cells above: each two neighbouring cells are
   // met once, half the candidates of the 3x3 block that build() with threads
-  // scans for every particle (where half of them fail j > i). The test is
-  // the same to the bit with the roles of the two swapped (R_p + R_q is
-  // R_q + R_p, and (x_p − x_q)² is (x_q − x_p)²), and, as there, candidates
-  // are written whether kept or not.
+  // scans for every particle (where half of them fail j > i). listable() is
+  // the same to the bit with the roles of the two swapped, and, as there,
+  // candidates are written whether kept or not.
   const std::size_t n = radius_.size();
   const double skin = skin_cm_;
   std::size_t m = 0;
@@ -328,10 +336,8 @@ void NeighborList::buildHalfStencil(const double* x, const double* y, std::size_
           std::uint32_t* high = met_high_.data();
           for (std::uint32_t e = begin; e < end; ++e) {
             const std::uint32_t q = cell_items_[e];
-            const double reach = rp + radius_[q] + skin;
-            const double dx = xp - x[q], dy = yp - y[q];
-            const unsigned keep = static_cast<unsigned>(!(fixed_p && fixed_[q] != 0)) &
-                                  static_cast<unsigned>(!(dx * dx + dy * dy >= reach * reach));
+            const unsigned keep =
+                listable(xp, yp, rp, fixed_p, x[q], y[q], radius_[q], fixed_[q] != 0, skin);
             low[m] = std::min(p, q);
             high[m] = std::max(p, q);
             m += keep;
