@@ -30,13 +30,10 @@ struct ContactForce {
   double normal_velocity_cm_per_s = 0.0;  // v_n = (v_i − v_j)·n, > 0 separating
 };
 
-// Force between i and j (contactForce below) when the caller has their
-// separation already: dx, dy = r_i − r_j and d2 = dx² + dy², in cm and cm² (the
-// pair loop computes them to tell touching pairs apart first); the positions
-// in i and j are not read.
-//
-// contactForceTouching is the same for a pair already known to touch
-// (d2 < (R_i + R_j)²; the pair loop has tested it), without testing again.
+// Force between i and j (contactForce below) for a pair already known to
+// touch, d2 < (R_i + R_j)² (the pair loop has tested it), given their
+// separation: dx, dy = r_i − r_j and d2 = dx² + dy², in cm and cm²; the
+// positions in i and j are not read.
 inline ContactForce contactForceTouching(const ContactLaw& law, const ContactBody& i,
                                          const ContactBody& j, double m_eff_g, double dx, double dy,
                                          double d2) {
@@ -79,22 +76,16 @@ inline ContactForce contactForceTouching(const ContactLaw& law, const ContactBod
   return f;
 }
 
-// Zeros for a pair apart.
-inline ContactForce contactForceAt(const ContactLaw& law, const ContactBody& i,
-                                   const ContactBody& j, double m_eff_g, double dx, double dy,
-                                   double d2) {
-  const double reach = i.radius_cm + j.radius_cm;
-  if (d2 >= reach * reach) return ContactForce{};
-  return contactForceTouching(law, i, j, m_eff_g, dx, dy, d2);
-}
-
 // Force between i and j; m_eff_g = m_i m_j / (m_i + m_j) (a wall of infinite
 // mass gives m_i). Returns zeros when the disks do not touch.
 inline ContactForce contactForce(const ContactLaw& law, const ContactBody& i, const ContactBody& j,
                                  double m_eff_g) {
   const double dx = i.x_cm - j.x_cm;
   const double dy = i.y_cm - j.y_cm;
-  return contactForceAt(law, i, j, m_eff_g, dx, dy, dx * dx + dy * dy);
+  const double d2 = dx * dx + dy * dy;
+  const double reach = i.radius_cm + j.radius_cm;
+  if (d2 >= reach * reach) return ContactForce{};
+  return contactForceTouching(law, i, j, m_eff_g, dx, dy, d2);
 }
 
 // Power the contact takes out of the pair's mechanical energy (elastic energy

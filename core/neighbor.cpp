@@ -62,6 +62,17 @@ inline unsigned listable(double xa, double ya, double ra, bool fixed_a, double x
          static_cast<unsigned>(!(dx * dx + dy * dy >= reach * reach));
 }
 
+// Sorts one particle's partners second[begin, end) by id: a handful, by
+// insertion.
+inline void sortPartners(std::uint32_t* second, std::uint32_t begin, std::uint32_t end) {
+  for (std::uint32_t a = begin + 1; a < end; ++a) {
+    const std::uint32_t j = second[a];
+    std::uint32_t b = a;
+    for (; b > begin && second[b - 1] > j; --b) second[b] = second[b - 1];
+    second[b] = j;
+  }
+}
+
 // The four leaders of largestDisplacements as one AVX2 register each, lane l
 // taking elements p + l as the portable loop does; max_pd(v, m) and
 // min_pd(v, m) are exactly std::max(m, v) and std::min(m, v), NaN included.
@@ -268,14 +279,8 @@ void NeighborList::build(const double* x, const double* y, double frame_dy, int 
         out_second[m] = large->second;
         ++m;
       }
-      // A run is a handful of ids: insertion sort.
-      std::uint32_t* ps = out_second.data();
-      for (std::size_t a = run + 1; a < m; ++a) {
-        const std::uint32_t j = ps[a];
-        std::size_t b = a;
-        for (; b > run && ps[b - 1] > j; --b) ps[b] = ps[b - 1];
-        ps[b] = j;
-      }
+      sortPartners(out_second.data(), static_cast<std::uint32_t>(run),
+                   static_cast<std::uint32_t>(m));
     }
     out_first.resize(m);
     out_second.resize(m);
@@ -306,10 +311,6 @@ void NeighborList::buildHalfStencil(const double* x, const double* y, std::size_
   const std::size_t n = radius_.size();
   const double skin = skin_cm_;
   std::size_t m = 0;
-  if (met_low_.size() < 1024) {
-    met_low_.resize(1024);
-    met_high_.resize(1024);
-  }
   auto reserve = [&](std::size_t more) {
     if (m + more > met_low_.size()) {
       met_low_.resize(2 * (m + more));
@@ -354,7 +355,7 @@ void NeighborList::buildHalfStencil(const double* x, const double* y, std::size_
     ++m;
   }
   // Canonical order: a counting sort on the first id, then each particle's
-  // handful of partners by insertion.
+  // partners.
   run_start_.assign(n + 1, 0);
   for (std::size_t e = 0; e < m; ++e) ++run_start_[met_low_[e] + 1];
   for (std::size_t i = 0; i < n; ++i) run_start_[i + 1] += run_start_[i];
@@ -362,16 +363,10 @@ void NeighborList::buildHalfStencil(const double* x, const double* y, std::size_
   second_.resize(m);
   fill_.assign(run_start_.begin(), run_start_.end() - 1);
   for (std::size_t e = 0; e < m; ++e) second_[fill_[met_low_[e]]++] = met_high_[e];
-  std::uint32_t* ps = second_.data();
   for (std::uint32_t i = 0; i < n; ++i) {
     const std::uint32_t run = run_start_[i], end = run_start_[i + 1];
     for (std::uint32_t a = run; a < end; ++a) first_[a] = i;
-    for (std::uint32_t a = run + 1; a < end; ++a) {
-      const std::uint32_t j = ps[a];
-      std::uint32_t b = a;
-      for (; b > run && ps[b - 1] > j; --b) ps[b] = ps[b - 1];
-      ps[b] = j;
-    }
+    sortPartners(second_.data(), run, end);
   }
 }
 

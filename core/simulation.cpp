@@ -1,6 +1,5 @@
 #include "core/simulation.h"
 
-#include "core/cpu.h"
 #include "core/fpu.h"
 
 #include <omp.h>
@@ -292,7 +291,6 @@ void Simulation::computeForces() {
   const double* x = px_.data();
   const double* y = py_.data();
   const PairKernelInput in{x, y, pvx_.data(), pvy_.data(), pw_.data(), radius, m_eff_of_pair};
-  const bool avx2 = cpuHasAvx2();
 
   // Block b's touching pairs in pair order, chunk by chunk handed to
   // add(c, count, normal, shear) with their forces, which adds them and their
@@ -302,9 +300,9 @@ void Simulation::computeForces() {
     TouchingChunk& c = touching_[slot];
     double normal = 0.0, shear = 0.0;
     for (std::size_t lo = block_start[b]; lo < block_start[b + 1]; lo += kPairBlock) {
-      const std::size_t touching = selectTouching(
-          in, first, second, lo, std::min(block_start[b + 1], lo + kPairBlock), c, avx2);
-      touchingForces(law, in, c, touching, met, avx2);
+      const std::size_t touching =
+          selectTouching(in, first, second, lo, std::min(block_start[b + 1], lo + kPairBlock), c);
+      touchingForces(law, in, c, touching, met);
       add(c, touching, normal, shear);
     }
     block_normal_[b] = normal;
