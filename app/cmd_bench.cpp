@@ -1,5 +1,6 @@
 // shakebox bench [--threads N] [--json] [--steps S] [--from settled.h5] [--grains N]
-//                [--order settled|rows|shuffled] [--scaling [--sizes N,N,...]]
+//                [--steps-in-flight N] [--order settled|rows|shuffled] [--scaling [--sizes
+//                N,N,...]]
 // Whole-step throughput on the paper scenario: 950 grains, walls, intruder
 // R1 = 4 cm, f = 2.8 Hz, Δt = 5e-5 s, from a settled packing. With --grains
 // the settled box is repeated side by side (same layer height, width grown)
@@ -40,8 +41,9 @@ struct BenchArgs {
   long steps = 0;  // 0: about 2.4e8 particle-steps, at least 100 steps
   std::string from_path;
   double settle_s = 5.0;
-  long grains = 0;       // 0: the paper box itself
-  double skin_cm = 0.0;  // 0: the engine's default
+  long grains = 0;          // 0: the paper box itself
+  double skin_cm = 0.0;     // 0: the engine's default
+  int steps_in_flight = 0;  // 0: the engine's default
   bool scaling = false;
   std::vector<long> sizes{950, 10000, 100000, 1000000};
   std::string order = "settled";
@@ -78,6 +80,8 @@ Measured measureInChild(const BenchArgs& args, long grains, int threads) {
   if (grains != 950) command += " --grains " + std::to_string(grains);
   if (args.steps > 0) command += " --steps " + std::to_string(args.steps);
   if (args.skin_cm > 0.0) command += " --skin-cm " + formatSkin(args.skin_cm);
+  if (args.steps_in_flight > 0)
+    command += " --steps-in-flight " + std::to_string(args.steps_in_flight);
   if (!args.from_path.empty()) command += " --from " + shellQuoted(args.from_path);
   command += " --order " + args.order;
   FILE* child = popen(command.c_str(), "r");
@@ -277,6 +281,7 @@ void execute(const BenchArgs& args) {
   renumber(system, args.order);
   SimulationOptions options = simulationOptions(c, args.threads);
   if (args.skin_cm > 0.0) options.skin_cm = args.skin_cm;
+  if (args.steps_in_flight > 0) options.steps_in_flight = args.steps_in_flight;
   Simulation sim(system, options);
   sim.restartClock(driveSpec(c));
   const double particles = static_cast<double>(sim.size());
@@ -285,6 +290,7 @@ void execute(const BenchArgs& args) {
   sim.advance(warm_up);  // caches, pair list capacity
   const double memory_after = residentBytes();
   const std::size_t builds_before = sim.neighbors().builds();
+  const Simulation::WindowStats windows_before = sim.windowStats();
   const auto start = std::chrono::steady_clock::now();
   sim.advance(steps);
   const double seconds =
@@ -293,16 +299,23 @@ void execute(const BenchArgs& args) {
   const double particle_steps_per_s = steps_per_s * particles;
   const double bytes_per_particle = (memory_after - memory_before) / particles;
   const std::size_t builds = sim.neighbors().builds() - builds_before;
+  const std::int64_t windowed = sim.windowStats().steps - windows_before.steps,
+                     windows = sim.windowStats().windows - windows_before.windows,
+                     taken_again = sim.windowStats().taken_again - windows_before.taken_again;
   if (args.json) {
     std::printf(
         "{\"particle_steps_per_s\": %.6g, \"steps_per_s\": %.6g, \"particles\": %zu, "
         "\"dynamic\": %zu, \"copies\": %d, \"threads\": %d, \"steps\": %ld, \"seconds\": %.6g, "
         "\"neighbor_builds\": %zu, \"pairs\": %zu, \"bytes_per_particle\": %.0f, "
-        "\"hardware_threads\": %u, \"order\": \"%s\", \"median_partner_gap\": %ld}\n",
+        "\"hardware_threads\": %u, \"order\": \"%s\", \"median_partner_gap\": %ld, "
+        "\"steps_in_flight\": %d, \"windows\": %lld, \"steps_in_windows\": %lld, "
+        "\"windows_taken_again\": %lld}\n",
         particle_steps_per_s, steps_per_s, sim.size(), system.dynamic, copies, args.threads, steps,
         seconds, builds, sim.neighbors().pairCount(), bytes_per_particle,
         std::thread::hardware_concurrency(), args.order.c_str(),
-        sim.neighbors().medianGap(system.dynamic));
+        sim.neighbors().medianGap(system.dynamic), options.steps_in_flight,
+        static_cast<long long>(windows), static_cast<long long>(windowed),
+        static_cast<long long>(taken_again));
   } else {
     std::printf(
         "paper scenario%s: %zu particles (%zu dynamic, %zu wall), %ld steps on %d thread%s\n",
@@ -314,6 +327,12 @@ void execute(const BenchArgs& args) {
         "per particle; numbered %s, partners %ld places apart in memory at the median)\n",
         particle_steps_per_s, steps_per_s, seconds, builds, bytes_per_particle, args.order.c_str(),
         sim.neighbors().medianGap(system.dynamic));
+    if (windowed > 0)
+      std::printf(
+          "  %lld of the %ld steps in %lld windows of up to %d steps in flight (%lld "
+          "taken again step by step)\n",
+          static_cast<long long>(windowed), steps, static_cast<long long>(windows),
+          options.steps_in_flight, static_cast<long long>(taken_again));
   }
 }
 
@@ -338,6 +357,13 @@ void addBenchCommand(CLI::App& app) {
                   "Pair-list skin for the timed steps, cm (default: the engine's, " +
                       formatSkin(SimulationOptions{}.skin_cm) + " cm; results do not depend on it)")
       ->check(CLI::Range(0.01, 10.0));
+  cmd->add_option("--steps-in-flight", args->steps_in_flight,
+                  "Steps one thread takes at a time in one sweep over memory, from " +
+                      std::to_string(SimulationOptions{}.steps_in_flight_from_grains) +
+                      " grains on (default: the engine's, " +
+                      std::to_string(SimulationOptions{}.steps_in_flight) +
+                      "; 1: one at a time; results do not depend on it)")
+      ->check(CLI::Range(1, 16));
   cmd->add_option("--order", args->order,
                   "Numbering of the grains handed to the engine: settled (as placed, box by box), "
                   "rows (rows across the whole width), shuffled (random: where a long shaken run's "

@@ -12,6 +12,7 @@ add_library(shakebox_core STATIC
   pair_kernel.cpp
   cpu.cpp
   simulation.cpp
+  simulation_pipeline.cpp
 )
 add_library(shakebox::core ALIAS shakebox_core)
 target_include_directories(shakebox_core PUBLIC ${PROJECT_SOURCE_DIR})

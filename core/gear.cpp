@@ -38,21 +38,22 @@ void correct(double* __restrict r0, double* __restrict r1, double* __restrict r2
 
 // The corrector of one step from the forces, then the predictor of the next,
 // in one pass over memory, with the arithmetic of correct() and predict().
-// `rate` holds the predicted rate (for the drag) and receives the next one.
+// `next_rate` receives the next step's predicted rate.
 template <bool kValue, bool kDrag, bool kCorrected>
 [[gnu::always_inline]] inline void correctThenPredict(
     double* __restrict r0, double* __restrict r1, double* __restrict r2, double* __restrict r3,
     double* __restrict r4, double* __restrict r5, const double* __restrict force,
     const double* __restrict inv_mass, double g, double drag, double half_dt2, const double* c,
-    double inv_dt, double* __restrict rate, double* __restrict corrected_value,
+    double inv_dt, double* __restrict next_rate, double* __restrict corrected_value,
     double* __restrict corrected_rate, double* __restrict predicted_value, std::size_t n) {
   const double c0 = c[0], c1 = c[1], c2 = c[2], c3 = c[3], c4 = c[4], c5 = c[5];
   for (std::size_t i = 0; i < n; ++i) {
-    // Without drag (every measured run) the predicted rate is not read: for a
-    // finite rate drag·rate = ±0 changes no acceleration (the force sum is
-    // never −0, so neither is the acceleration).
+    // Without drag (every measured run) the predicted rate is not needed: for
+    // a finite rate drag·rate = ±0 changes no acceleration (the force sum is
+    // never −0, so neither is the acceleration). The rate is the one the
+    // force evaluation read: r_1·(1/Δt), as the last pass wrote it.
     double a = force[i] * inv_mass[i] - g;
-    if constexpr (kDrag) a -= drag * rate[i];
+    if constexpr (kDrag) a -= drag * (r1[i] * inv_dt);
     const double delta = half_dt2 * a - r2[i];
     const double x0 = r0[i] + c0 * delta, x1 = r1[i] + c1 * delta, x2 = r2[i] + c2 * delta,
                  x3 = r3[i] + c3 * delta, x4 = r4[i] + c4 * delta, x5 = r5[i] + c5 * delta;
@@ -69,7 +70,7 @@ template <bool kValue, bool kDrag, bool kCorrected>
     r4[i] = x4 + 5.0 * x5;
     r5[i] = x5;
     if constexpr (kValue) predicted_value[i] = p0;
-    rate[i] = p1 * inv_dt;
+    next_rate[i] = p1 * inv_dt;
   }
 }
 
@@ -81,7 +82,7 @@ struct PassArgs {
   double g, drag, half_dt2;
   const double* c;
   double inv_dt;
-  double* rate;
+  double* next_rate;
   double* corrected_value;
   double* corrected_rate;
   double* predicted_value;
@@ -95,7 +96,7 @@ template <bool kValue, bool kDrag, bool kCorrected>
 [[gnu::always_inline]] inline void run(const PassArgs& a) {
   correctThenPredict<kValue, kDrag, kCorrected>(
       a.r[0], a.r[1], a.r[2], a.r[3], a.r[4], a.r[5], a.force, a.inv_mass, a.g, a.drag, a.half_dt2,
-      a.c, a.inv_dt, a.rate, a.corrected_value, a.corrected_rate, a.predicted_value, a.n);
+      a.c, a.inv_dt, a.next_rate, a.corrected_value, a.corrected_rate, a.predicted_value, a.n);
 }
 
 // The loop for this combination of outputs and drag. Written out rather than
@@ -165,7 +166,7 @@ void gearCorrectThenPredict(GearState& s, const GearForcing& in, double dt_s,
                    0.5 * dt_s * dt_s,
                    coefficients.c.data(),
                    1.0 / dt_s,
-                   in.rate + begin,
+                   in.next_rate + begin,
                    corrected ? in.corrected_value + begin : nullptr,
                    corrected ? in.corrected_rate + begin : nullptr,
                    value ? in.predicted_value + begin : nullptr,

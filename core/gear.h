@@ -37,15 +37,15 @@ void gearCorrect(GearState& s, const double* acceleration, double dt_s,
 
 // The engine's step in one pass over memory, with the arithmetic of
 // gearCorrect then gearPredict (so the same bytes): corrects with
-// a = force·inv_mass − g − drag·rate, copies the corrected value r_0 and rate
-// r_1/Δt out (unless corrected_value is null: then neither), predicts the next
-// step and copies its value (unless predicted_value is null) and rate out, the
-// rate into `rate`.
+// a = force·inv_mass − g − drag·rate (rate = r_1/Δt as predicted), copies the
+// corrected value r_0 and rate r_1/Δt out (unless corrected_value is null:
+// then neither), predicts the next step and copies its value (unless
+// predicted_value is null) and rate r_1/Δt out.
 struct GearForcing {
   const double* force;
   const double* inv_mass;
   double g = 0.0, drag = 0.0;
-  double* rate;  // in: the predicted rate of this step; out: of the next
+  double* next_rate;
   double* corrected_value;
   double* corrected_rate;
   double* predicted_value;

@@ -11,16 +11,8 @@
 namespace shakebox {
 
 namespace {
-// The dissipation of the pairs is summed per block of pairs whose first
-// particle lies in one range of this many ids, block sums then in block
-// order: the same sums on any thread count and for any skin (pairs apart add
-// nothing), without a serial pass over all pairs.
-constexpr std::size_t kParticleBlock = 512;
 // A block's pairs are screened for touching ones this many at a time.
 constexpr std::size_t kPairBlock = 256;
-// NaN spreads from one particle to all within a few steps: the state is
-// checked every this many steps (and before every frame, by the caller).
-constexpr std::int64_t kCheckEvery = 64;
 // Owner of a particle with threads: a part's number, or one of these.
 constexpr std::uint16_t kShared = 0xFFFF, kNobody = 0xFFFE;
 
@@ -64,7 +56,16 @@ Simulation::Simulation(const System& system, const SimulationOptions& options)
     gy_.r[1][p] = system_.vy_cm_per_s[id] * dt;
     ga_.r[1][p] = system_.omega_rad_per_s[id] * dt;
   }
-  for (auto* v : {&px_, &py_, &pvx_, &pvy_, &pw_, &fx_, &fy_, &torque_}) v->assign(n_, 0.0);
+  const auto buffers = static_cast<std::size_t>(std::clamp(options_.steps_in_flight, 2, 16));
+  pred_.resize(buffers);
+  force_.resize(buffers);
+  block_normal_.resize(buffers);
+  block_shear_.resize(buffers);
+  for (auto* v : {&px_, &pvx_, &pw_}) v->assign(n_, 0.0);
+  for (Predicted& at : pred_)
+    for (auto* v : {&at.y, &at.vy}) v->assign(n_, 0.0);
+  for (Forces& f : force_)
+    for (auto* v : {&f.x, &f.y, &f.torque}) v->assign(n_, 0.0);
   const auto slots = static_cast<std::size_t>(std::max(1, options_.threads));
   touching_.assign(slots, TouchingChunk(kPairBlock));
   block_start_.assign(1, 0);
@@ -82,22 +83,24 @@ Simulation::Simulation(const System& system, const SimulationOptions& options)
   }
   // Start the Gear history from the real accelerations, so that the first
   // steps carry no artificial kick.
+  // The forces go where the last step's are kept (force_[previous(cur_)]).
   const FlushSubnormals flush;
-  loadCurrent(0.0);
-  computeForces();
+  loadCurrent(previous(cur_), 0.0);
+  computeForces(previous(cur_));
   if (check_after_step_) {
     check_after_step_ = false;
     checkState();
   }
+  const Forces& f = force_[previous(cur_)];
   for (std::size_t p = 0; p < dynamic_; ++p) {
-    gx_.r[2][p] = 0.5 * dt * dt * fx_[p] * inv_mass_[p];
-    gy_.r[2][p] = 0.5 * dt * dt * (fy_[p] * inv_mass_[p] - options_.g_cm_per_s2);
-    ga_.r[2][p] = 0.5 * dt * dt * torque_[p] * inv_inertia_[p];
+    gx_.r[2][p] = 0.5 * dt * dt * f.x[p] * inv_mass_[p];
+    gy_.r[2][p] = 0.5 * dt * dt * (f.y[p] * inv_mass_[p] - options_.g_cm_per_s2);
+    ga_.r[2][p] = 0.5 * dt * dt * f.torque[p] * inv_inertia_[p];
   }
   gearPredict(gx_);
   gearPredict(gy_);
   gearPredict(ga_);
-  loadDynamic(0, dynamic_);
+  loadDynamic(cur_, 0, dynamic_);
 }
 
 void Simulation::placeConstants() {
@@ -123,14 +126,15 @@ void Simulation::reorder(const std::vector<std::uint32_t>& order) {
   };
   for (GearState* g : {&gx_, &gy_, &ga_})
     for (auto& values : g->r) move(values);
-  for (auto* v : {&cx_, &cy_, &ca_, &cvx_, &cvy_, &cw_, &fx_, &fy_, &torque_}) move(*v);
+  Forces& last = force_[previous(cur_)];
+  for (auto* v : {&cx_, &cy_, &ca_, &cvx_, &cvy_, &cw_, &last.x, &last.y, &last.torque}) move(*v);
   reorder_ids_.resize(dynamic_);
   for (std::size_t k = 0; k < dynamic_; ++k) reorder_ids_[k] = id_of_place_[order[k]];
   std::copy(reorder_ids_.begin(), reorder_ids_.end(), id_of_place_.begin());
   // configure() drops the pair list; the next force evaluation rebuilds it,
   // which changes nothing but the places (the list's order is canonical).
   placeConstants();
-  loadDynamic(0, dynamic_);
+  loadDynamic(cur_, 0, dynamic_);
 }
 
 void Simulation::restartClock(const DriveSpec& drive) {
@@ -139,6 +143,7 @@ void Simulation::restartClock(const DriveSpec& drive) {
   options_.drive = drive;
   audit_ = {};
   have_last_power_ = false;
+  dynamic_leaders_fresh_ = false;
 }
 
 void Simulation::accumulateAudit() {
@@ -163,8 +168,8 @@ SimulationState Simulation::state() const {
   s.gear_y = gy_.r;
   s.gear_angle = ga_.r;
   s.corrected = {cx_, cy_, ca_, cvx_, cvy_, cw_};
-  s.force_x = fx_;
-  s.force_y = fy_;
+  s.force_x = force_[previous(cur_)].x;
+  s.force_y = force_[previous(cur_)].y;
   s.neighbors = neighbors_.state();
   s.id_of_place = id_of_place_;
   s.audit = audit_;
@@ -210,50 +215,55 @@ void Simulation::restore(const SimulationState& s) {
   cvx_ = s.corrected[3];
   cvy_ = s.corrected[4];
   cw_ = s.corrected[5];
-  fx_ = s.force_x;
-  fy_ = s.force_y;
-  loadDynamic(0, dynamic_);
+  force_[previous(cur_)].x = s.force_x;
+  force_[previous(cur_)].y = s.force_y;
+  loadDynamic(cur_, 0, dynamic_);
   audit_ = s.audit;
   last_power_ = s.last_power;
   have_last_power_ = s.have_last_power;
+  dynamic_leaders_fresh_ = false;
 }
 
-void Simulation::loadCurrent(double t) {
-  loadDynamic(0, dynamic_);
-  loadWalls(t);
+void Simulation::loadCurrent(int buffer, double t) {
+  loadDynamic(buffer, 0, dynamic_);
+  loadWalls(buffer, t);
 }
 
-void Simulation::loadDynamic(std::size_t begin, std::size_t end) {
+void Simulation::loadDynamic(int buffer, std::size_t begin, std::size_t end) {
   const double inv_dt = 1.0 / options_.dt_s;
+  Predicted& at = pred_[buffer];
   for (std::size_t p = begin; p < end; ++p) {
     px_[p] = gx_.r[0][p];
-    py_[p] = gy_.r[0][p];
+    at.y[p] = gy_.r[0][p];
     pvx_[p] = gx_.r[1][p] * inv_dt;
-    pvy_[p] = gy_.r[1][p] * inv_dt;
+    at.vy[p] = gy_.r[1][p] * inv_dt;
     pw_[p] = ga_.r[1][p] * inv_dt;
   }
 }
 
-void Simulation::loadWalls(double t) {
+void Simulation::loadWalls(int buffer, double t) {
   const double offset = drive_.offset_cm(t);
   const double velocity = drive_.velocity_cm_per_s(t);
-  current_offset_cm_ = offset;
+  Predicted& at = pred_[buffer];
+  at.offset_cm = offset;
   for (std::size_t p = dynamic_; p < n_; ++p) {
     px_[p] = system_.x_cm[p];
-    py_[p] = system_.y_cm[p] + offset;
+    at.y[p] = system_.y_cm[p] + offset;
     pvx_[p] = 0.0;
-    pvy_[p] = velocity;
+    at.vy[p] = velocity;
     pw_[p] = 0.0;
   }
 }
 
-void Simulation::computeForces() {
+void Simulation::computeForces(int buffer) {
   const int threads = options_.threads;
+  const Predicted& at = pred_[buffer];
+  Forces& f = force_[buffer];
   bool rebuild = !neighbors_.built();
   if (!rebuild && threads > 1) {
     const double* x = px_.data();
-    const double* y = py_.data();
-    const double dy = current_offset_cm_;
+    const double* y = at.y.data();
+    const double dy = at.offset_cm;
     const std::size_t n = n_;
     constexpr std::size_t kRange = 4096;
     leaders_.resize((n + kRange - 1) / kRange);
@@ -265,88 +275,66 @@ void Simulation::computeForces() {
     for (const auto& l : leaders_) all.add(l);
     rebuild = neighbors_.needsRebuild(all);
   } else if (!rebuild) {
-    rebuild = neighbors_.needsRebuild(px_.data(), py_.data(), current_offset_cm_);
+    rebuild = neighbors_.needsRebuild(px_.data(), at.y.data(), at.offset_cm);
   }
   if (rebuild) {
     // A state gone NaN or a grain gone far must stop the run: the pair search
     // copes with it (the grid is clamped), and the step reports it once its
     // corrected state is there to describe.
-    if (!predictedStateOk()) check_after_step_ = true;
-    neighbors_.build(px_.data(), py_.data(), current_offset_cm_, threads);
+    if (!predictedStateOk(buffer)) check_after_step_ = true;
+    neighbors_.build(px_.data(), at.y.data(), at.offset_cm, threads);
     resizePairArrays();
   }
   const std::size_t blocks = block_start_.size() - 1;
-  const std::size_t* block_start = block_start_.data();
-  const std::uint32_t* first = neighbors_.first().data();
-  const std::uint32_t* second = neighbors_.second().data();
-  const double* radius = radius_.data();
-  const double* m_eff_of_pair = pair_m_eff_.data();
-  const ContactLaw law = options_.law;
   WorstOverlap worst;
-  // Most listed pairs are within the skin but not touching. The touching
-  // pairs of a block are picked out first, chunk by chunk, without a branch
-  // (selectTouching, into the chunk of `slot`, one per thread); the law then
-  // runs over the whole chunk (touchingForces), and the forces are added in
-  // pair order.
-  const double* x = px_.data();
-  const double* y = py_.data();
-  const PairKernelInput in{x, y, pvx_.data(), pvy_.data(), pw_.data(), radius, m_eff_of_pair};
-
-  // Block b's touching pairs in pair order, chunk by chunk handed to
-  // add(c, count, normal, shear) with their forces, which adds them and their
-  // dissipation to the block's (in the same loop, where the two sums' latency
-  // hides behind the rest); met in `met`.
-  auto sumBlock = [&](std::size_t b, std::size_t slot, WorstOverlap& met, auto&& add) {
-    TouchingChunk& c = touching_[slot];
-    double normal = 0.0, shear = 0.0;
-    for (std::size_t lo = block_start[b]; lo < block_start[b + 1]; lo += kPairBlock) {
-      const std::size_t touching =
-          selectTouching(in, first, second, lo, std::min(block_start[b + 1], lo + kPairBlock), c);
-      touchingForces(law, in, c, touching, met);
-      add(c, touching, normal, shear);
-    }
-    block_normal_[b] = normal;
-    block_shear_[b] = shear;
-  };
-
   if (threads <= 1) {
     // One thread: forces go straight to the particles, in ascending pair
     // order, which is exactly the order of the gather below; the bytes are
-    // the same as with any number of threads. A pair apart adds exact zeros,
-    // which change no sum: skipped.
-    std::fill(fx_.begin(), fx_.end(), 0.0);
-    std::fill(fy_.begin(), fy_.end(), 0.0);
-    std::fill(torque_.begin(), torque_.end(), 0.0);
-    double* fx = fx_.data();
-    double* fy = fy_.data();
-    double* torque = torque_.data();
-    for (std::size_t b = 0; b < blocks; ++b)
-      sumBlock(b, 0, worst,
-               [&](TouchingChunk& c, std::size_t count, double& normal, double& shear) {
-                 const std::uint32_t* pi = c.i();
-                 const std::uint32_t* pj = c.j();
-                 const double* f_x = c.fx_dyn();
-                 const double* f_y = c.fy_dyn();
-                 const double* torque_i = c.torque_i_dyn_cm();
-                 const double* torque_j = c.torque_j_dyn_cm();
-                 const double* normal_power = c.normal_power_erg_per_s();
-                 const double* shear_power = c.shear_power_erg_per_s();
-                 double normal_sum = normal, shear_sum = shear;
-                 for (std::size_t t = 0; t < count; ++t) {
-                   normal_sum += normal_power[t];
-                   shear_sum += shear_power[t];
-                   const std::uint32_t i = pi[t], j = pj[t];
-                   fx[i] += f_x[t];
-                   fy[i] += f_y[t];
-                   torque[i] += torque_i[t];
-                   fx[j] -= f_x[t];
-                   fy[j] -= f_y[t];
-                   torque[j] += torque_j[t];
-                 }
-                 normal = normal_sum;
-                 shear = shear_sum;
-               });
+    // the same as with any number of threads. Each particle's sums are
+    // zeroed just before the first block that adds to them, so that they
+    // are still in cache when it does.
+    auto zero = [&](std::size_t begin, std::size_t end) {
+      std::fill(f.x.begin() + begin, f.x.begin() + end, 0.0);
+      std::fill(f.y.begin() + begin, f.y.begin() + end, 0.0);
+      std::fill(f.torque.begin() + begin, f.torque.begin() + end, 0.0);
+    };
+    zero(dynamic_, n_);
+    std::size_t zeroed = 0;
+    for (std::size_t b = 0; b < blocks; ++b) {
+      const std::size_t last_slice = std::min(slice_reach_.size(), (b + 1) * kSlicesPerBlock) - 1;
+      const std::size_t reach = std::max(zeroed, slice_reach_[last_slice]);
+      zero(zeroed, reach);
+      zeroed = reach;
+      double normal = 0.0, shear = 0.0;
+      pairForces(buffer, block_start_[b], block_start_[b + 1], worst, normal, shear);
+      block_normal_[buffer][b] = normal;
+      block_shear_[buffer][b] = shear;
+    }
+    zero(zeroed, dynamic_);
   } else {
+    const std::uint32_t* first = neighbors_.first().data();
+    const std::uint32_t* second = neighbors_.second().data();
+    const PairKernelInput in{px_.data(), at.y.data(),    pvx_.data(),       at.vy.data(),
+                             pw_.data(), radius_.data(), pair_m_eff_.data()};
+    const ContactLaw law = options_.law;
+    double* block_normal = block_normal_[buffer].data();
+    double* block_shear = block_shear_[buffer].data();
+    const std::size_t* block_start = block_start_.data();
+    // Block b's touching pairs in pair order, chunk by chunk handed to
+    // add(c, count, normal, shear) with their forces, which adds them and
+    // their dissipation to the block's; met in `met`.
+    auto sumBlock = [&](std::size_t b, std::size_t slot, WorstOverlap& met, auto&& add) {
+      TouchingChunk& c = touching_[slot];
+      double normal = 0.0, shear = 0.0;
+      for (std::size_t lo = block_start[b]; lo < block_start[b + 1]; lo += kPairBlock) {
+        const std::size_t touching =
+            selectTouching(in, first, second, lo, std::min(block_start[b + 1], lo + kPairBlock), c);
+        touchingForces(law, in, c, touching, met);
+        add(c, touching, normal, shear);
+      }
+      block_normal[b] = normal;
+      block_shear[b] = shear;
+    };
     // Threads: the pairs are cut into `threads` parts of whole blocks. A
     // particle whose pairs all lie in one part is owned by it and gets its
     // forces added straight away, in ascending pair order as above; the few
@@ -364,9 +352,9 @@ void Simulation::computeForces() {
       WorstOverlap& worst_here = worst_of_slot_[slot];
 #pragma omp for schedule(static) nowait
       for (std::size_t p = 0; p < n_; ++p) {
-        fx_[p] = 0.0;
-        fy_[p] = 0.0;
-        torque_[p] = 0.0;
+        f.x[p] = 0.0;
+        f.y[p] = 0.0;
+        f.torque[p] = 0.0;
       }
       // A shared particle's pair that is not touching adds zero.
 #pragma omp for schedule(static)
@@ -390,14 +378,14 @@ void Simulation::computeForces() {
                          shared_force_[shared_slot[c.pair()[t]]] =
                              PairForce{f_x, f_y, torque_i, torque_j};
                        if (!shared_i) {
-                         fx_[i] += f_x;
-                         fy_[i] += f_y;
-                         torque_[i] += torque_i;
+                         f.x[i] += f_x;
+                         f.y[i] += f_y;
+                         f.torque[i] += torque_i;
                        }
                        if (!shared_j) {
-                         fx_[j] -= f_x;
-                         fy_[j] -= f_y;
-                         torque_[j] += torque_j;
+                         f.x[j] -= f_x;
+                         f.y[j] -= f_y;
+                         f.torque[j] += torque_j;
                        }
                      }
                    });
@@ -409,21 +397,21 @@ void Simulation::computeForces() {
       for (std::size_t s = 0; s < shared_.size(); ++s) {
         double fx = 0.0, fy = 0.0, t = 0.0;
         for (std::uint32_t e = offset[s]; e < offset[s + 1]; ++e) {
-          const PairForce& f = shared_force_[incidence[e] >> 1];
+          const PairForce& pf = shared_force_[incidence[e] >> 1];
           if ((incidence[e] & 1u) == 0) {
-            fx += f.fx;
-            fy += f.fy;
-            t += f.torque_i;
+            fx += pf.fx;
+            fy += pf.fy;
+            t += pf.torque_i;
           } else {
-            fx -= f.fx;
-            fy -= f.fy;
-            t += f.torque_j;
+            fx -= pf.fx;
+            fy -= pf.fy;
+            t += pf.torque_j;
           }
         }
         const std::uint32_t p = shared_[s];
-        fx_[p] = fx;
-        fy_[p] = fy;
-        torque_[p] = t;
+        f.x[p] = fx;
+        f.y[p] = fy;
+        f.torque[p] = t;
       }
     }
     // Each slot has the first pair at its largest ratio, so the first at the
@@ -432,16 +420,67 @@ void Simulation::computeForces() {
   }
   worst_pair_ = worst.pair;
   max_overlap_ratio_ = worst.ratio;
+  stepPowers(buffer);
+}
 
-  // Audit powers. The walls move only vertically, all with the box
-  // velocity: their work on the grains is −v_box Σ F_y(wall).
+void Simulation::pairForces(int buffer, std::size_t begin, std::size_t end, WorstOverlap& worst,
+                            double& normal, double& shear) {
+  const Predicted& at = pred_[buffer];
+  Forces& f = force_[buffer];
+  const std::uint32_t* first = neighbors_.first().data();
+  const std::uint32_t* second = neighbors_.second().data();
+  // Most listed pairs are within the skin but not touching. The touching
+  // pairs are picked out first, chunk by chunk, without a branch
+  // (selectTouching); the law then runs over the whole chunk
+  // (touchingForces), and the forces are added in pair order, with the
+  // dissipation sums in the same loop, where their latency hides. A pair
+  // apart adds exact zeros, which change no sum: skipped.
+  const PairKernelInput in{px_.data(), at.y.data(),    pvx_.data(),       at.vy.data(),
+                           pw_.data(), radius_.data(), pair_m_eff_.data()};
+  TouchingChunk& c = touching_[0];
+  double* fx = f.x.data();
+  double* fy = f.y.data();
+  double* torque = f.torque.data();
+  for (std::size_t lo = begin; lo < end; lo += kPairBlock) {
+    const std::size_t count =
+        selectTouching(in, first, second, lo, std::min(end, lo + kPairBlock), c);
+    touchingForces(options_.law, in, c, count, worst);
+    const std::uint32_t* pi = c.i();
+    const std::uint32_t* pj = c.j();
+    const double* f_x = c.fx_dyn();
+    const double* f_y = c.fy_dyn();
+    const double* torque_i = c.torque_i_dyn_cm();
+    const double* torque_j = c.torque_j_dyn_cm();
+    const double* normal_power = c.normal_power_erg_per_s();
+    const double* shear_power = c.shear_power_erg_per_s();
+    double normal_sum = normal, shear_sum = shear;
+    for (std::size_t t = 0; t < count; ++t) {
+      normal_sum += normal_power[t];
+      shear_sum += shear_power[t];
+      const std::uint32_t i = pi[t], j = pj[t];
+      fx[i] += f_x[t];
+      fy[i] += f_y[t];
+      torque[i] += torque_i[t];
+      fx[j] -= f_x[t];
+      fy[j] -= f_y[t];
+      torque[j] += torque_j[t];
+    }
+    normal = normal_sum;
+    shear = shear_sum;
+  }
+}
+
+void Simulation::stepPowers(int buffer) {
+  // The walls move only vertically, all with the box velocity: their work on
+  // the grains is −v_box Σ F_y(wall).
+  const std::size_t blocks = block_start_.size() - 1;
   double normal = 0.0, shear = 0.0, on_walls_y = 0.0;
   for (std::size_t b = 0; b < blocks; ++b) {
-    normal += block_normal_[b];
-    shear += block_shear_[b];
+    normal += block_normal_[buffer][b];
+    shear += block_shear_[buffer][b];
   }
-  for (std::size_t p = dynamic_; p < n_; ++p) on_walls_y += fy_[p];
-  const double v_box = n_ > dynamic_ ? pvy_[dynamic_] : 0.0;
+  for (std::size_t p = dynamic_; p < n_; ++p) on_walls_y += force_[buffer].y[p];
+  const double v_box = n_ > dynamic_ ? pred_[buffer].vy[dynamic_] : 0.0;
   power_[0] = -v_box * on_walls_y;
   power_[1] = normal;
   power_[2] = shear;
@@ -459,8 +498,22 @@ void Simulation::resizePairArrays() {
     while (k < pairs && first[k] < (b + 1) * kParticleBlock) ++k;
   }
   block_start_[blocks] = pairs;
-  for (auto* v : {&block_normal_, &block_shear_})
-    if (v->size() < blocks) v->resize(blocks);
+  for (auto* sums : {&block_normal_, &block_shear_})
+    for (auto& v : *sums)
+      if (v.size() < blocks) v.resize(blocks);
+  // The same for slices, and how far each slice's pairs reach.
+  const std::size_t slices = (n_ + kSlice - 1) / kSlice;
+  slice_start_.resize(slices + 1);
+  slice_reach_.resize(slices);
+  std::size_t reach = 0;
+  for (std::size_t c = 0, k = 0; c < slices; ++c) {
+    slice_start_[c] = k;
+    reach = std::max(reach, std::min((c + 1) * kSlice, dynamic_));
+    for (; k < pairs && first[k] < (c + 1) * kSlice; ++k)
+      if (second[k] < dynamic_) reach = std::max<std::size_t>(reach, second[k] + 1);
+    slice_reach_[c] = reach;
+  }
+  slice_start_[slices] = pairs;
   // Each listed pair's effective mass, once per build instead of a division
   // per touching pair and step (the same expression, so the same bytes).
   pair_m_eff_.resize(pairs);
@@ -522,23 +575,55 @@ void Simulation::resizePairArrays() {
   shared_force_.resize(slots);
 }
 
+void Simulation::correctAndPredict(int buffer, std::size_t begin, std::size_t end,
+                                   bool keep_corrected) {
+  // Corrector of this step and predictor of the next in one pass over
+  // memory.
+  const double g = options_.g_cm_per_s2, dt = options_.dt_s, drag = options_.drag_per_s;
+  const double* inv_mass = inv_mass_.data();
+  const GearCoefficients& k = options_.gear;
+  const Forces& f = force_[buffer];
+  Predicted& ahead = pred_[next(buffer)];
+  auto kept = [&](std::vector<double>& v) { return keep_corrected ? v.data() : nullptr; };
+  gearCorrectThenPredict(
+      gx_, {f.x.data(), inv_mass, 0.0, drag, pvx_.data(), kept(cx_), kept(cvx_), px_.data()}, dt, k,
+      begin, end);
+  gearCorrectThenPredict(
+      gy_, {f.y.data(), inv_mass, g, drag, ahead.vy.data(), kept(cy_), kept(cvy_), ahead.y.data()},
+      dt, k, begin, end);
+  gearCorrectThenPredict(
+      ga_,
+      {f.torque.data(), inv_inertia_.data(), 0.0, drag, pw_.data(), kept(ca_), kept(cw_), nullptr},
+      dt, k, begin, end);
+}
+
 void Simulation::step() {
   stepKeeping(true);
 }
 
 double Simulation::advance(std::int64_t steps) {
   double worst = 0.0;
-  for (std::int64_t k = 0; k < steps; ++k) {
+  for (std::int64_t k = 0; k < steps;) {
+    // A window ends where a step keeps its corrected state (the last one, or
+    // one the periodic check reads), so only its last step may.
+    const std::int64_t window = windowLength(steps - k);
+    if (window > 0) {
+      worst = std::max(worst, runWindow(window, k + window == steps));
+      k += window;
+      continue;
+    }
     // The periodic check below reads the corrected state.
     stepKeeping(k + 1 == steps || (step_ + 1) % kCheckEvery == 0);
     worst = std::max(worst, max_overlap_ratio_);
+    ++k;
   }
   return worst;
 }
 
-bool Simulation::predictedStateOk() const {
+bool Simulation::predictedStateOk(int buffer) const {
+  const Predicted& at = pred_[buffer];
   for (std::size_t p = 0; p < dynamic_; ++p)
-    if (stateProblem(px_[p], py_[p] - current_offset_cm_, pvx_[p], pvy_[p], pw_[p]) !=
+    if (stateProblem(px_[p], at.y[p] - at.offset_cm, pvx_[p], at.vy[p], pw_[p]) !=
         StateProblem::kNone)
       return false;
   return true;
@@ -557,6 +642,7 @@ Simulation::StateProblem Simulation::stateProblem(double x_cm, double y_box_cm, 
 
 void Simulation::stepKeeping(bool keep_corrected) {
   const FlushSubnormals flush;
+  dynamic_leaders_fresh_ = false;
   const int threads = options_.threads;
   const std::size_t dynamic = dynamic_;
   if (step_ > 0 && step_ % kResortEveryStep == 0) {
@@ -566,8 +652,9 @@ void Simulation::stepKeeping(bool keep_corrected) {
   }
   // The dynamic particles' predicted state is in place (from the previous
   // step, the constructor or restore()): walls, then forces.
-  loadWalls(static_cast<double>(step_ + 1) * options_.dt_s);
-  computeForces();
+  const int buffer = cur_;
+  loadWalls(buffer, static_cast<double>(step_ + 1) * options_.dt_s);
+  computeForces(buffer);
   // A step that fails keeps its corrected state for the report.
   const bool keep =
       keep_corrected || check_after_step_ || max_overlap_ratio_ > options_.max_overlap_ratio;
@@ -575,43 +662,28 @@ void Simulation::stepKeeping(bool keep_corrected) {
   // before the corrector changes them.
   const double drag = options_.drag_per_s;
   double drag_power = 0.0;
+  const Predicted& at = pred_[buffer];
   if (drag != 0.0)
     for (std::size_t p = 0; p < dynamic; ++p)
-      drag_power += drag * (mass_[p] * (pvx_[p] * pvx_[p] + pvy_[p] * pvy_[p]) +
+      drag_power += drag * (mass_[p] * (pvx_[p] * pvx_[p] + at.vy[p] * at.vy[p]) +
                             pw_[p] * pw_[p] / inv_inertia_[p]);
   power_[3] = drag_power;
-  // Corrector of this step and predictor of the next in one pass over
-  // memory; every operation is per particle, so the ranges threads take
-  // change nothing.
-  auto correctAndPredict = [&](std::size_t begin, std::size_t end) {
-    const double g = options_.g_cm_per_s2, dt = options_.dt_s;
-    const double* inv_mass = inv_mass_.data();
-    const GearCoefficients& k = options_.gear;
-    auto kept = [&](std::vector<double>& v) { return keep ? v.data() : nullptr; };
-    gearCorrectThenPredict(
-        gx_, {fx_.data(), inv_mass, 0.0, drag, pvx_.data(), kept(cx_), kept(cvx_), px_.data()}, dt,
-        k, begin, end);
-    gearCorrectThenPredict(
-        gy_, {fy_.data(), inv_mass, g, drag, pvy_.data(), kept(cy_), kept(cvy_), py_.data()}, dt, k,
-        begin, end);
-    gearCorrectThenPredict(
-        ga_,
-        {torque_.data(), inv_inertia_.data(), 0.0, drag, pw_.data(), kept(ca_), kept(cw_), nullptr},
-        dt, k, begin, end);
-  };
+  // Every operation of the Gear pass is per particle, so the ranges threads
+  // take change nothing.
   if (threads > 1) {
 #pragma omp parallel num_threads(threads)
     {
       const FlushSubnormals flush_here;
       const auto part = static_cast<std::size_t>(omp_get_thread_num());
       const auto parts = static_cast<std::size_t>(omp_get_num_threads());
-      correctAndPredict(dynamic * part / parts, dynamic * (part + 1) / parts);
+      correctAndPredict(buffer, dynamic * part / parts, dynamic * (part + 1) / parts, keep);
     }
   } else {
-    correctAndPredict(0, dynamic);
+    correctAndPredict(buffer, 0, dynamic, keep);
   }
   accumulateAudit();
   ++step_;
+  cur_ = next(cur_);
 
   if (max_overlap_ratio_ > options_.max_overlap_ratio) {
     const std::uint32_t i = neighbors_.first()[worst_pair_], j = neighbors_.second()[worst_pair_];
@@ -715,8 +787,8 @@ System Simulation::currentSystem() const {
 void Simulation::contactForces(std::vector<double>& xy) const {
   xy.resize(2 * n_);
   for (std::size_t p = 0; p < n_; ++p) {
-    xy[2 * id_of_place_[p]] = fx_[p];
-    xy[2 * id_of_place_[p] + 1] = fy_[p];
+    xy[2 * id_of_place_[p]] = force_[previous(cur_)].x[p];
+    xy[2 * id_of_place_[p] + 1] = force_[previous(cur_)].y[p];
   }
 }
 

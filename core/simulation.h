@@ -46,6 +46,17 @@ struct SimulationOptions {
   // every measured run.
   double drag_per_s = 0.0;
   GearCoefficients gear = GearCoefficients::velocityDependent();
+  // From this many dynamic particles on (0: never), one thread takes up to
+  // steps_in_flight steps at a time in one sweep over memory, each a few
+  // blocks behind the one before: a wide box's state does not fit in the
+  // caches, and one sweep for several steps saves most of the traffic. The
+  // same bytes either way (tests). 1: one step at a time.
+  int steps_in_flight = 4;
+  std::size_t steps_in_flight_from_grains = 16384;
+  // Tests only: false lets every window run to its full length, whatever the
+  // displacements, so that windows in which the pair list had to be rebuilt
+  // are met (and taken again step by step).
+  bool window_lookahead = true;
 };
 
 struct Energies {
@@ -137,8 +148,38 @@ class Simulation {
   const std::vector<std::uint32_t>& idOfPlace() const { return id_of_place_; }
   // Throws RunFailure when any dynamic particle is NaN or has left the box.
   void checkState() const;
+  // How advance() took its steps: windows of steps in flight, the steps they
+  // took, and the windows taken again step by step (a pair-list rebuild or a
+  // failure fell inside).
+  struct WindowStats {
+    std::int64_t windows = 0, steps = 0, taken_again = 0;
+  };
+  const WindowStats& windowStats() const { return window_stats_; }
 
  private:
+  // The dissipation of the pairs is summed per block of pairs whose first
+  // particle lies in one range of this many places, block sums then in
+  // block order: the same sums on any thread count and for any skin (pairs
+  // apart add nothing), without a serial pass over all pairs.
+  static constexpr std::size_t kParticleBlock = 512;
+  // NaN spreads from one particle to all within a few steps: the state is
+  // checked every this many steps (and before every frame, by the caller).
+  static constexpr std::int64_t kCheckEvery = 64;
+  // Steps in flight follow each other slice by slice: small, so that those
+  // in flight together fit in the core's cache.
+  static constexpr std::size_t kSlice = 512, kSlicesPerBlock = kParticleBlock / kSlice;
+  // What the walls' predicted state has that differs from step to step:
+  // y and vy of all particles (the dynamic ones' as they come), and the box
+  // offset. x, vx and the spin have one array for all steps (px_, pvx_,
+  // pw_): the walls' are the same at every step, and each grain's is read
+  // by the steps in flight one after another, just as its Gear values are.
+  struct Predicted {
+    std::vector<double> y, vy;
+    double offset_cm = 0.0;
+  };
+  struct Forces {
+    std::vector<double> x, y, torque;
+  };
   void stepKeeping(bool keep_corrected);
   // Takes the particles into the memory order `order` (place k gets the one
   // now at order[k]) and drops the pair list, which names places.
@@ -148,21 +189,41 @@ class Simulation {
   // Whether the predicted state (before a pair-list build) is finite and in
   // the box; when not, the step keeps its corrected state and checkState()
   // reports after it.
-  bool predictedStateOk() const;
+  bool predictedStateOk(int buffer) const;
   enum class StateProblem { kNone, kNotFinite, kOutsideBox };
   // What is wrong with one dynamic particle's state (y in the box frame).
   StateProblem stateProblem(double x_cm, double y_box_cm, double vx_cm_per_s, double vy_cm_per_s,
                             double spin_rad_per_s) const;
-  void loadCurrent(double t_s);
-  void loadDynamic(std::size_t begin, std::size_t end);
-  void loadWalls(double t_s);
-  void computeForces();
+  void loadCurrent(int buffer, double t_s);
+  void loadDynamic(int buffer, std::size_t begin, std::size_t end);
+  void loadWalls(int buffer, double t_s);
+  // Forces at pred_[buffer] into force_[buffer], the pair list refreshed
+  // first where it needs it; the powers into power_.
+  void computeForces(int buffer);
+  // One thread: the forces of pairs [begin, end) added to force_[buffer]
+  // (whose entries they name must be zeroed or partly summed), their
+  // dissipation to normal and shear, in pair order.
+  void pairForces(int buffer, std::size_t begin, std::size_t end, WorstOverlap& worst,
+                  double& normal, double& shear);
+  // The audit powers of the step whose forces are in force_[buffer].
+  void stepPowers(int buffer);
+  // Corrector of the step that read pred_[buffer] and predictor of the next
+  // (into pred_[next(buffer)]) for dynamic particles [begin, end).
+  void correctAndPredict(int buffer, std::size_t begin, std::size_t end, bool keep_corrected);
   void resizePairArrays();
   void accumulateAudit();
   // Kinetic and gravitational energy of the dynamic particles, added to e.
   void addBodyEnergies(Energies& e) const;
   // The particle at place p, by id, species, radius and position.
   std::string describe(std::size_t p) const;
+
+  // Steps in flight (core/simulation_pipeline.cpp): how many of the next
+  // `remaining` steps a window can take (0: none, step one by one), and the
+  // window itself, which takes them (or, where one of them would have
+  // rebuilt the pair list or failed, takes them again one by one from a
+  // copy of the state at its start: the same bytes as one by one).
+  std::int64_t windowLength(std::int64_t remaining);
+  double runWindow(std::int64_t steps, bool keep_last);
 
   System system_;  // in id order, as given
   // Where each particle is (the walls never move: place = id for them) and
@@ -182,9 +243,20 @@ class Simulation {
   // state of the last one (value and rate) in cx_ … cw_.
   GearState gx_, gy_, ga_;
   std::vector<double> cx_, cy_, ca_, cvx_, cvy_, cw_;
-  // Current (predicted) state of all particles for the force evaluation.
-  std::vector<double> px_, py_, pvx_, pvy_, pw_;
-  std::vector<double> fx_, fy_, torque_;
+  // One of each per step in flight (at least two), steps taking them in
+  // turn: the next step reads pred_[cur_] and sums into force_[cur_], and its
+  // Gear pass writes pred_[next(cur_)]; force_[previous(cur_)] holds the last
+  // step's forces.
+  std::vector<Predicted> pred_;
+  std::vector<double> px_, pvx_, pw_;
+  std::vector<Forces> force_;
+  int cur_ = 0;
+  int next(int buffer) const {
+    return buffer + 1 == static_cast<int>(pred_.size()) ? 0 : buffer + 1;
+  }
+  int previous(int buffer) const {
+    return buffer == 0 ? static_cast<int>(pred_.size()) - 1 : buffer - 1;
+  }
   // With threads: the first block of each part of the pair list
   // (computeForces), each particle's owning part (or shared, or no pairs),
   // the shared particles in id order and, for their pairs, the force on the
@@ -200,18 +272,40 @@ class Simulation {
   std::vector<std::uint32_t> shared_, shared_index_, shared_slot_;
   std::vector<std::uint32_t> shared_offset_, shared_incidence_, shared_fill_;
   std::vector<PairForce> shared_force_;
-  std::vector<std::size_t> block_start_;            // first pair of each block
-  std::vector<double> block_normal_, block_shear_;  // dissipation per block of pairs
-  std::vector<double> pair_m_eff_;                  // m_i m_j / (m_i + m_j) of each listed pair, g
-  std::vector<NeighborList::Largest> leaders_;      // displacements per range (threads)
+  std::vector<std::size_t> block_start_;  // first pair of each block
+  // The first pair of each slice of kSlice places; dynamic particles
+  // [0, slice_reach_[c]) hold every dynamic particle that slices 0 … c's
+  // pairs name (at least the slice's own).
+  std::vector<std::size_t> slice_start_, slice_reach_;
+  std::vector<std::vector<double>> block_normal_, block_shear_;  // per buffer, per block
+  std::vector<double> pair_m_eff_;              // m_i m_j / (m_i + m_j) of each listed pair, g
+  std::vector<NeighborList::Largest> leaders_;  // displacements per range (threads)
   // Per thread, a chunk of one block's touching pairs: their separations
   // (which the contact law reuses), then their forces.
   std::vector<TouchingChunk> touching_;
   std::vector<WorstOverlap> worst_of_slot_;
   NeighborList neighbors_;
-  double current_offset_cm_ = 0.0;  // box offset of the state in px_/py_
   double max_overlap_ratio_ = 0.0;
   std::uint32_t worst_pair_ = 0;
+  // Of the windows: the Gear values at a window's start (to take it again
+  // step by step), each step's displacements, and how fast the sum of the
+  // two largest grew per step in the last windows, cm.
+  std::array<std::vector<double>, 18> window_start_;
+  std::vector<NeighborList::Largest> window_leaders_;
+  std::vector<WorstOverlap> window_worst_;
+  struct Flight {
+    std::int64_t k = 0;                             // step of the window
+    int buffer = 0;                                 // pred_ and force_ it reads
+    std::size_t slice = 0, geared = 0, zeroed = 0;  // next slice; particles advanced; zeroed
+    double normal = 0.0, shear = 0.0;               // the dissipation of its block so far
+  };
+  std::vector<Flight> flights_;
+  WindowStats window_stats_;
+  double displacement_growth_cm_ = -1.0;  // < 0: not measured yet
+  // The displacements of the dynamic particles at pred_[cur_], as the last
+  // window's Gear pass found them (while fresh: nothing has changed since).
+  NeighborList::Largest dynamic_leaders_;
+  bool dynamic_leaders_fresh_ = false;
   EnergyAudit audit_;
   std::array<double, 4> power_{}, last_power_{};  // wall, normal, shear, drag (erg/s)
   bool have_last_power_ = false;

@@ -103,8 +103,7 @@ TEST(Gear, EveryInstructionSetGivesTheSameBytes) {
   GearState start;
   start.resize(n);
   for (int k = 0; k < 6; ++k) start.r[static_cast<std::size_t>(k)] = randomValues(std::pow(0.1, k));
-  const std::vector<double> force = randomValues(1e4), inv_mass = randomValues(1.0),
-                            rate = randomValues(10.0);
+  const std::vector<double> force = randomValues(1e4), inv_mass = randomValues(1.0);
   const std::vector<GearIsa> isas = gearIsasSupported();
   std::printf("instruction sets on this CPU:");
   for (GearIsa isa : isas) std::printf(" %s", gearIsaName(isa));
@@ -115,7 +114,7 @@ TEST(Gear, EveryInstructionSetGivesTheSameBytes) {
     std::vector<std::vector<double>> reference;
     for (GearIsa isa : isas) {
       GearState s = start;
-      std::vector<double> r = rate, cv(n, 0.0), cr(n, 0.0), pv(n, 0.0);
+      std::vector<double> r(n, 0.0), cv(n, 0.0), cr(n, 0.0), pv(n, 0.0);
       gearCorrectThenPredict(
           s,
           {force.data(), inv_mass.data(), 981.0, drag, r.data(), corrected ? cv.data() : nullptr,

@@ -21,6 +21,13 @@ struct Outcome {
   double wall_work_erg = 0, dissipated_erg = 0, energy_erg = 0, max_overlap_ratio = 0;
   std::size_t builds = 0;
   std::array<std::vector<double>, 6> gear;
+  Simulation::WindowStats windows;
+};
+
+// How advance() may take its steps (core/simulation_pipeline.cpp).
+struct InFlight {
+  int steps = 1;  // 1: one at a time
+  bool lookahead = true;
 };
 
 // 0.3 s: the grains fall from their lattice, land and collide; long enough
@@ -29,22 +36,26 @@ constexpr std::int64_t kSteps = 6000;
 
 // 150 grains and an intruder dropped from their lattice into a 20 cm box
 // shaken at Γ = 1.5 (1.5 cm at 5 Hz): falling, colliding, sliding on the walls.
-Outcome shake(double skin_cm, int threads, std::int64_t chunk = 1) {
-  const Config c = parseConfig(
-      "[box]\nwidth_cm = 20.0\namplitude_cm = 1.5\nfrequency_hz = 5.0\n[grains]\ncount = 150\n"
-      "[intruder]\nradius_cm = 3.0\n[run]\nmax_overlap_ratio = 0.9\n",
-      "pair_order.toml");
+constexpr const char* kBox =
+    "[box]\nwidth_cm = 20.0\namplitude_cm = 1.5\nfrequency_hz = 5.0\n[grains]\ncount = 150\n"
+    "[intruder]\nradius_cm = 3.0\n[run]\nmax_overlap_ratio = 0.9\n";
+Outcome shake(double skin_cm, int threads, std::int64_t chunk = 1, InFlight in_flight = {},
+              const char* toml = kBox, std::int64_t steps = kSteps) {
+  const Config c = parseConfig(toml, "pair_order.toml");
   SimulationOptions o = simulationOptions(c, threads);
   o.skin_cm = skin_cm;
+  o.steps_in_flight = in_flight.steps;
+  o.steps_in_flight_from_grains = 1;  // this small box too
+  o.window_lookahead = in_flight.lookahead;
   Simulation sim(buildSystem(c), o);
   Outcome out;
-  for (std::int64_t k = 0; k < kSteps; k += chunk) {
+  for (std::int64_t k = 0; k < steps; k += chunk) {
     if (chunk == 1) {
       sim.step();
       out.max_overlap_ratio = std::max(out.max_overlap_ratio, sim.maxOverlapRatio());
     } else {
       out.max_overlap_ratio =
-          std::max(out.max_overlap_ratio, sim.advance(std::min<std::int64_t>(chunk, kSteps - k)));
+          std::max(out.max_overlap_ratio, sim.advance(std::min<std::int64_t>(chunk, steps - k)));
     }
   }
   sim.positions(out.xy);
@@ -58,6 +69,7 @@ Outcome shake(double skin_cm, int threads, std::int64_t chunk = 1) {
   out.energy_erg = e.kinetic_translational_erg + e.kinetic_rotational_erg +
                    e.potential_gravitational_erg + e.potential_elastic_erg;
   out.gear = sim.state().gear_x;
+  out.windows = sim.windowStats();
   return out;
 }
 
@@ -129,6 +141,104 @@ TEST(Advance, GivesTheBytesOfSingleSteps) {
     EXPECT_EQ(std::memcmp(&o.energy_erg, &one.energy_erg, sizeof(double)), 0);
     EXPECT_EQ(o.max_overlap_ratio, one.max_overlap_ratio);
   }
+}
+
+}  // namespace
+}  // namespace shakebox
+
+namespace shakebox {
+namespace {
+
+void expectSameBytes(const Outcome& o, const Outcome& one) {
+  EXPECT_TRUE(sameBytes(o.xy, one.xy));
+  EXPECT_TRUE(sameBytes(o.v, one.v));
+  EXPECT_TRUE(sameBytes(o.spin, one.spin));
+  EXPECT_TRUE(sameBytes(o.force, one.force));
+  for (std::size_t k = 0; k < 6; ++k) EXPECT_TRUE(sameBytes(o.gear[k], one.gear[k])) << k;
+  EXPECT_EQ(std::memcmp(&o.energy_erg, &one.energy_erg, sizeof(double)), 0);
+  EXPECT_EQ(std::memcmp(&o.wall_work_erg, &one.wall_work_erg, sizeof(double)), 0);
+  EXPECT_EQ(std::memcmp(&o.dissipated_erg, &one.dissipated_erg, sizeof(double)), 0);
+  EXPECT_EQ(o.max_overlap_ratio, one.max_overlap_ratio);
+  EXPECT_EQ(o.builds, one.builds) << "the pair list is rebuilt where one step at a time does";
+}
+
+// Steps in flight, two to four, give the bytes of one step at a time: through
+// the landing (the pair list rebuilt every few dozen steps), a re-sort of
+// memory (step 4096) and the ends of advance() calls of 37 and 1000 steps.
+TEST(StepsInFlight, GiveTheBytesOfOneStepAtATime) {
+  for (const std::int64_t chunk : {37, 1000}) {
+    const Outcome one = shake(0.8, 1, chunk);
+    ASSERT_EQ(one.windows.windows, 0);
+    ASSERT_GT(one.builds, 20u) << "the list is rebuilt often";
+    for (const int steps : {2, 3, 4}) {
+      SCOPED_TRACE(std::to_string(steps) + " in flight, chunks of " + std::to_string(chunk));
+      const Outcome o = shake(0.8, 1, chunk, {steps, true});
+      expectSameBytes(o, one);
+      EXPECT_GT(o.windows.steps, kSteps / 2) << "most steps were taken in windows";
+    }
+  }
+}
+
+// A box of several blocks of places, in which each step in flight follows the
+// one before it through memory (the small box above has one block: each step
+// waits for the whole step before it).
+TEST(StepsInFlight, FollowingThroughMemoryGivesTheBytesOfOneStepAtATime) {
+  constexpr const char* kWide =
+      "[box]\nwidth_cm = 90.0\namplitude_cm = 1.5\nfrequency_hz = 5.0\n[grains]\ncount = 2200\n"
+      "[intruder]\nradius_cm = 4.0\n[run]\nmax_overlap_ratio = 0.9\n";
+  constexpr std::int64_t kWideSteps = 2500;
+  const Outcome one = shake(0.8, 1, 500, {}, kWide, kWideSteps);
+  ASSERT_GT(one.builds, 10u) << "the list is rebuilt often";
+  ASSERT_GT(one.xy.size(), 2u * 4 * 512) << "several blocks";
+  for (const InFlight in_flight : {InFlight{4, true}, InFlight{3, false}}) {
+    SCOPED_TRACE(std::to_string(in_flight.steps) + " in flight");
+    const Outcome o = shake(0.8, 1, 500, in_flight, kWide, kWideSteps);
+    expectSameBytes(o, one);
+    EXPECT_GT(o.windows.steps, kWideSteps / 2);
+  }
+}
+
+// With the lookahead off every window runs to its full length, and those in
+// which the list had to be rebuilt are taken again step by step: the same
+// bytes.
+TEST(StepsInFlight, WindowsTakenAgainGiveTheSameBytes) {
+  const Outcome one = shake(0.8, 1, 1000);
+  for (const int steps : {2, 4}) {
+    SCOPED_TRACE(std::to_string(steps) + " in flight");
+    const Outcome o = shake(0.8, 1, 1000, {steps, false});
+    EXPECT_GT(o.windows.taken_again, 10);
+    EXPECT_LT(o.windows.taken_again, o.windows.windows);
+    expectSameBytes(o, one);
+  }
+}
+
+// A runaway overlap inside a window: reported as one step at a time reports
+// it (the window is taken again up to the failing step).
+TEST(StepsInFlight, ARunawayOverlapIsReportedAsOneStepAtATime) {
+  const Config c = parseConfig(
+      "[box]\nwidth_cm = 20.0\namplitude_cm = 1.5\nfrequency_hz = 5.0\n[grains]\ncount = 150\n"
+      "[intruder]\nradius_cm = 3.0\n",
+      "pair_order.toml");
+  auto failure = [&](int steps_in_flight, Simulation::WindowStats& windows) {
+    SimulationOptions o = simulationOptions(c, 1);
+    o.max_overlap_ratio = 0.02;  // the first hard landing
+    o.steps_in_flight = steps_in_flight;
+    o.steps_in_flight_from_grains = 1;
+    Simulation sim(buildSystem(c), o);
+    std::string what = "no failure";
+    try {
+      sim.advance(kSteps);
+    } catch (const RunFailure& e) {
+      what = e.what();
+    }
+    windows = sim.windowStats();
+    return what;
+  };
+  Simulation::WindowStats none, some;
+  const std::string one = failure(1, none);
+  ASSERT_NE(one.find("runaway overlap"), std::string::npos) << one;
+  EXPECT_EQ(failure(4, some), one);
+  EXPECT_GT(some.taken_again, 0);
 }
 
 }  // namespace
