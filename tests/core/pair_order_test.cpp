@@ -77,6 +77,19 @@ bool sameBytes(const std::vector<double>& a, const std::vector<double>& b) {
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
 }
 
+void expectSameBytes(const Outcome& o, const Outcome& one) {
+  EXPECT_TRUE(sameBytes(o.xy, one.xy));
+  EXPECT_TRUE(sameBytes(o.v, one.v));
+  EXPECT_TRUE(sameBytes(o.spin, one.spin));
+  EXPECT_TRUE(sameBytes(o.force, one.force));
+  for (std::size_t k = 0; k < 6; ++k) EXPECT_TRUE(sameBytes(o.gear[k], one.gear[k])) << k;
+  EXPECT_EQ(std::memcmp(&o.energy_erg, &one.energy_erg, sizeof(double)), 0);
+  EXPECT_EQ(std::memcmp(&o.wall_work_erg, &one.wall_work_erg, sizeof(double)), 0);
+  EXPECT_EQ(std::memcmp(&o.dissipated_erg, &one.dissipated_erg, sizeof(double)), 0);
+  EXPECT_EQ(o.max_overlap_ratio, one.max_overlap_ratio);
+  EXPECT_EQ(o.builds, one.builds) << "the pair list is rebuilt where one step at a time does";
+}
+
 TEST(PairOrder, TrajectoryDoesNotDependOnSkinOrThreads) {
   const Outcome reference = shake(0.4, 1);
   ASSERT_GT(reference.dissipated_erg, 0.0) << "the grains collide";
@@ -132,14 +145,7 @@ TEST(Advance, GivesTheBytesOfSingleSteps) {
   ASSERT_GT(one.max_overlap_ratio, 0.0);
   for (const std::int64_t chunk : {37, 1000}) {
     SCOPED_TRACE("chunks of " + std::to_string(chunk) + " steps");
-    const Outcome o = shake(0.8, 1, chunk);
-    EXPECT_TRUE(sameBytes(o.xy, one.xy));
-    EXPECT_TRUE(sameBytes(o.v, one.v));
-    EXPECT_TRUE(sameBytes(o.spin, one.spin));
-    EXPECT_TRUE(sameBytes(o.force, one.force));
-    for (std::size_t k = 0; k < 6; ++k) EXPECT_TRUE(sameBytes(o.gear[k], one.gear[k])) << k;
-    EXPECT_EQ(std::memcmp(&o.energy_erg, &one.energy_erg, sizeof(double)), 0);
-    EXPECT_EQ(o.max_overlap_ratio, one.max_overlap_ratio);
+    expectSameBytes(shake(0.8, 1, chunk), one);
   }
 }
 
@@ -148,19 +154,6 @@ TEST(Advance, GivesTheBytesOfSingleSteps) {
 
 namespace shakebox {
 namespace {
-
-void expectSameBytes(const Outcome& o, const Outcome& one) {
-  EXPECT_TRUE(sameBytes(o.xy, one.xy));
-  EXPECT_TRUE(sameBytes(o.v, one.v));
-  EXPECT_TRUE(sameBytes(o.spin, one.spin));
-  EXPECT_TRUE(sameBytes(o.force, one.force));
-  for (std::size_t k = 0; k < 6; ++k) EXPECT_TRUE(sameBytes(o.gear[k], one.gear[k])) << k;
-  EXPECT_EQ(std::memcmp(&o.energy_erg, &one.energy_erg, sizeof(double)), 0);
-  EXPECT_EQ(std::memcmp(&o.wall_work_erg, &one.wall_work_erg, sizeof(double)), 0);
-  EXPECT_EQ(std::memcmp(&o.dissipated_erg, &one.dissipated_erg, sizeof(double)), 0);
-  EXPECT_EQ(o.max_overlap_ratio, one.max_overlap_ratio);
-  EXPECT_EQ(o.builds, one.builds) << "the pair list is rebuilt where one step at a time does";
-}
 
 // Steps in flight, two to four, give the bytes of one step at a time: through
 // the landing (the pair list rebuilt every few dozen steps), a re-sort of
