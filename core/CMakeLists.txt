@@ -13,6 +13,7 @@ add_library(shakebox_core STATIC
   cpu.cpp
   simulation.cpp
   simulation_pipeline.cpp
+  shared_prefix.cpp
 )
 add_library(shakebox::core ALIAS shakebox_core)
 target_include_directories(shakebox_core PUBLIC ${PROJECT_SOURCE_DIR})

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <new>
 #include <sstream>
 
 namespace shakebox {
@@ -62,10 +63,19 @@ Simulation::Simulation(const System& system, const SimulationOptions& options)
   block_normal_.resize(buffers);
   block_shear_.resize(buffers);
   for (auto* v : {&px_, &pvx_, &pw_}) v->assign(n_, 0.0);
-  for (Predicted& at : pred_)
-    for (auto* v : {&at.y, &at.vy}) v->assign(n_, 0.0);
-  for (Forces& f : force_)
-    for (auto* v : {&f.x, &f.y, &f.torque}) v->assign(n_, 0.0);
+  // The grains' part shared by all buffers where the system allows it (the
+  // steps in flight need that), else each buffer its own.
+  shared_buffers_ = true;
+  for (SharedPrefixArrays* a : {&pred_y_, &pred_vy_, &force_x_, &force_y_, &torque_})
+    shared_buffers_ = shared_buffers_ && a->allocate(n_, dynamic_, buffers);
+  if (!shared_buffers_)
+    for (SharedPrefixArrays* a : {&pred_y_, &pred_vy_, &force_x_, &force_y_, &torque_})
+      if (!a->allocate(n_, 0, buffers)) throw std::bad_alloc();
+  for (std::size_t b = 0; b < buffers; ++b) {
+    pred_[b].y = pred_y_[b];
+    pred_[b].vy = pred_vy_[b];
+    force_[b] = Forces{force_x_[b], force_y_[b], torque_[b]};
+  }
   const auto slots = static_cast<std::size_t>(std::max(1, options_.threads));
   touching_.assign(slots, TouchingChunk(kPairBlock));
   block_start_.assign(1, 0);
@@ -120,14 +130,15 @@ void Simulation::placeConstants() {
 
 void Simulation::reorder(const std::vector<std::uint32_t>& order) {
   reorder_scratch_.resize(dynamic_);
-  auto move = [&](std::vector<double>& v) {
+  auto move = [&](double* v) {
     for (std::size_t k = 0; k < dynamic_; ++k) reorder_scratch_[k] = v[order[k]];
-    std::copy(reorder_scratch_.begin(), reorder_scratch_.end(), v.begin());
+    std::copy(reorder_scratch_.begin(), reorder_scratch_.end(), v);
   };
   for (GearState* g : {&gx_, &gy_, &ga_})
-    for (auto& values : g->r) move(values);
-  Forces& last = force_[previous(cur_)];
-  for (auto* v : {&cx_, &cy_, &ca_, &cvx_, &cvy_, &cw_, &last.x, &last.y, &last.torque}) move(*v);
+    for (auto& values : g->r) move(values.data());
+  for (auto* v : {&cx_, &cy_, &ca_, &cvx_, &cvy_, &cw_}) move(v->data());
+  const Forces& last = force_[previous(cur_)];
+  for (double* v : {last.x, last.y, last.torque}) move(v);
   reorder_ids_.resize(dynamic_);
   for (std::size_t k = 0; k < dynamic_; ++k) reorder_ids_[k] = id_of_place_[order[k]];
   std::copy(reorder_ids_.begin(), reorder_ids_.end(), id_of_place_.begin());
@@ -168,8 +179,9 @@ SimulationState Simulation::state() const {
   s.gear_y = gy_.r;
   s.gear_angle = ga_.r;
   s.corrected = {cx_, cy_, ca_, cvx_, cvy_, cw_};
-  s.force_x = force_[previous(cur_)].x;
-  s.force_y = force_[previous(cur_)].y;
+  const Forces& last = force_[previous(cur_)];
+  s.force_x.assign(last.x, last.x + n_);
+  s.force_y.assign(last.y, last.y + n_);
   s.neighbors = neighbors_.state();
   s.id_of_place = id_of_place_;
   s.audit = audit_;
@@ -215,8 +227,8 @@ void Simulation::restore(const SimulationState& s) {
   cvx_ = s.corrected[3];
   cvy_ = s.corrected[4];
   cw_ = s.corrected[5];
-  force_[previous(cur_)].x = s.force_x;
-  force_[previous(cur_)].y = s.force_y;
+  std::copy(s.force_x.begin(), s.force_x.end(), force_[previous(cur_)].x);
+  std::copy(s.force_y.begin(), s.force_y.end(), force_[previous(cur_)].y);
   loadDynamic(cur_, 0, dynamic_);
   audit_ = s.audit;
   last_power_ = s.last_power;
@@ -262,7 +274,7 @@ void Simulation::computeForces(int buffer) {
   bool rebuild = !neighbors_.built();
   if (!rebuild && threads > 1) {
     const double* x = px_.data();
-    const double* y = at.y.data();
+    const double* y = at.y;
     const double dy = at.offset_cm;
     const std::size_t n = n_;
     constexpr std::size_t kRange = 4096;
@@ -275,14 +287,14 @@ void Simulation::computeForces(int buffer) {
     for (const auto& l : leaders_) all.add(l);
     rebuild = neighbors_.needsRebuild(all);
   } else if (!rebuild) {
-    rebuild = neighbors_.needsRebuild(px_.data(), at.y.data(), at.offset_cm);
+    rebuild = neighbors_.needsRebuild(px_.data(), at.y, at.offset_cm);
   }
   if (rebuild) {
     // A state gone NaN or a grain gone far must stop the run: the pair search
     // copes with it (the grid is clamped), and the step reports it once its
     // corrected state is there to describe.
     if (!predictedStateOk(buffer)) check_after_step_ = true;
-    neighbors_.build(px_.data(), at.y.data(), at.offset_cm, threads);
+    neighbors_.build(px_.data(), at.y, at.offset_cm, threads);
     resizePairArrays();
   }
   const std::size_t blocks = block_start_.size() - 1;
@@ -294,9 +306,9 @@ void Simulation::computeForces(int buffer) {
     // zeroed just before the first block that adds to them, so that they
     // are still in cache when it does.
     auto zero = [&](std::size_t begin, std::size_t end) {
-      std::fill(f.x.begin() + begin, f.x.begin() + end, 0.0);
-      std::fill(f.y.begin() + begin, f.y.begin() + end, 0.0);
-      std::fill(f.torque.begin() + begin, f.torque.begin() + end, 0.0);
+      std::fill(f.x + begin, f.x + end, 0.0);
+      std::fill(f.y + begin, f.y + end, 0.0);
+      std::fill(f.torque + begin, f.torque + end, 0.0);
     };
     zero(dynamic_, n_);
     std::size_t zeroed = 0;
@@ -314,7 +326,7 @@ void Simulation::computeForces(int buffer) {
   } else {
     const std::uint32_t* first = neighbors_.first().data();
     const std::uint32_t* second = neighbors_.second().data();
-    const PairKernelInput in{px_.data(), at.y.data(),    pvx_.data(),       at.vy.data(),
+    const PairKernelInput in{px_.data(), at.y,    pvx_.data(),       at.vy,
                              pw_.data(), radius_.data(), pair_m_eff_.data()};
     const ContactLaw law = options_.law;
     double* block_normal = block_normal_[buffer].data();
@@ -435,12 +447,12 @@ void Simulation::pairForces(int buffer, std::size_t begin, std::size_t end, Wors
   // (touchingForces), and the forces are added in pair order, with the
   // dissipation sums in the same loop, where their latency hides. A pair
   // apart adds exact zeros, which change no sum: skipped.
-  const PairKernelInput in{px_.data(), at.y.data(),    pvx_.data(),       at.vy.data(),
+  const PairKernelInput in{px_.data(), at.y,    pvx_.data(),       at.vy,
                            pw_.data(), radius_.data(), pair_m_eff_.data()};
   TouchingChunk& c = touching_[0];
-  double* fx = f.x.data();
-  double* fy = f.y.data();
-  double* torque = f.torque.data();
+  double* fx = f.x;
+  double* fy = f.y;
+  double* torque = f.torque;
   for (std::size_t lo = begin; lo < end; lo += kPairBlock) {
     const std::size_t count =
         selectTouching(in, first, second, lo, std::min(end, lo + kPairBlock), c);
@@ -586,14 +598,14 @@ void Simulation::correctAndPredict(int buffer, std::size_t begin, std::size_t en
   Predicted& ahead = pred_[next(buffer)];
   auto kept = [&](std::vector<double>& v) { return keep_corrected ? v.data() : nullptr; };
   gearCorrectThenPredict(
-      gx_, {f.x.data(), inv_mass, 0.0, drag, pvx_.data(), kept(cx_), kept(cvx_), px_.data()}, dt, k,
+      gx_, {f.x, inv_mass, 0.0, drag, pvx_.data(), kept(cx_), kept(cvx_), px_.data()}, dt, k,
       begin, end);
   gearCorrectThenPredict(
-      gy_, {f.y.data(), inv_mass, g, drag, ahead.vy.data(), kept(cy_), kept(cvy_), ahead.y.data()},
+      gy_, {f.y, inv_mass, g, drag, ahead.vy, kept(cy_), kept(cvy_), ahead.y},
       dt, k, begin, end);
   gearCorrectThenPredict(
       ga_,
-      {f.torque.data(), inv_inertia_.data(), 0.0, drag, pw_.data(), kept(ca_), kept(cw_), nullptr},
+      {f.torque, inv_inertia_.data(), 0.0, drag, pw_.data(), kept(ca_), kept(cw_), nullptr},
       dt, k, begin, end);
 }
 

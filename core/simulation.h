@@ -19,6 +19,7 @@
 #include "core/memory_order.h"
 #include "core/neighbor.h"
 #include "core/pair_kernel.h"
+#include "core/shared_prefix.h"
 #include "core/system.h"
 
 namespace shakebox {
@@ -168,17 +169,21 @@ class Simulation {
   // Steps in flight follow each other slice by slice: small, so that those
   // in flight together fit in the core's cache.
   static constexpr std::size_t kSlice = 512, kSlicesPerBlock = kParticleBlock / kSlice;
-  // What the walls' predicted state has that differs from step to step:
-  // y and vy of all particles (the dynamic ones' as they come), and the box
-  // offset. x, vx and the spin have one array for all steps (px_, pvx_,
-  // pw_): the walls' are the same at every step, and each grain's is read
-  // by the steps in flight one after another, just as its Gear values are.
+  // The predicted y and v_y of all particles and the box offset, for one
+  // force evaluation; x, v_x and the spin have one array for all steps (px_,
+  // pvx_, pw_): the walls' are the same at every step, and each grain's is
+  // read by the steps in flight one after another, just as its Gear values
+  // are. So are a grain's y, v_y and force sums: their buffers share the
+  // grains' part (SharedPrefixArrays) and differ in the walls'.
   struct Predicted {
-    std::vector<double> y, vy;
+    double* y = nullptr;
+    double* vy = nullptr;
     double offset_cm = 0.0;
   };
   struct Forces {
-    std::vector<double> x, y, torque;
+    double* x = nullptr;
+    double* y = nullptr;
+    double* torque = nullptr;
   };
   void stepKeeping(bool keep_corrected);
   // Takes the particles into the memory order `order` (place k gets the one
@@ -250,6 +255,10 @@ class Simulation {
   std::vector<Predicted> pred_;
   std::vector<double> px_, pvx_, pw_;
   std::vector<Forces> force_;
+  // Where pred_'s and force_'s arrays live: the grains' part is one copy for
+  // all buffers (shared_buffers_; without it, no steps in flight).
+  SharedPrefixArrays pred_y_, pred_vy_, force_x_, force_y_, torque_;
+  bool shared_buffers_ = false;
   int cur_ = 0;
   int next(int buffer) const {
     return buffer + 1 == static_cast<int>(pred_.size()) ? 0 : buffer + 1;

@@ -47,7 +47,7 @@ bool finite(const NeighborList::Largest& l) {
 
 std::int64_t Simulation::windowLength(std::int64_t remaining) {
   const std::size_t from = options_.steps_in_flight_from_grains;
-  if (from == 0 || options_.steps_in_flight < 2 || dynamic_ < from || options_.threads > 1 ||
+  if (from == 0 || options_.steps_in_flight < 2 || !shared_buffers_ || dynamic_ < from || options_.threads > 1 ||
       options_.drag_per_s != 0.0 || check_after_step_ || !neighbors_.built())
     return 0;
   if (step_ > 0 && step_ % kResortEveryStep == 0) return 0;  // that step re-sorts memory
@@ -61,10 +61,10 @@ std::int64_t Simulation::windowLength(std::int64_t remaining) {
   const Predicted& at = pred_[buffer];
   if (!dynamic_leaders_fresh_)
     dynamic_leaders_ =
-        neighbors_.largestDisplacements(px_.data(), at.y.data(), at.offset_cm, 0, dynamic_);
+        neighbors_.largestDisplacements(px_.data(), at.y, at.offset_cm, 0, dynamic_);
   dynamic_leaders_fresh_ = true;
   NeighborList::Largest leaders = dynamic_leaders_;
-  leaders.add(neighbors_.largestDisplacements(px_.data(), at.y.data(), at.offset_cm, dynamic_, n_));
+  leaders.add(neighbors_.largestDisplacements(px_.data(), at.y, at.offset_cm, dynamic_, n_));
   if (!finite(leaders) || neighbors_.needsRebuild(leaders)) return 0;
   if (options_.window_lookahead) {
     // The sum of the two largest displacements grows by at most twice the
@@ -118,19 +118,16 @@ double Simulation::runWindow(std::int64_t steps, bool keep_last_of_call) {
       loadWalls(f.buffer, static_cast<double>(step + 1) * dt);
       const Predicted& at = pred_[f.buffer];
       window_leaders_[static_cast<std::size_t>(k)].add(
-          neighbors_.largestDisplacements(px_.data(), at.y.data(), at.offset_cm, dynamic_, n_));
+          neighbors_.largestDisplacements(px_.data(), at.y, at.offset_cm, dynamic_, n_));
     }
     Forces& force = force_[f.buffer];
-    for (auto* v : {&force.x, &force.y, &force.torque})
-      std::fill(v->begin() + static_cast<std::ptrdiff_t>(dynamic_), v->end(), 0.0);
+    for (double* v : {force.x, force.y, force.torque}) std::fill(v + dynamic_, v + n_, 0.0);
   };
   auto advanceSlice = [&](Flight& f) {
     const std::size_t c = f.slice;
     Forces& force = force_[f.buffer];
     const std::size_t reach = std::max(f.zeroed, slice_reach_[c]);
-    for (auto* v : {&force.x, &force.y, &force.torque})
-      std::fill(v->begin() + static_cast<std::ptrdiff_t>(f.zeroed),
-                v->begin() + static_cast<std::ptrdiff_t>(reach), 0.0);
+    for (double* v : {force.x, force.y, force.torque}) std::fill(v + f.zeroed, v + reach, 0.0);
     f.zeroed = reach;
     pairForces(f.buffer, slice_start_[c], slice_start_[c + 1],
                window_worst_[static_cast<std::size_t>(f.k)], f.normal, f.shear);
@@ -148,7 +145,7 @@ double Simulation::runWindow(std::int64_t steps, bool keep_last_of_call) {
       const Predicted& ahead = pred_[next(f.buffer)];
       const double offset = drive_.offset_cm(static_cast<double>(first_step + f.k + 2) * dt);
       window_leaders_[static_cast<std::size_t>(f.k) + 1].add(
-          neighbors_.largestDisplacements(px_.data(), ahead.y.data(), offset, f.geared, end));
+          neighbors_.largestDisplacements(px_.data(), ahead.y, offset, f.geared, end));
       f.geared = end;
     }
     ++f.slice;
