@@ -38,16 +38,15 @@ bool SharedPrefixArrays::allocate(std::size_t count, std::size_t shared, std::si
   for (std::size_t k = 0; k < copies; ++k) {
     // Private zeroed pages for the whole array, the shared ones mapped over
     // their start.
-    void* m = mmap(nullptr, mapping_bytes_, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS,
-                   -1, 0);
+    void* m =
+        mmap(nullptr, mapping_bytes_, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
     if (m == MAP_FAILED) {
       release();
       return false;
     }
     mapping_.push_back(m);
-    if (shared_pages_bytes > 0 &&
-        mmap(m, shared_pages_bytes, PROT_READ | PROT_WRITE, MAP_SHARED | MAP_FIXED, fd_, 0) ==
-            MAP_FAILED) {
+    if (shared_pages_bytes > 0 && mmap(m, shared_pages_bytes, PROT_READ | PROT_WRITE,
+                                       MAP_SHARED | MAP_FIXED, fd_, 0) == MAP_FAILED) {
       release();
       return false;
     }

@@ -326,7 +326,7 @@ void Simulation::computeForces(int buffer) {
   } else {
     const std::uint32_t* first = neighbors_.first().data();
     const std::uint32_t* second = neighbors_.second().data();
-    const PairKernelInput in{px_.data(), at.y,    pvx_.data(),       at.vy,
+    const PairKernelInput in{px_.data(), at.y,           pvx_.data(),       at.vy,
                              pw_.data(), radius_.data(), pair_m_eff_.data()};
     const ContactLaw law = options_.law;
     double* block_normal = block_normal_[buffer].data();
@@ -447,7 +447,7 @@ void Simulation::pairForces(int buffer, std::size_t begin, std::size_t end, Wors
   // (touchingForces), and the forces are added in pair order, with the
   // dissipation sums in the same loop, where their latency hides. A pair
   // apart adds exact zeros, which change no sum: skipped.
-  const PairKernelInput in{px_.data(), at.y,    pvx_.data(),       at.vy,
+  const PairKernelInput in{px_.data(), at.y,           pvx_.data(),       at.vy,
                            pw_.data(), radius_.data(), pair_m_eff_.data()};
   TouchingChunk& c = touching_[0];
   double* fx = f.x;
@@ -597,15 +597,13 @@ void Simulation::correctAndPredict(int buffer, std::size_t begin, std::size_t en
   const Forces& f = force_[buffer];
   Predicted& ahead = pred_[next(buffer)];
   auto kept = [&](std::vector<double>& v) { return keep_corrected ? v.data() : nullptr; };
+  gearCorrectThenPredict(gx_,
+                         {f.x, inv_mass, 0.0, drag, pvx_.data(), kept(cx_), kept(cvx_), px_.data()},
+                         dt, k, begin, end);
+  gearCorrectThenPredict(gy_, {f.y, inv_mass, g, drag, ahead.vy, kept(cy_), kept(cvy_), ahead.y},
+                         dt, k, begin, end);
   gearCorrectThenPredict(
-      gx_, {f.x, inv_mass, 0.0, drag, pvx_.data(), kept(cx_), kept(cvx_), px_.data()}, dt, k,
-      begin, end);
-  gearCorrectThenPredict(
-      gy_, {f.y, inv_mass, g, drag, ahead.vy, kept(cy_), kept(cvy_), ahead.y},
-      dt, k, begin, end);
-  gearCorrectThenPredict(
-      ga_,
-      {f.torque, inv_inertia_.data(), 0.0, drag, pw_.data(), kept(ca_), kept(cw_), nullptr},
+      ga_, {f.torque, inv_inertia_.data(), 0.0, drag, pw_.data(), kept(ca_), kept(cw_), nullptr},
       dt, k, begin, end);
 }
 
@@ -616,8 +614,7 @@ void Simulation::step() {
 double Simulation::advance(std::int64_t steps) {
   double worst = 0.0;
   for (std::int64_t k = 0; k < steps;) {
-    // A window ends where a step keeps its corrected state (the last one, or
-    // one the periodic check reads), so only its last step may.
+    // A window takes the next steps in flight (or none: one step below).
     const std::int64_t window = windowLength(steps - k);
     if (window > 0) {
       worst = std::max(worst, runWindow(window, k + window == steps));
@@ -720,6 +717,13 @@ std::string Simulation::describe(std::size_t p) const {
   m << speciesName(system_.species[id_of_place_[p]]) << " id " << id_of_place_[p]
     << " (R = " << radius_[p] << " cm) at (" << x << ", " << y << ") cm in the box frame";
   return m.str();
+}
+
+bool Simulation::correctedStateOk(std::size_t begin, std::size_t end, double offset_cm) const {
+  for (std::size_t p = begin; p < end; ++p)
+    if (stateProblem(cx_[p], cy_[p] - offset_cm, cvx_[p], cvy_[p], cw_[p]) != StateProblem::kNone)
+      return false;
+  return true;
 }
 
 void Simulation::checkState() const {

@@ -169,6 +169,9 @@ class Simulation {
   // Steps in flight follow each other slice by slice: small, so that those
   // in flight together fit in the core's cache.
   static constexpr std::size_t kSlice = 512, kSlicesPerBlock = kParticleBlock / kSlice;
+  // The longest window of steps in flight (its copy of the state at the
+  // start is amortised over it; the pair list's life ends it sooner).
+  static constexpr std::int64_t kWindowMax = 256;
   // The predicted y and v_y of all particles and the box offset, for one
   // force evaluation; x, v_x and the spin have one array for all steps (px_,
   // pvx_, pw_): the walls' are the same at every step, and each grain's is
@@ -195,6 +198,9 @@ class Simulation {
   // the box; when not, the step keeps its corrected state and checkState()
   // reports after it.
   bool predictedStateOk(int buffer) const;
+  // Whether the corrected state of dynamic particles [begin, end) is finite
+  // and in the box at box offset offset_cm (checkState() reports).
+  bool correctedStateOk(std::size_t begin, std::size_t end, double offset_cm) const;
   enum class StateProblem { kNone, kNotFinite, kOutsideBox };
   // What is wrong with one dynamic particle's state (y in the box frame).
   StateProblem stateProblem(double x_cm, double y_box_cm, double vx_cm_per_s, double vy_cm_per_s,

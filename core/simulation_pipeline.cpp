@@ -47,21 +47,21 @@ bool finite(const NeighborList::Largest& l) {
 
 std::int64_t Simulation::windowLength(std::int64_t remaining) {
   const std::size_t from = options_.steps_in_flight_from_grains;
-  if (from == 0 || options_.steps_in_flight < 2 || !shared_buffers_ || dynamic_ < from || options_.threads > 1 ||
-      options_.drag_per_s != 0.0 || check_after_step_ || !neighbors_.built())
+  if (from == 0 || options_.steps_in_flight < 2 || !shared_buffers_ || dynamic_ < from ||
+      options_.threads > 1 || options_.drag_per_s != 0.0 || check_after_step_ ||
+      !neighbors_.built())
     return 0;
   if (step_ > 0 && step_ % kResortEveryStep == 0) return 0;  // that step re-sorts memory
-  // Only the last step of a window may keep its corrected state; the re-sorts
-  // fall on multiples of kCheckEvery too.
-  std::int64_t length = std::min(remaining, kCheckEvery - step_ % kCheckEvery);
+  // A window ends before the next re-sort.
+  std::int64_t length =
+      std::min({remaining, kWindowMax, kResortEveryStep - step_ % kResortEveryStep});
   if (length < 2) return 0;
   // The first step's pair-list test, as the step alone would make it.
   const int buffer = cur_;
   loadWalls(buffer, static_cast<double>(step_ + 1) * options_.dt_s);
   const Predicted& at = pred_[buffer];
   if (!dynamic_leaders_fresh_)
-    dynamic_leaders_ =
-        neighbors_.largestDisplacements(px_.data(), at.y, at.offset_cm, 0, dynamic_);
+    dynamic_leaders_ = neighbors_.largestDisplacements(px_.data(), at.y, at.offset_cm, 0, dynamic_);
   dynamic_leaders_fresh_ = true;
   NeighborList::Largest leaders = dynamic_leaders_;
   leaders.add(neighbors_.largestDisplacements(px_.data(), at.y, at.offset_cm, dynamic_, n_));
@@ -86,7 +86,13 @@ double Simulation::runWindow(std::int64_t steps, bool keep_last_of_call) {
   const std::int64_t first_step = step_;
   const int first_buffer = cur_;
   const auto buffers = static_cast<std::int64_t>(pred_.size());
-  const bool keep_last = keep_last_of_call || (first_step + steps) % kCheckEvery == 0;
+  // A step keeps its corrected state where one at a time would: the last,
+  // and those the periodic check reads. Those inside the window are checked
+  // slice by slice as their Gear pass writes them (a later step in flight
+  // writes each slice only after that).
+  auto checked = [&](std::int64_t k) { return (first_step + k + 1) % kCheckEvery == 0; };
+  auto kept = [&](std::int64_t k) { return checked(k) || (keep_last_of_call && k + 1 == steps); };
+  bool state_bad = false;
   const double dt = options_.dt_s;
   // What taking the window again needs: the Gear values (the predicted state
   // follows from them; the first step copies them as it goes), the clock,
@@ -138,9 +144,13 @@ double Simulation::runWindow(std::int64_t steps, bool keep_last_of_call) {
     }
     const std::size_t end = std::min((c + 1) * kSlice, dynamic_);
     if (end > f.geared) {
-      const bool keep = keep_last && f.k + 1 == steps;
       if (f.k == 0) keepStart(f.geared, end);
-      correctAndPredict(f.buffer, f.geared, end, keep);
+      correctAndPredict(f.buffer, f.geared, end, kept(f.k));
+      if (checked(f.k) && f.k + 1 < steps)
+        state_bad =
+            state_bad ||
+            !correctedStateOk(f.geared, end,
+                              drive_.offset_cm(static_cast<double>(first_step + f.k + 1) * dt));
       // The next step's pair-list test, on what was just written.
       const Predicted& ahead = pred_[next(f.buffer)];
       const double offset = drive_.offset_cm(static_cast<double>(first_step + f.k + 2) * dt);
@@ -178,7 +188,7 @@ double Simulation::runWindow(std::int64_t steps, bool keep_last_of_call) {
   }
 
   // Would a step alone have rebuilt the list, or failed?
-  bool again = false;
+  bool again = state_bad;
   std::int64_t again_at = steps;
   for (std::int64_t k = 0; k < steps && !again; ++k) {
     const auto& leaders = window_leaders_[static_cast<std::size_t>(k)];
@@ -215,7 +225,7 @@ double Simulation::runWindow(std::int64_t steps, bool keep_last_of_call) {
     loadDynamic(cur_, 0, dynamic_);
     double worst = 0.0;
     for (std::int64_t k = 0; k < steps; ++k) {
-      stepKeeping(keep_last && k + 1 == steps);
+      stepKeeping(kept(k));
       worst = std::max(worst, max_overlap_ratio_);
     }
     return worst;

@@ -5,7 +5,9 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstring>
+#include <string>
 #include <vector>
 
 #include "core/config.h"
@@ -195,14 +197,53 @@ TEST(StepsInFlight, FollowingThroughMemoryGivesTheBytesOfOneStepAtATime) {
 // which the list had to be rebuilt are taken again step by step: the same
 // bytes.
 TEST(StepsInFlight, WindowsTakenAgainGiveTheSameBytes) {
-  const Outcome one = shake(0.8, 1, 1000);
-  for (const int steps : {2, 4}) {
-    SCOPED_TRACE(std::to_string(steps) + " in flight");
-    const Outcome o = shake(0.8, 1, 1000, {steps, false});
-    EXPECT_GT(o.windows.taken_again, 10);
-    EXPECT_LT(o.windows.taken_again, o.windows.windows);
-    expectSameBytes(o, one);
+  // advance() calls of 37 steps (windows no longer than that, some of them
+  // without a rebuild) and of 1000 (windows of up to kWindowMax steps).
+  for (const std::int64_t chunk : {37, 1000}) {
+    const Outcome one = shake(0.8, 1, chunk);
+    for (const int steps : {2, 4}) {
+      SCOPED_TRACE(std::to_string(steps) + " in flight, chunks of " + std::to_string(chunk));
+      const Outcome o = shake(0.8, 1, chunk, {steps, false});
+      EXPECT_GT(o.windows.taken_again, 10);
+      if (chunk == 37) {
+        EXPECT_LT(o.windows.taken_again, o.windows.windows);
+      }
+      expectSameBytes(o, one);
+    }
   }
+}
+
+// A window that holds steps the periodic state check reads (every
+// kCheckEvery): a grain gone NaN is reported as one step at a time reports
+// it, at the same step.
+TEST(StepsInFlight, AStateGoneBadInsideAWindowIsReportedAsOneStepAtATime) {
+  auto failure = [&](int steps_in_flight) {
+    const Config c = parseConfig(kBox, "pair_order.toml");
+    SimulationOptions o = simulationOptions(c, 1);
+    o.steps_in_flight = steps_in_flight;
+    o.steps_in_flight_from_grains = 1;
+    o.skin_cm = 4.0;  // no rebuild for a while: long windows, across the checks
+    Simulation sim(buildSystem(c), o);
+    sim.advance(1000);
+    // A spin of NaN for one grain, through a state that resumes exactly: its
+    // position stays finite (unless it touches another), so the pair-list
+    // test does not see it; the state check does.
+    SimulationState s = sim.state();
+    s.gear_angle[1][7] = std::nan("");
+    sim.restore(s);
+    std::string what = "no failure";
+    try {
+      sim.advance(1000);
+    } catch (const RunFailure& e) {
+      what = e.what();
+    }
+    return what + " / windows taken again: " + std::to_string(sim.windowStats().taken_again > 0);
+  };
+  const std::string one = failure(1);
+  ASSERT_NE(one.find("NaN"), std::string::npos) << one;
+  const std::string four = failure(4);
+  EXPECT_EQ(four.substr(0, four.find(" / ")), one.substr(0, one.find(" / ")));
+  EXPECT_NE(four.find("taken again: 1"), std::string::npos) << four;
 }
 
 // A runaway overlap inside a window: reported as one step at a time reports
