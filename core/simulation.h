@@ -52,7 +52,7 @@ struct SimulationOptions {
   // blocks behind the one before: a wide box's state does not fit in the
   // caches, and one sweep for several steps saves most of the traffic. The
   // same bytes either way (tests). 1: one step at a time.
-  int steps_in_flight = 4;
+  int steps_in_flight = 8;
   std::size_t steps_in_flight_from_grains = 16384;
   // Tests only: false lets every window run to its full length, whatever the
   // displacements, so that windows in which the pair list had to be rebuilt

@@ -67,14 +67,17 @@ std::int64_t Simulation::windowLength(std::int64_t remaining) {
   leaders.add(neighbors_.largestDisplacements(px_.data(), at.y, at.offset_cm, dynamic_, n_));
   if (!finite(leaders) || neighbors_.needsRebuild(leaders)) return 0;
   if (options_.window_lookahead) {
-    // The sum of the two largest displacements grows by at most twice the
-    // fastest growth per step seen lately, or the window is taken again.
+    // The sum of the two largest displacements grows by at most 1.25 times
+    // the fastest growth per step seen lately, or the window is taken again
+    // (at 10^6 grains: none in 20 rebuilds with 1.25; 1.0 took one window in
+    // five again, which cost a third of the speed; 2.0 made windows shorter,
+    // −5 %).
     const double room_cm = neighbors_.skin_cm() - displacementSum_cm(leaders);
     if (displacement_growth_cm_ < 0.0)
       length = std::min<std::int64_t>(length, 8);
     else if (displacement_growth_cm_ > 0.0)
       length = std::min(length, static_cast<std::int64_t>(std::floor(
-                                    std::min(1e9, room_cm / (2.0 * displacement_growth_cm_)))));
+                                    std::min(1e9, room_cm / (1.25 * displacement_growth_cm_)))));
   }
   window_leaders_.assign(static_cast<std::size_t>(length) + 1, NeighborList::Largest{});
   window_leaders_[0] = leaders;
