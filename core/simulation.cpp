@@ -63,6 +63,8 @@ Simulation::Simulation(const System& system, const SimulationOptions& options)
   block_normal_.resize(buffers);
   block_shear_.resize(buffers);
   for (auto* v : {&px_, &pvx_, &pw_}) v->assign(n_, 0.0);
+  // The walls' x, v_x and spin never change (they move vertically only).
+  for (std::size_t p = dynamic_; p < n_; ++p) px_[p] = system_.x_cm[p];
   // The grains' part shared by all buffers where the system allows it (the
   // steps in flight need that), else each buffer its own.
   shared_buffers_ = true;
@@ -259,11 +261,8 @@ void Simulation::loadWalls(int buffer, double t) {
   Predicted& at = pred_[buffer];
   at.offset_cm = offset;
   for (std::size_t p = dynamic_; p < n_; ++p) {
-    px_[p] = system_.x_cm[p];
     at.y[p] = system_.y_cm[p] + offset;
-    pvx_[p] = 0.0;
     at.vy[p] = velocity;
-    pw_[p] = 0.0;
   }
 }
 
@@ -318,7 +317,7 @@ void Simulation::computeForces(int buffer) {
       zero(zeroed, reach);
       zeroed = reach;
       double normal = 0.0, shear = 0.0;
-      pairForces(buffer, block_start_[b], block_start_[b + 1], worst, normal, shear);
+      pairForces(buffer, block_start_[b], block_start_[b + 1], 0, worst, normal, shear);
       block_normal_[buffer][b] = normal;
       block_shear_[buffer][b] = shear;
     }
@@ -435,8 +434,8 @@ void Simulation::computeForces(int buffer) {
   stepPowers(buffer);
 }
 
-void Simulation::pairForces(int buffer, std::size_t begin, std::size_t end, WorstOverlap& worst,
-                            double& normal, double& shear) {
+void Simulation::pairForces(int buffer, std::size_t begin, std::size_t end, std::size_t slot,
+                            WorstOverlap& worst, double& normal, double& shear) {
   const Predicted& at = pred_[buffer];
   Forces& f = force_[buffer];
   const std::uint32_t* first = neighbors_.first().data();
@@ -449,7 +448,7 @@ void Simulation::pairForces(int buffer, std::size_t begin, std::size_t end, Wors
   // apart adds exact zeros, which change no sum: skipped.
   const PairKernelInput in{px_.data(), at.y,           pvx_.data(),       at.vy,
                            pw_.data(), radius_.data(), pair_m_eff_.data()};
-  TouchingChunk& c = touching_[0];
+  TouchingChunk& c = touching_[slot];
   double* fx = f.x;
   double* fy = f.y;
   double* torque = f.torque;
@@ -483,6 +482,13 @@ void Simulation::pairForces(int buffer, std::size_t begin, std::size_t end, Wors
 }
 
 void Simulation::stepPowers(int buffer) {
+  const std::array<double, 3> p = powersOf(buffer);
+  power_[0] = p[0];
+  power_[1] = p[1];
+  power_[2] = p[2];
+}
+
+std::array<double, 3> Simulation::powersOf(int buffer) const {
   // The walls move only vertically, all with the box velocity: their work on
   // the grains is −v_box Σ F_y(wall).
   const std::size_t blocks = block_start_.size() - 1;
@@ -493,9 +499,7 @@ void Simulation::stepPowers(int buffer) {
   }
   for (std::size_t p = dynamic_; p < n_; ++p) on_walls_y += force_[buffer].y[p];
   const double v_box = n_ > dynamic_ ? pred_[buffer].vy[dynamic_] : 0.0;
-  power_[0] = -v_box * on_walls_y;
-  power_[1] = normal;
-  power_[2] = shear;
+  return {-v_box * on_walls_y, normal, shear};
 }
 
 void Simulation::resizePairArrays() {

@@ -8,7 +8,9 @@
 // re-sorted along the box every kResortEveryStep steps; everything the class
 // reports is in id order, the order of the System it was built on.
 #include <array>
+#include <atomic>
 #include <cstdint>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -211,13 +213,14 @@ class Simulation {
   // Forces at pred_[buffer] into force_[buffer], the pair list refreshed
   // first where it needs it; the powers into power_.
   void computeForces(int buffer);
-  // One thread: the forces of pairs [begin, end) added to force_[buffer]
+  // One thread (with touching_[slot]): the forces of pairs [begin, end) added to force_[buffer]
   // (whose entries they name must be zeroed or partly summed), their
   // dissipation to normal and shear, in pair order.
-  void pairForces(int buffer, std::size_t begin, std::size_t end, WorstOverlap& worst,
-                  double& normal, double& shear);
+  void pairForces(int buffer, std::size_t begin, std::size_t end, std::size_t slot,
+                  WorstOverlap& worst, double& normal, double& shear);
   // The audit powers of the step whose forces are in force_[buffer].
   void stepPowers(int buffer);
+  std::array<double, 3> powersOf(int buffer) const;  // wall, normal, shear
   // Corrector of the step that read pred_[buffer] and predictor of the next
   // (into pred_[next(buffer)]) for dynamic particles [begin, end).
   void correctAndPredict(int buffer, std::size_t begin, std::size_t end, bool keep_corrected);
@@ -308,13 +311,20 @@ class Simulation {
   std::array<std::vector<double>, 18> window_start_;
   std::vector<NeighborList::Largest> window_leaders_;
   std::vector<WorstOverlap> window_worst_;
-  struct Flight {
-    std::int64_t k = 0;                             // step of the window
-    int buffer = 0;                                 // pred_ and force_ it reads
-    std::size_t slice = 0, geared = 0, zeroed = 0;  // next slice; particles advanced; zeroed
-    double normal = 0.0, shear = 0.0;               // the dissipation of its block so far
+  // A step in flight. With threads, the step after it reads `k` and
+  // `geared` (how far this one has taken the grains to the next step) while
+  // this one runs.
+  struct alignas(64) Flight {
+    std::atomic<std::int64_t> k{-1};  // step of the window
+    std::atomic<std::size_t> geared{0};
+    int buffer = 0;                     // pred_ and force_ it reads
+    std::size_t slice = 0, zeroed = 0;  // next slice; force sums zeroed
+    double normal = 0.0, shear = 0.0;   // the dissipation of its block so far
   };
-  std::vector<Flight> flights_;
+  std::unique_ptr<Flight[]> flights_;
+  std::size_t flight_slots_ = 0;
+  std::vector<NeighborList::Largest> window_wall_leaders_;
+  std::vector<std::array<double, 3>> window_power_;
   WindowStats window_stats_;
   double displacement_growth_cm_ = -1.0;  // < 0: not measured yet
   // The displacements of the dynamic particles at pred_[cur_], as the last

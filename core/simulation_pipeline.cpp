@@ -31,6 +31,8 @@
 #include "core/fpu.h"
 #include "core/simulation.h"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -48,8 +50,7 @@ bool finite(const NeighborList::Largest& l) {
 std::int64_t Simulation::windowLength(std::int64_t remaining) {
   const std::size_t from = options_.steps_in_flight_from_grains;
   if (from == 0 || options_.steps_in_flight < 2 || !shared_buffers_ || dynamic_ < from ||
-      options_.threads > 1 || options_.drag_per_s != 0.0 || check_after_step_ ||
-      !neighbors_.built())
+      options_.drag_per_s != 0.0 || check_after_step_ || !neighbors_.built())
     return 0;
   if (step_ > 0 && step_ % kResortEveryStep == 0) return 0;  // that step re-sorts memory
   // A window ends before the next re-sort.
@@ -95,7 +96,6 @@ double Simulation::runWindow(std::int64_t steps, bool keep_last_of_call) {
   // writes each slice only after that).
   auto checked = [&](std::int64_t k) { return (first_step + k + 1) % kCheckEvery == 0; };
   auto kept = [&](std::int64_t k) { return checked(k) || (keep_last_of_call && k + 1 == steps); };
-  bool state_bad = false;
   const double dt = options_.dt_s;
   // What taking the window again needs: the Gear values (the predicted state
   // follows from them; the first step copies them as it goes), the clock,
@@ -120,74 +120,139 @@ double Simulation::runWindow(std::int64_t steps, bool keep_last_of_call) {
   window_worst_.assign(static_cast<std::size_t>(steps), WorstOverlap{});
 
   const std::size_t slices = slice_reach_.size();
-  auto start = [&](Flight& f, std::int64_t k) {
-    f = Flight{k, static_cast<int>((first_buffer + k) % buffers), 0, 0, 0, 0.0, 0.0};
+  const auto in_flight = static_cast<std::size_t>(std::min(buffers, steps));
+  if (flight_slots_ < in_flight) {
+    flights_ = std::make_unique<Flight[]>(in_flight);
+    flight_slots_ = in_flight;
+  }
+  window_wall_leaders_.assign(static_cast<std::size_t>(steps), NeighborList::Largest{});
+  window_power_.assign(static_cast<std::size_t>(steps), std::array<double, 3>{});
+  // Step k lives in slot k % in_flight, taking it over from step k −
+  // in_flight once that one is done.
+  auto start = [&](std::int64_t k) {
+    Flight& f = flights_[static_cast<std::size_t>(k) % in_flight];
+    f.buffer = static_cast<int>((first_buffer + k) % buffers);
+    f.slice = f.zeroed = 0;
+    f.normal = f.shear = 0.0;
     const std::int64_t step = first_step + k;
     if (k > 0) {
       loadWalls(f.buffer, static_cast<double>(step + 1) * dt);
       const Predicted& at = pred_[f.buffer];
-      window_leaders_[static_cast<std::size_t>(k)].add(
-          neighbors_.largestDisplacements(px_.data(), at.y, at.offset_cm, dynamic_, n_));
+      window_wall_leaders_[static_cast<std::size_t>(k)] =
+          neighbors_.largestDisplacements(px_.data(), at.y, at.offset_cm, dynamic_, n_);
     }
-    Forces& force = force_[f.buffer];
+    const Forces& force = force_[f.buffer];
     for (double* v : {force.x, force.y, force.torque}) std::fill(v + dynamic_, v + n_, 0.0);
+    f.geared.store(0, std::memory_order_relaxed);
+    f.k.store(k, std::memory_order_release);
   };
-  auto advanceSlice = [&](Flight& f) {
+  // Whether step k may take slice c: the step before it has taken the
+  // grains that slice reads to step k (or is done).
+  auto mayTake = [&](std::int64_t k, std::size_t c) {
+    if (k == 0) return true;
+    const Flight& before = flights_[static_cast<std::size_t>(k - 1) % in_flight];
+    const std::int64_t held = before.k.load(std::memory_order_acquire);
+    if (held > k - 1) return true;
+    return held == k - 1 && before.geared.load(std::memory_order_acquire) >= slice_reach_[c];
+  };
+  auto advanceSlice = [&](Flight& f, std::int64_t k, std::size_t thread, bool& state_bad_here) {
     const std::size_t c = f.slice;
-    Forces& force = force_[f.buffer];
+    const Forces& force = force_[f.buffer];
     const std::size_t reach = std::max(f.zeroed, slice_reach_[c]);
     for (double* v : {force.x, force.y, force.torque}) std::fill(v + f.zeroed, v + reach, 0.0);
     f.zeroed = reach;
-    pairForces(f.buffer, slice_start_[c], slice_start_[c + 1],
-               window_worst_[static_cast<std::size_t>(f.k)], f.normal, f.shear);
+    pairForces(f.buffer, slice_start_[c], slice_start_[c + 1], thread,
+               window_worst_[static_cast<std::size_t>(k)], f.normal, f.shear);
     if ((c + 1) % kSlicesPerBlock == 0 || c + 1 == slices) {
       block_normal_[f.buffer][c / kSlicesPerBlock] = f.normal;
       block_shear_[f.buffer][c / kSlicesPerBlock] = f.shear;
       f.normal = f.shear = 0.0;
     }
+    const std::size_t geared = f.geared.load(std::memory_order_relaxed);
     const std::size_t end = std::min((c + 1) * kSlice, dynamic_);
-    if (end > f.geared) {
-      if (f.k == 0) keepStart(f.geared, end);
-      correctAndPredict(f.buffer, f.geared, end, kept(f.k));
-      if (checked(f.k) && f.k + 1 < steps)
-        state_bad =
-            state_bad ||
-            !correctedStateOk(f.geared, end,
-                              drive_.offset_cm(static_cast<double>(first_step + f.k + 1) * dt));
+    if (end > geared) {
+      if (k == 0) keepStart(geared, end);
+      correctAndPredict(f.buffer, geared, end, kept(k));
+      if (checked(k) && k + 1 < steps)
+        state_bad_here =
+            state_bad_here ||
+            !correctedStateOk(geared, end,
+                              drive_.offset_cm(static_cast<double>(first_step + k + 1) * dt));
       // The next step's pair-list test, on what was just written.
       const Predicted& ahead = pred_[next(f.buffer)];
-      const double offset = drive_.offset_cm(static_cast<double>(first_step + f.k + 2) * dt);
-      window_leaders_[static_cast<std::size_t>(f.k) + 1].add(
-          neighbors_.largestDisplacements(px_.data(), ahead.y, offset, f.geared, end));
-      f.geared = end;
+      const double offset = drive_.offset_cm(static_cast<double>(first_step + k + 2) * dt);
+      window_leaders_[static_cast<std::size_t>(k) + 1].add(
+          neighbors_.largestDisplacements(px_.data(), ahead.y, offset, geared, end));
+      f.geared.store(end, std::memory_order_release);
     }
     ++f.slice;
   };
-
-  // flights_[0] is the oldest step in flight; each later one follows the one
-  // before it. The youngest that can go on does, so that they keep close.
-  const auto in_flight = static_cast<std::size_t>(std::min(buffers, steps));
-  flights_.resize(in_flight);
-  std::size_t active = in_flight;
-  for (std::size_t f = 0; f < in_flight; ++f) start(flights_[f], static_cast<std::int64_t>(f));
-  std::int64_t started = static_cast<std::int64_t>(in_flight);
-  while (active > 0) {
-    std::size_t f = active - 1;
-    while (f > 0 && (flights_[f].slice == slices ||
-                     flights_[f - 1].geared < slice_reach_[flights_[f].slice]))
-      --f;
-    advanceSlice(flights_[f]);
-    while (active > 0 && flights_[0].slice == slices) {
-      // The oldest step is done: its powers, before its buffers are reused.
-      stepPowers(flights_[0].buffer);
-      power_[3] = 0.0;
-      accumulateAudit();
-      for (std::size_t g = 1; g < active; ++g) flights_[g - 1] = flights_[g];
-      if (started < steps)
-        start(flights_[active - 1], started++);
-      else
-        --active;
+  // Each thread takes the steps of a run of slots (one thread: all), the
+  // youngest of them that may go on first, so that they keep close; a step
+  // done hands its slot to the step in_flight later.
+  auto takeSteps = [&](std::size_t thread, std::size_t threads, bool& state_bad_here) {
+    const std::size_t lo = thread * in_flight / threads, hi = (thread + 1) * in_flight / threads;
+    for (;;) {
+      Flight* pick = nullptr;
+      std::int64_t pick_k = -1, unfinished = 0;
+      for (std::size_t slot = lo; slot < hi; ++slot) {
+        Flight& f = flights_[slot];
+        const std::int64_t k = f.k.load(std::memory_order_relaxed);
+        if (k < 0 || k >= steps || f.slice == slices) continue;
+        ++unfinished;
+        if (k > pick_k && mayTake(k, f.slice)) {
+          pick = &f;
+          pick_k = k;
+        }
+      }
+      if (unfinished == 0) return;
+      if (pick == nullptr) {  // waiting for the step before, on another thread
+#if defined(__x86_64__) || defined(__i386__)
+        __builtin_ia32_pause();
+#endif
+        continue;
+      }
+      advanceSlice(*pick, pick_k, thread, state_bad_here);
+      if (pick->slice == slices) {
+        // Done: its powers, before its buffers are taken up again.
+        window_power_[static_cast<std::size_t>(pick_k)] = powersOf(pick->buffer);
+        if (pick_k + static_cast<std::int64_t>(in_flight) < steps)
+          start(pick_k + static_cast<std::int64_t>(in_flight));
+        else
+          pick->k.store(steps, std::memory_order_release);  // done, and nothing after it
+      }
     }
+  };
+  for (std::size_t slot = 0; slot < in_flight; ++slot) flights_[slot].k.store(-1);
+  for (std::int64_t k = 0; k < static_cast<std::int64_t>(in_flight); ++k) start(k);
+  const auto threads =
+      static_cast<std::size_t>(std::clamp<std::int64_t>(options_.threads, 1, steps));
+  bool state_bad = false;
+  if (threads > 1) {
+    std::vector<char> bad(threads, 0);
+#pragma omp parallel num_threads(static_cast <int>(threads))
+    {
+      const FlushSubnormals flush_here;
+      const auto thread = static_cast<std::size_t>(omp_get_thread_num());
+      bool bad_here = false;
+      if (static_cast<std::size_t>(omp_get_num_threads()) == threads)
+        takeSteps(thread, threads, bad_here);
+      else if (thread == 0)
+        takeSteps(0, 1, bad_here);
+      bad[thread] = bad_here;
+    }
+    for (const char b : bad) state_bad = state_bad || b;
+  } else {
+    takeSteps(0, 1, state_bad);
+  }
+  // The audit in step order.
+  for (std::int64_t k = 0; k < steps; ++k) {
+    const auto& p = window_power_[static_cast<std::size_t>(k)];
+    power_ = {p[0], p[1], p[2], 0.0};
+    accumulateAudit();
+    if (k > 0)
+      window_leaders_[static_cast<std::size_t>(k)].add(
+          window_wall_leaders_[static_cast<std::size_t>(k)]);
   }
 
   // Would a step alone have rebuilt the list, or failed?

@@ -185,9 +185,13 @@ TEST(StepsInFlight, FollowingThroughMemoryGivesTheBytesOfOneStepAtATime) {
   const Outcome one = shake(0.8, 1, 500, {}, kWide, kWideSteps);
   ASSERT_GT(one.builds, 10u) << "the list is rebuilt often";
   ASSERT_GT(one.xy.size(), 2u * 4 * 512) << "several blocks";
-  for (const InFlight in_flight : {InFlight{4, true}, InFlight{3, false}}) {
-    SCOPED_TRACE(std::to_string(in_flight.steps) + " in flight");
-    const Outcome o = shake(0.8, 1, 500, in_flight, kWide, kWideSteps);
+  // On two threads each takes half the steps in flight, the step after the
+  // last of one thread's on the other.
+  for (const auto& [in_flight, threads] : std::vector<std::pair<InFlight, int>>{
+           {{4, true}, 1}, {{3, false}, 1}, {{8, true}, 2}, {{3, false}, 2}, {{2, true}, 3}}) {
+    SCOPED_TRACE(std::to_string(in_flight.steps) + " in flight, " + std::to_string(threads) +
+                 " threads");
+    const Outcome o = shake(0.8, threads, 500, in_flight, kWide, kWideSteps);
     expectSameBytes(o, one);
     EXPECT_GT(o.windows.steps, kWideSteps / 2);
   }
@@ -253,8 +257,8 @@ TEST(StepsInFlight, ARunawayOverlapIsReportedAsOneStepAtATime) {
       "[box]\nwidth_cm = 20.0\namplitude_cm = 1.5\nfrequency_hz = 5.0\n[grains]\ncount = 150\n"
       "[intruder]\nradius_cm = 3.0\n",
       "pair_order.toml");
-  auto failure = [&](int steps_in_flight, Simulation::WindowStats& windows) {
-    SimulationOptions o = simulationOptions(c, 1);
+  auto failure = [&](int steps_in_flight, int threads, Simulation::WindowStats& windows) {
+    SimulationOptions o = simulationOptions(c, threads);
     o.max_overlap_ratio = 0.02;  // the first hard landing
     o.steps_in_flight = steps_in_flight;
     o.steps_in_flight_from_grains = 1;
@@ -269,10 +273,11 @@ TEST(StepsInFlight, ARunawayOverlapIsReportedAsOneStepAtATime) {
     return what;
   };
   Simulation::WindowStats none, some;
-  const std::string one = failure(1, none);
+  const std::string one = failure(1, 1, none);
   ASSERT_NE(one.find("runaway overlap"), std::string::npos) << one;
-  EXPECT_EQ(failure(4, some), one);
+  EXPECT_EQ(failure(4, 1, some), one);
   EXPECT_GT(some.taken_again, 0);
+  EXPECT_EQ(failure(4, 2, some), one);
 }
 
 }  // namespace
