@@ -57,7 +57,13 @@ Simulation::Simulation(const System& system, const SimulationOptions& options)
     gy_.r[1][p] = system_.vy_cm_per_s[id] * dt;
     ga_.r[1][p] = system_.omega_rad_per_s[id] * dt;
   }
-  const auto buffers = static_cast<std::size_t>(std::clamp(options_.steps_in_flight, 2, 16));
+  // A box too small for steps in flight takes two buffers, unshared (the
+  // mapping costs the paper box ~1.5 %).
+  const bool in_flight = options_.steps_in_flight >= 2 &&
+                         options_.steps_in_flight_from_grains > 0 &&
+                         dynamic_ >= options_.steps_in_flight_from_grains;
+  const auto buffers =
+      in_flight ? static_cast<std::size_t>(std::clamp(options_.steps_in_flight, 2, 16)) : 2;
   pred_.resize(buffers);
   force_.resize(buffers);
   block_normal_.resize(buffers);
@@ -67,7 +73,7 @@ Simulation::Simulation(const System& system, const SimulationOptions& options)
   for (std::size_t p = dynamic_; p < n_; ++p) px_[p] = system_.x_cm[p];
   // The grains' part shared by all buffers where the system allows it (the
   // steps in flight need that), else each buffer its own.
-  shared_buffers_ = true;
+  shared_buffers_ = in_flight;
   for (SharedPrefixArrays* a : {&pred_y_, &pred_vy_, &force_x_, &force_y_, &torque_})
     shared_buffers_ = shared_buffers_ && a->allocate(n_, dynamic_, buffers);
   if (!shared_buffers_)
