@@ -1,7 +1,7 @@
 shakebox_test(core_tests
   SOURCES contact_test.cpp collision_test.cpp gear_test.cpp neighbor_test.cpp packing_test.cpp
           config_test.cpp initial_csv_test.cpp pair_order_test.cpp memory_order_test.cpp
-          pair_kernel_test.cpp
+          pair_kernel_test.cpp shared_prefix_test.cpp
           run_cli_test.cpp energy_audit_test.cpp resume_test.cpp bench_cli_test.cpp
   LIBS shakebox::core shakebox::traj)
 
