@@ -158,7 +158,13 @@ void scaling(const BenchArgs& args) {
       bandwidth_before, triadGBps());
 }
 
+// Resident memory, a page mapped at several places counted once (the
+// engine maps its shared buffers once per step in flight): the proportional
+// set size, or the resident set where the kernel does not give it.
 double residentBytes() {
+  std::ifstream rollup("/proc/self/smaps_rollup");
+  for (std::string line; std::getline(rollup, line);)
+    if (line.rfind("Pss:", 0) == 0) return 1024.0 * std::stod(line.substr(4));
   std::ifstream statm("/proc/self/statm");
   double pages = 0, resident = 0;
   statm >> pages >> resident;
