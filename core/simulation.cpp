@@ -627,8 +627,9 @@ double Simulation::advance(std::int64_t steps) {
     // A window takes the next steps in flight (or none: one step below).
     const std::int64_t window = windowLength(steps - k);
     if (window > 0) {
-      worst = std::max(worst, runWindow(window, k + window == steps));
-      k += window;
+      std::int64_t taken = 0;
+      worst = std::max(worst, runWindow(window, k + window == steps, taken));
+      k += taken;
       continue;
     }
     // The periodic check below reads the corrected state.

@@ -152,8 +152,8 @@ class Simulation {
   // Throws RunFailure when any dynamic particle is NaN or has left the box.
   void checkState() const;
   // How advance() took its steps: windows of steps in flight, the steps they
-  // took, and the windows taken again step by step (a pair-list rebuild or a
-  // failure fell inside).
+  // took (not counting those taken again), and the windows taken again step
+  // by step (a pair-list rebuild or a failure fell inside).
   struct WindowStats {
     std::int64_t windows = 0, steps = 0, taken_again = 0;
   };
@@ -235,9 +235,12 @@ class Simulation {
   // `remaining` steps a window can take (0: none, step one by one), and the
   // window itself, which takes them (or, where one of them would have
   // rebuilt the pair list or failed, takes them again one by one from a
-  // copy of the state at its start: the same bytes as one by one).
+  // copy of the state at its start, up to that step: the same bytes as one
+  // by one).
   std::int64_t windowLength(std::int64_t remaining);
-  double runWindow(std::int64_t steps, bool keep_last);
+  // Returns the largest overlap ratio met; `taken` says how many of the
+  // steps it took (fewer where it was taken again up to a rebuild).
+  double runWindow(std::int64_t steps, bool keep_last, std::int64_t& taken);
 
   System system_;  // in id order, as given
   // Where each particle is (the walls never move: place = id for them) and

@@ -85,7 +85,7 @@ std::int64_t Simulation::windowLength(std::int64_t remaining) {
   return length >= 2 ? length : 0;
 }
 
-double Simulation::runWindow(std::int64_t steps, bool keep_last_of_call) {
+double Simulation::runWindow(std::int64_t steps, bool keep_last_of_call, std::int64_t& taken) {
   const FlushSubnormals flush;
   const std::int64_t first_step = step_;
   const int first_buffer = cur_;
@@ -276,7 +276,6 @@ double Simulation::runWindow(std::int64_t steps, bool keep_last_of_call) {
   displacement_growth_cm_ = std::max(growth, 0.9 * displacement_growth_cm_);
 
   ++window_stats_.windows;
-  window_stats_.steps += steps;
   if (again) {
     ++window_stats_.taken_again;
     displacement_growth_cm_ = std::max(growth, 2.0 * displacement_growth_cm_);
@@ -291,13 +290,19 @@ double Simulation::runWindow(std::int64_t steps, bool keep_last_of_call) {
     last_power_ = last_power;
     have_last_power_ = have_last_power;
     loadDynamic(cur_, 0, dynamic_);
+    // Step by step up to the one that rebuilds the list or fails (where the
+    // state check failed, which step is not known: all of them); the steps
+    // after it go back to windows.
+    taken = state_bad ? steps : std::min(steps, again_at + 1);
     double worst = 0.0;
-    for (std::int64_t k = 0; k < steps; ++k) {
+    for (std::int64_t k = 0; k < taken; ++k) {
       stepKeeping(kept(k));
       worst = std::max(worst, max_overlap_ratio_);
     }
     return worst;
   }
+  taken = steps;
+  window_stats_.steps += steps;
 
   step_ = first_step + steps;
   cur_ = static_cast<int>((first_buffer + steps) % buffers);

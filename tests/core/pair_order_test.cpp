@@ -193,7 +193,12 @@ TEST(StepsInFlight, FollowingThroughMemoryGivesTheBytesOfOneStepAtATime) {
                  " threads");
     const Outcome o = shake(0.8, threads, 500, in_flight, kWide, kWideSteps);
     expectSameBytes(o, one);
-    EXPECT_GT(o.windows.steps, kWideSteps / 2);
+    if (in_flight.lookahead) {
+      EXPECT_GT(o.windows.steps, kWideSteps / 2);
+    } else {
+      EXPECT_GT(o.windows.taken_again, 5);  // and windows after each, past the rebuild
+      EXPECT_GT(o.windows.steps, 0);
+    }
   }
 }
 
