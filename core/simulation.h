@@ -49,11 +49,11 @@ struct SimulationOptions {
   // every measured run.
   double drag_per_s = 0.0;
   GearCoefficients gear = GearCoefficients::velocityDependent();
-  // From this many dynamic particles on (0: never), one thread takes up to
-  // steps_in_flight steps at a time in one sweep over memory, each a few
-  // blocks behind the one before: a wide box's state does not fit in the
-  // caches, and one sweep for several steps saves most of the traffic. The
-  // same bytes either way (tests). 1: one step at a time.
+  // From this many dynamic particles on (0: never), up to steps_in_flight
+  // steps are taken at a time in one sweep over memory, each a block behind
+  // the one before (threads share them out): a wide box's state does not
+  // fit in the caches, and one sweep for several steps saves most of the
+  // traffic. The same bytes either way (tests). 1: one step at a time.
   int steps_in_flight = 8;
   std::size_t steps_in_flight_from_grains = 16384;
   // Tests only: false lets every window run to its full length, whatever the

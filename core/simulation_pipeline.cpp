@@ -3,8 +3,9 @@
 // A wide box's state does not fit in the caches: one step after another
 // streams every array through memory once per step. Here up to
 // steps_in_flight steps follow each other through memory, each a slice or
-// two behind the one before it, on one thread, so that what a step's Gear
-// pass has just written is still in cache when the next step reads it.
+// two behind the one before it, so that what a step's Gear pass has just
+// written is still in cache when the next step reads it. With threads, each
+// takes a run of the steps in flight.
 //
 // Why the bytes are those of one step after another: slice c's pairs (first
 // particle in slice c, the second after it) read the predicted state of
@@ -16,15 +17,17 @@
 // step alone, and the dissipation is still summed block by block. Each
 // particle's x, v_x, spin and Gear values are read by the steps in turn, each
 // between the previous step's Gear pass and its own, so one array serves
-// them all; y, v_y (the walls' differ from step to step) and the force sums
-// have one buffer per step in flight, taken up again only once its step is
-// done.
+// them all; so do the grains' y, v_y and force sums, whose buffers (one per
+// step in flight) share the grains' part and differ in the walls' (their y
+// and v_y change from step to step), each taken up again only once its step
+// is done.
 //
 // What a window cannot know in advance: whether the pair list will still do
 // for every step of it (the displacements grow as it runs) and whether a
-// step fails (a runaway overlap reports the corrected state of the step).
-// Both are checked once it has run; where either is met, the window is taken
-// again from a copy of the Gear values at its start, one step after another,
+// step fails (a runaway overlap, a state gone bad at the periodic check:
+// both report the corrected state of that step). All are checked as or
+// after it runs; where one is met, the window is taken again from a copy of
+// the Gear values at its start, one step after another up to that step,
 // which rebuilds the list or throws exactly where the steps alone would. The
 // window's length is chosen from how fast the displacements grew, so that
 // this is rare.
