@@ -307,27 +307,10 @@ void Simulation::computeForces(int buffer) {
   if (threads <= 1) {
     // One thread: forces go straight to the particles, in ascending pair
     // order, which is exactly the order of the gather below; the bytes are
-    // the same as with any number of threads. Each particle's sums are
-    // zeroed just before the first block that adds to them, so that they
-    // are still in cache when it does.
-    auto zero = [&](std::size_t begin, std::size_t end) {
-      std::fill(f.x + begin, f.x + end, 0.0);
-      std::fill(f.y + begin, f.y + end, 0.0);
-      std::fill(f.torque + begin, f.torque + end, 0.0);
-    };
-    zero(dynamic_, n_);
+    // the same as with any number of threads.
+    zeroForces(buffer, dynamic_, n_);
     std::size_t zeroed = 0;
-    for (std::size_t b = 0; b < blocks; ++b) {
-      const std::size_t last_slice = std::min(slice_reach_.size(), (b + 1) * kSlicesPerBlock) - 1;
-      const std::size_t reach = std::max(zeroed, slice_reach_[last_slice]);
-      zero(zeroed, reach);
-      zeroed = reach;
-      double normal = 0.0, shear = 0.0;
-      pairForces(buffer, block_start_[b], block_start_[b + 1], 0, worst, normal, shear);
-      block_normal_[buffer][b] = normal;
-      block_shear_[buffer][b] = shear;
-    }
-    zero(zeroed, dynamic_);
+    for (std::size_t b = 0; b < blocks; ++b) blockForces(buffer, b, 0, worst, zeroed);
   } else {
     const std::uint32_t* first = neighbors_.first().data();
     const std::uint32_t* second = neighbors_.second().data();
@@ -437,7 +420,26 @@ void Simulation::computeForces(int buffer) {
   }
   worst_pair_ = worst.pair;
   max_overlap_ratio_ = worst.ratio;
-  stepPowers(buffer);
+  const std::array<double, 3> p = powersOf(buffer);
+  power_ = {p[0], p[1], p[2], power_[3]};
+}
+
+void Simulation::zeroForces(int buffer, std::size_t begin, std::size_t end) {
+  const Forces& f = force_[buffer];
+  for (double* v : {f.x, f.y, f.torque}) std::fill(v + begin, v + end, 0.0);
+}
+
+void Simulation::blockForces(int buffer, std::size_t b, std::size_t slot, WorstOverlap& worst,
+                             std::size_t& zeroed) {
+  // Each particle's sums are zeroed just before the first block that adds to
+  // them, so that they are still in cache when it does.
+  const std::size_t reach = std::max(zeroed, block_reach_[b]);
+  zeroForces(buffer, zeroed, reach);
+  zeroed = reach;
+  double normal = 0.0, shear = 0.0;
+  pairForces(buffer, block_start_[b], block_start_[b + 1], slot, worst, normal, shear);
+  block_normal_[buffer][b] = normal;
+  block_shear_[buffer][b] = shear;
 }
 
 void Simulation::pairForces(int buffer, std::size_t begin, std::size_t end, std::size_t slot,
@@ -487,13 +489,6 @@ void Simulation::pairForces(int buffer, std::size_t begin, std::size_t end, std:
   }
 }
 
-void Simulation::stepPowers(int buffer) {
-  const std::array<double, 3> p = powersOf(buffer);
-  power_[0] = p[0];
-  power_[1] = p[1];
-  power_[2] = p[2];
-}
-
 std::array<double, 3> Simulation::powersOf(int buffer) const {
   // The walls move only vertically, all with the box velocity: their work on
   // the grains is −v_box Σ F_y(wall).
@@ -514,28 +509,21 @@ void Simulation::resizePairArrays() {
   const std::uint32_t* second = neighbors_.second().data();
   // Where each block's pairs start (pairs are sorted by their first id).
   const std::size_t blocks = (n_ + kParticleBlock - 1) / kParticleBlock;
+  // and how far the pairs of blocks 0 … b reach.
   block_start_.resize(blocks + 1);
+  block_reach_.resize(blocks);
+  std::size_t reach = 0;
   for (std::size_t b = 0, k = 0; b < blocks; ++b) {
     block_start_[b] = k;
-    while (k < pairs && first[k] < (b + 1) * kParticleBlock) ++k;
+    reach = std::max(reach, std::min((b + 1) * kParticleBlock, dynamic_));
+    for (; k < pairs && first[k] < (b + 1) * kParticleBlock; ++k)
+      if (second[k] < dynamic_) reach = std::max<std::size_t>(reach, second[k] + 1);
+    block_reach_[b] = reach;
   }
   block_start_[blocks] = pairs;
   for (auto* sums : {&block_normal_, &block_shear_})
     for (auto& v : *sums)
       if (v.size() < blocks) v.resize(blocks);
-  // The same for slices, and how far each slice's pairs reach.
-  const std::size_t slices = (n_ + kSlice - 1) / kSlice;
-  slice_start_.resize(slices + 1);
-  slice_reach_.resize(slices);
-  std::size_t reach = 0;
-  for (std::size_t c = 0, k = 0; c < slices; ++c) {
-    slice_start_[c] = k;
-    reach = std::max(reach, std::min((c + 1) * kSlice, dynamic_));
-    for (; k < pairs && first[k] < (c + 1) * kSlice; ++k)
-      if (second[k] < dynamic_) reach = std::max<std::size_t>(reach, second[k] + 1);
-    slice_reach_[c] = reach;
-  }
-  slice_start_[slices] = pairs;
   // Each listed pair's effective mass, once per build instead of a division
   // per touching pair and step (the same expression, so the same bytes).
   pair_m_eff_.resize(pairs);

@@ -168,9 +168,6 @@ class Simulation {
   // NaN spreads from one particle to all within a few steps: the state is
   // checked every this many steps (and before every frame, by the caller).
   static constexpr std::int64_t kCheckEvery = 64;
-  // Steps in flight follow each other slice by slice: small, so that those
-  // in flight together fit in the core's cache.
-  static constexpr std::size_t kSlice = 512, kSlicesPerBlock = kParticleBlock / kSlice;
   // The longest window of steps in flight (its copy of the state at the
   // start is amortised over it; the pair list's life ends it sooner).
   static constexpr std::int64_t kWindowMax = 256;
@@ -218,9 +215,15 @@ class Simulation {
   // dissipation to normal and shear, in pair order.
   void pairForces(int buffer, std::size_t begin, std::size_t end, std::size_t slot,
                   WorstOverlap& worst, double& normal, double& shear);
-  // The audit powers of the step whose forces are in force_[buffer].
-  void stepPowers(int buffer);
-  std::array<double, 3> powersOf(int buffer) const;  // wall, normal, shear
+  // The audit powers (wall, normal, shear) of the step whose forces are in
+  // force_[buffer].
+  std::array<double, 3> powersOf(int buffer) const;
+  void zeroForces(int buffer, std::size_t begin, std::size_t end);
+  // One thread (touching_[slot]): block b's forces into force_[buffer],
+  // the sums of the particles it reaches zeroed first from `zeroed` on
+  // (which follows), its dissipation into block_normal_/block_shear_.
+  void blockForces(int buffer, std::size_t b, std::size_t slot, WorstOverlap& worst,
+                   std::size_t& zeroed);
   // Corrector of the step that read pred_[buffer] and predictor of the next
   // (into pred_[next(buffer)]) for dynamic particles [begin, end).
   void correctAndPredict(int buffer, std::size_t begin, std::size_t end, bool keep_corrected);
@@ -294,10 +297,9 @@ class Simulation {
   std::vector<std::uint32_t> shared_offset_, shared_incidence_, shared_fill_;
   std::vector<PairForce> shared_force_;
   std::vector<std::size_t> block_start_;  // first pair of each block
-  // The first pair of each slice of kSlice places; dynamic particles
-  // [0, slice_reach_[c]) hold every dynamic particle that slices 0 … c's
-  // pairs name (at least the slice's own).
-  std::vector<std::size_t> slice_start_, slice_reach_;
+  // Dynamic particles [0, block_reach_[b]) hold every dynamic particle that
+  // blocks 0 … b's pairs name (at least the block's own).
+  std::vector<std::size_t> block_reach_;
   std::vector<std::vector<double>> block_normal_, block_shear_;  // per buffer, per block
   std::vector<double> pair_m_eff_;              // m_i m_j / (m_i + m_j) of each listed pair, g
   std::vector<NeighborList::Largest> leaders_;  // displacements per range (threads)
@@ -321,8 +323,7 @@ class Simulation {
     std::atomic<std::int64_t> k{-1};  // step of the window
     std::atomic<std::size_t> geared{0};
     int buffer = 0;                     // pred_ and force_ it reads
-    std::size_t slice = 0, zeroed = 0;  // next slice; force sums zeroed
-    double normal = 0.0, shear = 0.0;   // the dissipation of its block so far
+    std::size_t block = 0, zeroed = 0;  // next block; force sums zeroed
   };
   std::unique_ptr<Flight[]> flights_;
   std::size_t flight_slots_ = 0;

@@ -2,19 +2,19 @@
 //
 // A wide box's state does not fit in the caches: one step after another
 // streams every array through memory once per step. Here up to
-// steps_in_flight steps follow each other through memory, each a slice or
+// steps_in_flight steps follow each other through memory, each a block or
 // two behind the one before it, so that what a step's Gear pass has just
 // written is still in cache when the next step reads it. With threads, each
 // takes a run of the steps in flight.
 //
-// Why the bytes are those of one step after another: slice c's pairs (first
-// particle in slice c, the second after it) read the predicted state of
-// particles [c·kSlice, slice_reach_[c]) and add to their sums; once slices
-// 0 … c are done, slice c's particles have all their forces, and the Gear
-// pass takes them to the next step. The next step starts slice c once the
-// step before it has taken [0, slice_reach_[c]) to it; everything a slice
-// does per particle is in the same order, with the same operands, as in a
-// step alone, and the dissipation is still summed block by block. Each
+// Why the bytes are those of one step after another: block b's pairs (first
+// particle in block b, the second after it) read the predicted state of
+// particles [b·kParticleBlock, block_reach_[b]) and add to their sums; once
+// blocks 0 … b are done, block b's particles have all their forces, and the
+// Gear pass takes them to the next step. The next step starts block b once
+// the step before it has taken [0, block_reach_[b]) to it; everything a
+// block does per particle is in the same order, with the same operands, as
+// in a step alone. Each
 // particle's x, v_x, spin and Gear values are read by the steps in turn, each
 // between the previous step's Gear pass and its own, so one array serves
 // them all; so do the grains' y, v_y and force sums, whose buffers (one per
@@ -95,8 +95,8 @@ double Simulation::runWindow(std::int64_t steps, bool keep_last_of_call, std::in
   const auto buffers = static_cast<std::int64_t>(pred_.size());
   // A step keeps its corrected state where one at a time would: the last,
   // and those the periodic check reads. Those inside the window are checked
-  // slice by slice as their Gear pass writes them (a later step in flight
-  // writes each slice only after that).
+  // block by block as their Gear pass writes them (a later step in flight
+  // writes each block only after that).
   auto checked = [&](std::int64_t k) { return (first_step + k + 1) % kCheckEvery == 0; };
   auto kept = [&](std::int64_t k) { return checked(k) || (keep_last_of_call && k + 1 == steps); };
   const double dt = options_.dt_s;
@@ -104,25 +104,20 @@ double Simulation::runWindow(std::int64_t steps, bool keep_last_of_call, std::in
   // follows from them; the first step copies them as it goes), the clock,
   // the audit.
   for (auto& v : window_start_) v.resize(dynamic_);
+  const std::array<std::vector<double>*, 18> gear = {
+      &gx_.r[0], &gx_.r[1], &gx_.r[2], &gx_.r[3], &gx_.r[4], &gx_.r[5],
+      &gy_.r[0], &gy_.r[1], &gy_.r[2], &gy_.r[3], &gy_.r[4], &gy_.r[5],
+      &ga_.r[0], &ga_.r[1], &ga_.r[2], &ga_.r[3], &ga_.r[4], &ga_.r[5]};
   auto keepStart = [&](std::size_t begin, std::size_t end) {
-    for (std::size_t k = 0; k < 6; ++k) {
-      std::copy(gx_.r[k].begin() + static_cast<std::ptrdiff_t>(begin),
-                gx_.r[k].begin() + static_cast<std::ptrdiff_t>(end),
-                window_start_[k].begin() + static_cast<std::ptrdiff_t>(begin));
-      std::copy(gy_.r[k].begin() + static_cast<std::ptrdiff_t>(begin),
-                gy_.r[k].begin() + static_cast<std::ptrdiff_t>(end),
-                window_start_[6 + k].begin() + static_cast<std::ptrdiff_t>(begin));
-      std::copy(ga_.r[k].begin() + static_cast<std::ptrdiff_t>(begin),
-                ga_.r[k].begin() + static_cast<std::ptrdiff_t>(end),
-                window_start_[12 + k].begin() + static_cast<std::ptrdiff_t>(begin));
-    }
+    for (std::size_t k = 0; k < gear.size(); ++k)
+      std::copy(gear[k]->data() + begin, gear[k]->data() + end, window_start_[k].data() + begin);
   };
   const EnergyAudit audit = audit_;
   const std::array<double, 4> last_power = last_power_;
   const bool have_last_power = have_last_power_;
   window_worst_.assign(static_cast<std::size_t>(steps), WorstOverlap{});
 
-  const std::size_t slices = slice_reach_.size();
+  const std::size_t blocks = block_reach_.size();
   const auto in_flight = static_cast<std::size_t>(std::min(buffers, steps));
   if (flight_slots_ < in_flight) {
     flights_ = std::make_unique<Flight[]>(in_flight);
@@ -135,8 +130,7 @@ double Simulation::runWindow(std::int64_t steps, bool keep_last_of_call, std::in
   auto start = [&](std::int64_t k) {
     Flight& f = flights_[static_cast<std::size_t>(k) % in_flight];
     f.buffer = static_cast<int>((first_buffer + k) % buffers);
-    f.slice = f.zeroed = 0;
-    f.normal = f.shear = 0.0;
+    f.block = f.zeroed = 0;
     const std::int64_t step = first_step + k;
     if (k > 0) {
       loadWalls(f.buffer, static_cast<double>(step + 1) * dt);
@@ -144,35 +138,24 @@ double Simulation::runWindow(std::int64_t steps, bool keep_last_of_call, std::in
       window_wall_leaders_[static_cast<std::size_t>(k)] =
           neighbors_.largestDisplacements(px_.data(), at.y, at.offset_cm, dynamic_, n_);
     }
-    const Forces& force = force_[f.buffer];
-    for (double* v : {force.x, force.y, force.torque}) std::fill(v + dynamic_, v + n_, 0.0);
+    zeroForces(f.buffer, dynamic_, n_);
     f.geared.store(0, std::memory_order_relaxed);
     f.k.store(k, std::memory_order_release);
   };
-  // Whether step k may take slice c: the step before it has taken the
-  // grains that slice reads to step k (or is done).
-  auto mayTake = [&](std::int64_t k, std::size_t c) {
+  // Whether step k may take block b: the step before it has taken the
+  // grains that block reads to step k (or is done).
+  auto mayTake = [&](std::int64_t k, std::size_t b) {
     if (k == 0) return true;
     const Flight& before = flights_[static_cast<std::size_t>(k - 1) % in_flight];
     const std::int64_t held = before.k.load(std::memory_order_acquire);
     if (held > k - 1) return true;
-    return held == k - 1 && before.geared.load(std::memory_order_acquire) >= slice_reach_[c];
+    return held == k - 1 && before.geared.load(std::memory_order_acquire) >= block_reach_[b];
   };
-  auto advanceSlice = [&](Flight& f, std::int64_t k, std::size_t thread, bool& state_bad_here) {
-    const std::size_t c = f.slice;
-    const Forces& force = force_[f.buffer];
-    const std::size_t reach = std::max(f.zeroed, slice_reach_[c]);
-    for (double* v : {force.x, force.y, force.torque}) std::fill(v + f.zeroed, v + reach, 0.0);
-    f.zeroed = reach;
-    pairForces(f.buffer, slice_start_[c], slice_start_[c + 1], thread,
-               window_worst_[static_cast<std::size_t>(k)], f.normal, f.shear);
-    if ((c + 1) % kSlicesPerBlock == 0 || c + 1 == slices) {
-      block_normal_[f.buffer][c / kSlicesPerBlock] = f.normal;
-      block_shear_[f.buffer][c / kSlicesPerBlock] = f.shear;
-      f.normal = f.shear = 0.0;
-    }
+  auto advanceBlock = [&](Flight& f, std::int64_t k, std::size_t thread, bool& state_bad_here) {
+    const std::size_t b = f.block;
+    blockForces(f.buffer, b, thread, window_worst_[static_cast<std::size_t>(k)], f.zeroed);
     const std::size_t geared = f.geared.load(std::memory_order_relaxed);
-    const std::size_t end = std::min((c + 1) * kSlice, dynamic_);
+    const std::size_t end = std::min((b + 1) * kParticleBlock, dynamic_);
     if (end > geared) {
       if (k == 0) keepStart(geared, end);
       correctAndPredict(f.buffer, geared, end, kept(k));
@@ -188,7 +171,7 @@ double Simulation::runWindow(std::int64_t steps, bool keep_last_of_call, std::in
           neighbors_.largestDisplacements(px_.data(), ahead.y, offset, geared, end));
       f.geared.store(end, std::memory_order_release);
     }
-    ++f.slice;
+    ++f.block;
   };
   // Each thread takes the steps of a run of slots (one thread: all), the
   // youngest of them that may go on first, so that they keep close; a step
@@ -201,9 +184,9 @@ double Simulation::runWindow(std::int64_t steps, bool keep_last_of_call, std::in
       for (std::size_t slot = lo; slot < hi; ++slot) {
         Flight& f = flights_[slot];
         const std::int64_t k = f.k.load(std::memory_order_relaxed);
-        if (k < 0 || k >= steps || f.slice == slices) continue;
+        if (k < 0 || k >= steps || f.block == blocks) continue;
         ++unfinished;
-        if (k > pick_k && mayTake(k, f.slice)) {
+        if (k > pick_k && mayTake(k, f.block)) {
           pick = &f;
           pick_k = k;
         }
@@ -215,8 +198,8 @@ double Simulation::runWindow(std::int64_t steps, bool keep_last_of_call, std::in
 #endif
         continue;
       }
-      advanceSlice(*pick, pick_k, thread, state_bad_here);
-      if (pick->slice == slices) {
+      advanceBlock(*pick, pick_k, thread, state_bad_here);
+      if (pick->block == blocks) {
         // Done: its powers, before its buffers are taken up again.
         window_power_[static_cast<std::size_t>(pick_k)] = powersOf(pick->buffer);
         if (pick_k + static_cast<std::int64_t>(in_flight) < steps)
@@ -282,11 +265,8 @@ double Simulation::runWindow(std::int64_t steps, bool keep_last_of_call, std::in
   if (again) {
     ++window_stats_.taken_again;
     displacement_growth_cm_ = std::max(growth, 2.0 * displacement_growth_cm_);
-    for (std::size_t k = 0; k < 6; ++k) {
-      std::copy(window_start_[k].begin(), window_start_[k].end(), gx_.r[k].begin());
-      std::copy(window_start_[6 + k].begin(), window_start_[6 + k].end(), gy_.r[k].begin());
-      std::copy(window_start_[12 + k].begin(), window_start_[12 + k].end(), ga_.r[k].begin());
-    }
+    for (std::size_t k = 0; k < gear.size(); ++k)
+      std::copy(window_start_[k].begin(), window_start_[k].end(), gear[k]->begin());
     step_ = first_step;
     cur_ = first_buffer;
     audit_ = audit;
