@@ -318,12 +318,15 @@ class Simulation {
   std::vector<WorstOverlap> window_worst_;
   // A step in flight. With threads, the step after it reads `k` and
   // `geared` (how far this one has taken the grains to the next step) while
-  // this one runs.
+  // this one runs; a thread takes a block of it only while holding `busy`
+  // (acquire), and lets go of it (release) once the block is done.
   struct alignas(64) Flight {
     std::atomic<std::int64_t> k{-1};  // step of the window
     std::atomic<std::size_t> geared{0};
+    std::atomic<std::size_t> block{0};  // the next block
+    std::atomic<int> busy{0};           // a thread is taking a block of it
     int buffer = 0;                     // pred_ and force_ it reads
-    std::size_t block = 0, zeroed = 0;  // next block; force sums zeroed
+    std::size_t zeroed = 0;             // force sums zeroed up to here
   };
   std::unique_ptr<Flight[]> flights_;
   std::size_t flight_slots_ = 0;

@@ -5,7 +5,8 @@
 // steps_in_flight steps follow each other through memory, each a block or
 // two behind the one before it, so that what a step's Gear pass has just
 // written is still in cache when the next step reads it. With threads, each
-// takes a run of the steps in flight.
+// takes a run of the steps in flight, and a thread whose steps must wait
+// takes blocks of the leading step (see takeSteps).
 //
 // Why the bytes are those of one step after another: block b's pairs (first
 // particle in block b, the second after it) read the predicted state of
@@ -130,7 +131,8 @@ double Simulation::runWindow(std::int64_t steps, bool keep_last_of_call, std::in
   auto start = [&](std::int64_t k) {
     Flight& f = flights_[static_cast<std::size_t>(k) % in_flight];
     f.buffer = static_cast<int>((first_buffer + k) % buffers);
-    f.block = f.zeroed = 0;
+    f.block.store(0, std::memory_order_relaxed);
+    f.zeroed = 0;
     const std::int64_t step = first_step + k;
     if (k > 0) {
       loadWalls(f.buffer, static_cast<double>(step + 1) * dt);
@@ -152,7 +154,7 @@ double Simulation::runWindow(std::int64_t steps, bool keep_last_of_call, std::in
     return held == k - 1 && before.geared.load(std::memory_order_acquire) >= block_reach_[b];
   };
   auto advanceBlock = [&](Flight& f, std::int64_t k, std::size_t thread, bool& state_bad_here) {
-    const std::size_t b = f.block;
+    const std::size_t b = f.block.load(std::memory_order_relaxed);
     blockForces(f.buffer, b, thread, window_worst_[static_cast<std::size_t>(k)], f.zeroed);
     const std::size_t geared = f.geared.load(std::memory_order_relaxed);
     const std::size_t end = std::min((b + 1) * kParticleBlock, dynamic_);
@@ -171,35 +173,65 @@ double Simulation::runWindow(std::int64_t steps, bool keep_last_of_call, std::in
           neighbors_.largestDisplacements(px_.data(), ahead.y, offset, geared, end));
       f.geared.store(end, std::memory_order_release);
     }
-    ++f.block;
+    f.block.store(b + 1, std::memory_order_relaxed);
   };
   // Each thread takes the steps of a run of slots (one thread: all), the
   // youngest of them that may go on first, so that they keep close; a step
-  // done hands its slot to the step in_flight later.
+  // done hands its slot to the step in_flight later. A thread none of whose
+  // steps may go takes a block of the oldest step of another run that may
+  // (the leading step, whose data comes from memory whoever reads it: the
+  // thread that has it would otherwise carry more than its share). A thread
+  // takes a block only while it holds its step's `busy` flag, so the blocks
+  // of a step go in order, and each does the same operations on the same
+  // operands whichever thread does it.
   auto takeSteps = [&](std::size_t thread, std::size_t threads, bool& state_bad_here) {
     const std::size_t lo = thread * in_flight / threads, hi = (thread + 1) * in_flight / threads;
+    auto mayGo = [&](const Flight& f, std::int64_t& k) {
+      k = f.k.load(std::memory_order_acquire);
+      if (k < 0 || k >= steps) return false;
+      const std::size_t b = f.block.load(std::memory_order_relaxed);
+      return b < blocks && f.busy.load(std::memory_order_relaxed) == 0 && mayTake(k, b);
+    };
     for (;;) {
       Flight* pick = nullptr;
       std::int64_t pick_k = -1, unfinished = 0;
-      for (std::size_t slot = lo; slot < hi; ++slot) {
-        Flight& f = flights_[slot];
+      for (std::size_t slot = 0; slot < in_flight; ++slot) {
+        const Flight& f = flights_[slot];
         const std::int64_t k = f.k.load(std::memory_order_relaxed);
-        if (k < 0 || k >= steps || f.block == blocks) continue;
-        ++unfinished;
-        if (k > pick_k && mayTake(k, f.block)) {
-          pick = &f;
+        if (k >= 0 && k < steps && f.block.load(std::memory_order_relaxed) < blocks) ++unfinished;
+      }
+      if (unfinished == 0) return;
+      for (std::size_t slot = lo; slot < hi; ++slot) {
+        std::int64_t k = 0;
+        if (mayGo(flights_[slot], k) && k > pick_k) {
+          pick = &flights_[slot];
           pick_k = k;
         }
       }
-      if (unfinished == 0) return;
-      if (pick == nullptr) {  // waiting for the step before, on another thread
+      if (pick == nullptr)
+        for (std::size_t slot = 0; slot < in_flight; ++slot) {
+          if (slot >= lo && slot < hi) continue;
+          std::int64_t k = 0;
+          if (mayGo(flights_[slot], k) && (pick == nullptr || k < pick_k)) {
+            pick = &flights_[slot];
+            pick_k = k;
+          }
+        }
+      if (pick == nullptr || pick->busy.exchange(1, std::memory_order_acquire) != 0) {
 #if defined(__x86_64__) || defined(__i386__)
         __builtin_ia32_pause();
 #endif
         continue;
       }
+      // Taken: still the step and block that may go? (Another thread may
+      // have taken a block of it, or finished it, since.)
+      const std::size_t b = pick->block.load(std::memory_order_relaxed);
+      if (pick->k.load(std::memory_order_relaxed) != pick_k || b >= blocks || !mayTake(pick_k, b)) {
+        pick->busy.store(0, std::memory_order_release);
+        continue;
+      }
       advanceBlock(*pick, pick_k, thread, state_bad_here);
-      if (pick->block == blocks) {
+      if (pick->block.load(std::memory_order_relaxed) == blocks) {
         // Done: its powers, before its buffers are taken up again.
         window_power_[static_cast<std::size_t>(pick_k)] = powersOf(pick->buffer);
         if (pick_k + static_cast<std::int64_t>(in_flight) < steps)
@@ -207,6 +239,7 @@ double Simulation::runWindow(std::int64_t steps, bool keep_last_of_call, std::in
         else
           pick->k.store(steps, std::memory_order_release);  // done, and nothing after it
       }
+      pick->busy.store(0, std::memory_order_release);
     }
   };
   for (std::size_t slot = 0; slot < in_flight; ++slot) flights_[slot].k.store(-1);
