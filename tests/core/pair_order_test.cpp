@@ -186,9 +186,14 @@ TEST(StepsInFlight, FollowingThroughMemoryGivesTheBytesOfOneStepAtATime) {
   ASSERT_GT(one.builds, 10u) << "the list is rebuilt often";
   ASSERT_GT(one.xy.size(), 2u * 4 * 512) << "several blocks";
   // On two threads each takes half the steps in flight, the step after the
-  // last of one thread's on the other.
-  for (const auto& [in_flight, threads] : std::vector<std::pair<InFlight, int>>{
-           {{4, true}, 1}, {{3, false}, 1}, {{8, true}, 2}, {{3, false}, 2}, {{2, true}, 3}}) {
+  // last of one thread's on the other, and a thread whose steps must wait
+  // takes blocks of another's; with two in flight on three or four threads,
+  // one or two threads have no steps of their own and only take blocks of
+  // the others'.
+  const std::vector<std::pair<InFlight, int>> cases = {{{4, true}, 1}, {{3, false}, 1},
+                                                       {{8, true}, 2}, {{3, false}, 2},
+                                                       {{2, true}, 3}, {{2, true}, 4}};
+  for (const auto& [in_flight, threads] : cases) {
     SCOPED_TRACE(std::to_string(in_flight.steps) + " in flight, " + std::to_string(threads) +
                  " threads");
     const Outcome o = shake(0.8, threads, 500, in_flight, kWide, kWideSteps);
