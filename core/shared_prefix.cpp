@@ -18,16 +18,23 @@ void SharedPrefixArrays::release() {
   count_ = mapping_bytes_ = 0;
 }
 
-bool SharedPrefixArrays::allocate(std::size_t count, std::size_t shared, std::size_t copies) {
+bool SharedPrefixArrays::allocate(std::size_t count, std::size_t shared, std::size_t copies,
+                                  std::size_t first_byte, std::size_t copy_step_bytes) {
   release();
   if (shared > count || copies == 0) return false;
   const auto page = static_cast<std::size_t>(sysconf(_SC_PAGESIZE));
+  const bool staggered = first_byte != 0 || copy_step_bytes != 0;
+  if (first_byte % sizeof(double) != 0 || copy_step_bytes % sizeof(double) != 0 ||
+      (shared > 0 && staggered))
+    return false;
   // The shared elements end on a page boundary, where each copy's own pages
   // begin: the array starts `lead` bytes into the first shared page.
   const std::size_t shared_bytes = shared * sizeof(double);
   const std::size_t lead = (page - shared_bytes % page) % page;
   const std::size_t shared_pages_bytes = lead + shared_bytes;
-  const std::size_t own_bytes = ((count - shared) * sizeof(double) + page - 1) / page * page;
+  // Staggered copies: one page more for where they begin.
+  const std::size_t own_bytes =
+      ((count - shared) * sizeof(double) + (staggered ? page : 0) + page - 1) / page * page;
   mapping_bytes_ = shared_pages_bytes + own_bytes;
   if (mapping_bytes_ == 0) return false;
   fd_ = memfd_create("shakebox-shared-prefix", MFD_CLOEXEC);
@@ -50,7 +57,8 @@ bool SharedPrefixArrays::allocate(std::size_t count, std::size_t shared, std::si
       release();
       return false;
     }
-    view_.push_back(reinterpret_cast<double*>(static_cast<char*>(m) + lead));
+    const std::size_t start = shared > 0 ? lead : (first_byte + k * copy_step_bytes) % page;
+    view_.push_back(reinterpret_cast<double*>(static_cast<char*>(m) + start));
   }
   count_ = count;
   return true;

@@ -26,7 +26,17 @@ class SharedPrefixArrays {
 
   // `copies` arrays of `count` doubles, zeroed, the first `shared` of them
   // common to all; false (and none) where the system cannot map them.
-  bool allocate(std::size_t count, std::size_t shared, std::size_t copies);
+  //
+  // Where nothing is shared, copy k begins (first_byte + k·copy_step_bytes)
+  // modulo the page size bytes into its first page (multiples of 8; false
+  // otherwise): arrays that one loop reads and writes side by side then do
+  // not begin at the same place in their pages, where a load from one
+  // waits on a store to another with the same address bits below 4096
+  // ("4K aliasing": the paper box's step ran ~2-3 % slower with all five of
+  // its force and predicted-state arrays page-aligned). A shared prefix
+  // fixes where each array starts within its page, so both must be 0.
+  bool allocate(std::size_t count, std::size_t shared, std::size_t copies,
+                std::size_t first_byte = 0, std::size_t copy_step_bytes = 0);
   std::size_t copies() const { return view_.size(); }
   std::size_t count() const { return count_; }
   double* operator[](std::size_t copy) const { return view_[copy]; }

@@ -4,6 +4,10 @@
 
 #include "core/shared_prefix.h"
 
+#include <unistd.h>
+
+#include <cstdint>
+
 namespace shakebox {
 namespace {
 
@@ -40,6 +44,28 @@ TEST(SharedPrefixArrays, NothingSharedOrAllSharedAndReallocation) {
   EXPECT_FALSE(a.allocate(10, 11, 2)) << "more shared than there are";
   EXPECT_FALSE(a.allocate(10, 5, 0));
   EXPECT_EQ(a.copies(), 0u);
+}
+
+// Separate arrays can begin at chosen places in their pages (so that loops
+// over several do not alias in the low address bits); each is still its own,
+// whole and zeroed. A shared prefix fixes where they begin.
+TEST(SharedPrefixArrays, SeparateArraysBeginWhereAskedInTheirPages) {
+  const auto page = static_cast<std::uintptr_t>(sysconf(_SC_PAGESIZE));
+  constexpr std::size_t kCount = 3000, kCopies = 16;
+  SharedPrefixArrays a;
+  ASSERT_TRUE(a.allocate(kCount, 0, kCopies, 128, 320));
+  for (std::size_t c = 0; c < kCopies; ++c) {
+    EXPECT_EQ(reinterpret_cast<std::uintptr_t>(a[c]) % page, (128 + c * 320) % page) << c;
+    for (std::size_t i = 0; i < kCount; ++i) ASSERT_EQ(a[c][i], 0.0) << c << " " << i;
+    for (std::size_t i = 0; i < kCount; ++i) a[c][i] = static_cast<double>(c);
+  }
+  for (std::size_t c = 0; c < kCopies; ++c)
+    for (std::size_t i = 0; i < kCount; ++i) ASSERT_EQ(a[c][i], static_cast<double>(c)) << c;
+  EXPECT_FALSE(a.allocate(kCount, 0, 2, 4, 0)) << "not a multiple of 8";
+  EXPECT_FALSE(a.allocate(kCount, 0, 2, 0, 12)) << "not a multiple of 8";
+  EXPECT_FALSE(a.allocate(kCount, 100, 2, 64, 0)) << "a shared prefix fixes where they begin";
+  ASSERT_TRUE(a.allocate(kCount, 0, 2));
+  EXPECT_EQ(reinterpret_cast<std::uintptr_t>(a[1]) % page, 0u) << "by default at a page's start";
 }
 
 }  // namespace
