@@ -73,18 +73,19 @@ Simulation::Simulation(const System& system, const SimulationOptions& options)
   for (std::size_t p = dynamic_; p < n_; ++p) px_[p] = system_.x_cm[p];
   // The grains' part shared by all buffers where the system allows it (the
   // steps in flight need that), else each buffer its own.
+  const std::array<SharedPrefixArrays*, 5> arrays = {&pred_y_, &pred_vy_, &force_x_, &force_y_,
+                                                     &torque_};
   shared_buffers_ = in_flight;
-  for (SharedPrefixArrays* a : {&pred_y_, &pred_vy_, &force_x_, &force_y_, &torque_})
+  for (SharedPrefixArrays* a : arrays)
     shared_buffers_ = shared_buffers_ && a->allocate(n_, dynamic_, buffers);
-  // Separate buffers begin at ten different places in their pages (64
+  // Separate buffers each begin at a place of their own in their pages (64
   // bytes apart), so that the step's loops over several of them do not
   // alias in the low address bits (+2-3 % on the paper box).
   if (!shared_buffers_) {
-    std::size_t first_byte = 0;
-    for (SharedPrefixArrays* a : {&pred_y_, &pred_vy_, &force_x_, &force_y_, &torque_}) {
-      if (!a->allocate(n_, 0, buffers, first_byte, 5 * 64)) throw std::bad_alloc();
-      first_byte += 64;
-    }
+    constexpr std::size_t kApart = 64;
+    for (std::size_t a = 0; a < arrays.size(); ++a)
+      if (!arrays[a]->allocate(n_, 0, buffers, a * kApart, arrays.size() * kApart))
+        throw std::bad_alloc();
   }
   for (std::size_t b = 0; b < buffers; ++b) {
     pred_[b].y = pred_y_[b];
@@ -725,19 +726,20 @@ std::string Simulation::describe(std::size_t p) const {
   return m.str();
 }
 
+Simulation::StateProblem Simulation::correctedProblem(std::size_t p, double offset_cm) const {
+  return stateProblem(cx_[p], cy_[p] - offset_cm, cvx_[p], cvy_[p], cw_[p]);
+}
+
 bool Simulation::correctedStateOk(std::size_t begin, std::size_t end, double offset_cm) const {
   for (std::size_t p = begin; p < end; ++p)
-    if (stateProblem(cx_[p], cy_[p] - offset_cm, cvx_[p], cvy_[p], cw_[p]) != StateProblem::kNone)
-      return false;
+    if (correctedProblem(p, offset_cm) != StateProblem::kNone) return false;
   return true;
 }
 
 void Simulation::checkState() const {
   const double offset = drive_.offset_cm(time_s());
   const Container& box = system_.container;
-  auto problemAt = [&](std::size_t p) {
-    return stateProblem(cx_[p], cy_[p] - offset, cvx_[p], cvy_[p], cw_[p]);
-  };
+  auto problemAt = [&](std::size_t p) { return correctedProblem(p, offset); };
   for (std::size_t first = 0; first < dynamic_; ++first) {
     if (problemAt(first) == StateProblem::kNone) continue;
     // The report names the lowest id in trouble, wherever it is in memory.

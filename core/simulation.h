@@ -201,6 +201,9 @@ class Simulation {
   // and in the box at box offset offset_cm (checkState() reports).
   bool correctedStateOk(std::size_t begin, std::size_t end, double offset_cm) const;
   enum class StateProblem { kNone, kNotFinite, kOutsideBox };
+  // What is wrong with dynamic particle p's corrected state at box offset
+  // offset_cm.
+  StateProblem correctedProblem(std::size_t p, double offset_cm) const;
   // What is wrong with one dynamic particle's state (y in the box frame).
   StateProblem stateProblem(double x_cm, double y_box_cm, double vx_cm_per_s, double vy_cm_per_s,
                             double spin_rad_per_s) const;

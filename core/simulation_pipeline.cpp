@@ -186,47 +186,45 @@ double Simulation::runWindow(std::int64_t steps, bool keep_last_of_call, std::in
   // operands whichever thread does it.
   auto takeSteps = [&](std::size_t thread, std::size_t threads, bool& state_bad_here) {
     const std::size_t lo = thread * in_flight / threads, hi = (thread + 1) * in_flight / threads;
-    auto mayGo = [&](const Flight& f, std::int64_t& k) {
-      k = f.k.load(std::memory_order_acquire);
+    // Whether the step in f (k, read with it) has a block left and may take it.
+    auto ready = [&](const Flight& f, std::int64_t k) {
       if (k < 0 || k >= steps) return false;
       const std::size_t b = f.block.load(std::memory_order_relaxed);
-      return b < blocks && f.busy.load(std::memory_order_relaxed) == 0 && mayTake(k, b);
+      return b < blocks && mayTake(k, b);
     };
     for (;;) {
+      bool unfinished = false;
+      for (std::size_t slot = 0; slot < in_flight && !unfinished; ++slot) {
+        const std::int64_t k = flights_[slot].k.load(std::memory_order_relaxed);
+        unfinished =
+            k >= 0 && k < steps && flights_[slot].block.load(std::memory_order_relaxed) < blocks;
+      }
+      if (!unfinished) return;
+      // The youngest own step that may go, else the oldest of the others'.
       Flight* pick = nullptr;
-      std::int64_t pick_k = -1, unfinished = 0;
-      for (std::size_t slot = 0; slot < in_flight; ++slot) {
-        const Flight& f = flights_[slot];
-        const std::int64_t k = f.k.load(std::memory_order_relaxed);
-        if (k >= 0 && k < steps && f.block.load(std::memory_order_relaxed) < blocks) ++unfinished;
-      }
-      if (unfinished == 0) return;
-      for (std::size_t slot = lo; slot < hi; ++slot) {
-        std::int64_t k = 0;
-        if (mayGo(flights_[slot], k) && k > pick_k) {
-          pick = &flights_[slot];
-          pick_k = k;
-        }
-      }
-      if (pick == nullptr)
+      std::int64_t pick_k = -1;
+      for (const bool own : {true, false}) {
         for (std::size_t slot = 0; slot < in_flight; ++slot) {
-          if (slot >= lo && slot < hi) continue;
-          std::int64_t k = 0;
-          if (mayGo(flights_[slot], k) && (pick == nullptr || k < pick_k)) {
-            pick = &flights_[slot];
+          if ((slot >= lo && slot < hi) != own) continue;
+          Flight& f = flights_[slot];
+          const std::int64_t k = f.k.load(std::memory_order_acquire);
+          if (f.busy.load(std::memory_order_relaxed) != 0 || !ready(f, k)) continue;
+          if (pick == nullptr || (own ? k > pick_k : k < pick_k)) {
+            pick = &f;
             pick_k = k;
           }
         }
+        if (pick != nullptr) break;
+      }
       if (pick == nullptr || pick->busy.exchange(1, std::memory_order_acquire) != 0) {
 #if defined(__x86_64__) || defined(__i386__)
         __builtin_ia32_pause();
 #endif
         continue;
       }
-      // Taken: still the step and block that may go? (Another thread may
-      // have taken a block of it, or finished it, since.)
-      const std::size_t b = pick->block.load(std::memory_order_relaxed);
-      if (pick->k.load(std::memory_order_relaxed) != pick_k || b >= blocks || !mayTake(pick_k, b)) {
+      // Taken: still that step, with a block that may go? (Another thread
+      // may have taken a block of it, or finished it, since.)
+      if (pick->k.load(std::memory_order_relaxed) != pick_k || !ready(*pick, pick_k)) {
         pick->busy.store(0, std::memory_order_release);
         continue;
       }
