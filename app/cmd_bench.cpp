@@ -1,6 +1,6 @@
 // shakebox bench [--threads N] [--json] [--steps S] [--from settled.h5] [--grains N]
 //                [--steps-in-flight N] [--order settled|rows|shuffled] [--scaling [--sizes
-//                N,N,...]]
+//                N,N,...] [--repeats R]]
 // Whole-step throughput on the paper scenario: 950 grains, walls, intruder
 // R1 = 4 cm, f = 2.8 Hz, Δt = 5e-5 s, from a settled packing. With --grains
 // the settled box is repeated side by side (same layer height, width grown)
@@ -46,6 +46,7 @@ struct BenchArgs {
   int steps_in_flight = 0;  // 0: the engine's default
   bool scaling = false;
   std::vector<long> sizes{950, 10000, 100000, 1000000};
+  int repeats = 1;  // rounds of --scaling
   std::string order = "settled";
 };
 
@@ -123,34 +124,73 @@ double triadGBps() {
   return best;
 }
 
+// The median of `values` (the mean of the middle two of an even count).
+double median(std::vector<double> values) {
+  std::sort(values.begin(), values.end());
+  const std::size_t n = values.size();
+  return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+
+// A table cell: the median, and with several rounds the smallest and largest.
+std::string cell(const std::vector<double>& values, const char* format) {
+  auto text = [&](double v) {
+    char out[32];
+    std::snprintf(out, sizeof out, format, v);
+    return std::string(out);
+  };
+  std::string c = text(median(values));
+  if (values.size() > 1)
+    c += " [" + text(*std::min_element(values.begin(), values.end())) + "–" +
+         text(*std::max_element(values.begin(), values.end())) + "]";
+  return c;
+}
+
 // The README's table: each size on one thread and on --threads threads,
-// and the cost per particle-step against the first size.
+// and the cost per particle-step against the first size. With --repeats,
+// rounds over all sizes one after another, so that a host that is slower
+// for a while slows every size alike; the ratios are taken within a round
+// (paired), then their median.
 void scaling(const BenchArgs& args) {
   const bool two = args.threads > 1;
   std::printf(
       "shakebox bench --scaling: %s, %u hardware threads; particle-steps/s; grains numbered "
-      "%s\n\n",
+      "%s",
       cpuModel().c_str(), std::thread::hardware_concurrency(), args.order.c_str());
+  if (args.repeats > 1)
+    std::printf("; medians of %d rounds [smallest–largest], ratios within a round", args.repeats);
+  std::printf("\n\n");
+  const double bandwidth_before = triadGBps();
+  const std::size_t sizes = args.sizes.size();
+  std::vector<std::vector<Measured>> one(sizes), many(sizes);
+  for (int round = 1; round <= args.repeats; ++round)
+    for (std::size_t s = 0; s < sizes; ++s) {
+      std::fprintf(stderr, "shakebox bench --scaling: round %d of %d, %ld grains...\n", round,
+                   args.repeats, args.sizes[s]);
+      one[s].push_back(measureInChild(args, args.sizes[s], 1));
+      if (two) many[s].push_back(measureInChild(args, args.sizes[s], args.threads));
+    }
   std::printf(
       "| grains (particles) | 1 thread |%s cost per particle-step vs %ld grains | bytes "
       "per particle |\n",
       two ? (" " + std::to_string(args.threads) + " threads | ratio |").c_str() : "",
       args.sizes.front());
   std::printf("|---|---|%s---|---|\n", two ? "---|---|" : "");
-  const double bandwidth_before = triadGBps();
-  double reference = 0.0;
-  for (const long grains : args.sizes) {
-    std::fprintf(stderr, "shakebox bench --scaling: %ld grains...\n", grains);
-    const Measured one = measureInChild(args, grains, 1);
-    if (reference == 0.0) reference = one.particle_steps_per_s;
-    std::printf("| %ld (%ld) | %.3g |", grains, one.particles, one.particle_steps_per_s);
-    if (two) {
-      const Measured many = measureInChild(args, grains, args.threads);
-      std::printf(" %.3g | %.2f |", many.particle_steps_per_s,
-                  many.particle_steps_per_s / one.particle_steps_per_s);
+  for (std::size_t s = 0; s < sizes; ++s) {
+    std::vector<double> rate_one, rate_many, ratio, cost, bytes;
+    for (std::size_t r = 0; r < one[s].size(); ++r) {
+      rate_one.push_back(one[s][r].particle_steps_per_s);
+      cost.push_back(one[0][r].particle_steps_per_s / one[s][r].particle_steps_per_s);
+      bytes.push_back(one[s][r].bytes_per_particle);
+      if (two) {
+        rate_many.push_back(many[s][r].particle_steps_per_s);
+        ratio.push_back(many[s][r].particle_steps_per_s / one[s][r].particle_steps_per_s);
+      }
     }
-    std::printf(" %.2f | %.0f |\n", reference / one.particle_steps_per_s, one.bytes_per_particle);
-    std::fflush(stdout);
+    std::printf("| %ld (%ld) | %s |", args.sizes[s], one[s].front().particles,
+                cell(rate_one, "%.3g").c_str());
+    if (two)
+      std::printf(" %s | %s |", cell(rate_many, "%.3g").c_str(), cell(ratio, "%.2f").c_str());
+    std::printf(" %s | %.0f |\n", cell(cost, "%.2f").c_str(), median(bytes));
   }
   std::printf(
       "\none core's memory bandwidth (triad, best of 3): %.1f GB/s before, %.1f GB/s after; the "
@@ -379,6 +419,10 @@ void addBenchCommand(CLI::App& app) {
   cmd->add_flag("--scaling", args->scaling,
                 "Run the scaling study: each of --sizes on 1 thread and on --threads threads, "
                 "each in a process of its own; prints a Markdown table");
+  cmd->add_option("--repeats", args->repeats,
+                  "Rounds of --scaling over all sizes, one after another; the table gives "
+                  "medians and ranges, the ratios paired within a round (default 1)")
+      ->check(CLI::Range(1, 100));
   cmd->add_option("--sizes", args->sizes,
                   "Grain counts of --scaling (default 950,10000,100000,1000000)")
       ->delimiter(',')

@@ -45,6 +45,33 @@ TEST(BenchCommand, ScalingPrintsOneRowPerSizeWithBothThreadCounts) {
   EXPECT_NE(r.output.find("memory bandwidth (triad, best of 3): "), std::string::npos) << r.output;
 }
 
+// Rounds: every cell a median with its range; the ratios within a round,
+// so the first size's cost is exactly 1 in every round.
+TEST(BenchCommand, ScalingRepeatsGivesMediansAndRanges) {
+  const auto r = runCommand(shakebox() +
+                            " bench --scaling --sizes 950,1900 --threads 2 --steps 20 --settle-s "
+                            "0.05 --repeats 3");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("medians of 3 rounds"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("round 3 of 3, 1900 grains"), std::string::npos) << r.output;
+  const auto rows = tableRows(r.output);
+  ASSERT_EQ(rows.size(), 3u) << r.output;
+  EXPECT_NE(rows[1].find("| 1.00 [1.00–1.00] |"), std::string::npos) << rows[1];
+  // Rates, ratio and cost: four cells with a range in each row.
+  for (std::size_t row = 1; row < rows.size(); ++row) {
+    std::size_t ranges = 0;
+    for (auto at = rows[row].find(" ["); at != std::string::npos; at = rows[row].find(" [", at + 1))
+      ++ranges;
+    EXPECT_EQ(ranges, 4u) << rows[row];
+  }
+}
+
+TEST(BenchCommand, BadRepeatsAreRefused) {
+  const auto r = runCommand(shakebox() + " bench --scaling --repeats 0");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--repeats"), std::string::npos) << r.output;
+}
+
 // The same packing renumbered: its grains' pair partners lie far apart in
 // memory once shuffled, close when numbered as placed or by rows.
 TEST(BenchCommand, TheEngineSortsTheGrainsWhateverTheirNumbering) {
