@@ -19,6 +19,7 @@
 #include <thread>
 #include <vector>
 
+#include "analysis/stats.h"
 #include "app/commands.h"
 #include "core/config.h"
 #include "core/packing.h"
@@ -124,11 +125,8 @@ double triadGBps() {
   return best;
 }
 
-// The median of `values` (the mean of the middle two of an even count).
-double median(std::vector<double> values) {
-  std::sort(values.begin(), values.end());
-  const std::size_t n = values.size();
-  return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+double median(const std::vector<double>& values) {
+  return analysis::percentile(values, 0.5);
 }
 
 // A table cell: the median, and with several rounds the smallest and largest.

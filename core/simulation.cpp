@@ -739,15 +739,15 @@ bool Simulation::correctedStateOk(std::size_t begin, std::size_t end, double off
 void Simulation::checkState() const {
   const double offset = drive_.offset_cm(time_s());
   const Container& box = system_.container;
-  auto problemAt = [&](std::size_t p) { return correctedProblem(p, offset); };
   for (std::size_t first = 0; first < dynamic_; ++first) {
-    if (problemAt(first) == StateProblem::kNone) continue;
+    if (correctedProblem(first, offset) == StateProblem::kNone) continue;
     // The report names the lowest id in trouble, wherever it is in memory.
     std::size_t p = first;
     for (std::size_t q = first + 1; q < dynamic_; ++q)
-      if (id_of_place_[q] < id_of_place_[p] && problemAt(q) != StateProblem::kNone) p = q;
+      if (id_of_place_[q] < id_of_place_[p] && correctedProblem(q, offset) != StateProblem::kNone)
+        p = q;
     std::ostringstream m;
-    if (problemAt(p) == StateProblem::kNotFinite)
+    if (correctedProblem(p, offset) == StateProblem::kNotFinite)
       m << "the state became NaN or infinite at t = " << time_s() << " s (step " << step_
         << "), first at " << speciesName(system_.species[id_of_place_[p]]) << " id "
         << id_of_place_[p];
