@@ -5,7 +5,16 @@
 #include <array>
 #include <stdexcept>
 
+// gcc says __SANITIZE_ADDRESS__; clang answers __has_feature(address_sanitizer).
 #if defined(__SANITIZE_ADDRESS__)
+#define SHAKEBOX_ADDRESS_SANITIZER 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define SHAKEBOX_ADDRESS_SANITIZER 1
+#endif
+#endif
+
+#if defined(SHAKEBOX_ADDRESS_SANITIZER)
 // Mesa 22's OSMesa never frees the buffer it makes in OSMesaMakeCurrent (480
 // bytes; a C program that creates, binds, unbinds and destroys one context
 // shows the same). Keep LeakSanitizer quiet about that one library so that

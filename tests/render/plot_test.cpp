@@ -200,8 +200,11 @@ TEST(Legend, AutoPlacementAvoidsTheData) {
     const AxesLayout layout = drawAxes(c, c.bounds(), ax);
     return std::make_pair(render(c), layout.map.pixels());
   };
-  const auto [with, d] = draw(true);
-  const auto [without, unused] = draw(false);
+  // Not a structured binding: clang 14 (the sanitized CI build) cannot capture one.
+  const auto drawn = draw(true);
+  const Image& with = drawn.first;
+  const auto d = drawn.second;
+  const Image without = draw(false).first;
   auto cornerInk = [&](const Image& image, bool left) {
     const int x0 = left ? int(d.x) + 3 : int(d.right()) - 80;
     return inkStats(image, x0, int(d.y) + 3, x0 + 77, int(d.y) + 30).total;
