@@ -98,6 +98,20 @@ TEST(RunCommand, StartsFromASavedPacking) {
   EXPECT_EQ(a.radius_cm(), b.radius_cm());
 }
 
+// The frames of a trajectory that another process is still writing, asked
+// of a process of its own (0 while it cannot be read). Reading a file in the
+// middle of a write can meet a half-written object header; HDF5 1.10.8 then
+// leaks that header and cannot shut down cleanly, and under LeakSanitizer the
+// process that read it fails: the inspector, whose answer is then 0, not the
+// test.
+std::size_t framesWhileWritten(const std::string& path) {
+  const auto r = runCommand(shakebox() + " inspect --json " + path);
+  const std::string key = "\"frames\":";
+  const auto at = r.output.find(key);
+  if (r.exit_code != 0 || at == std::string::npos) return 0;
+  return std::stoul(r.output.substr(at + key.size()));
+}
+
 TEST(RunCommand, KilledRunReadsBackUpToItsLastFrame) {
   const std::string config = writeFile(
       "killed.toml",
@@ -113,12 +127,10 @@ TEST(RunCommand, KilledRunReadsBackUpToItsLastFrame) {
   pid_t pid;
   ASSERT_EQ(posix_spawn(&pid, exe.c_str(), nullptr, nullptr, argv.data(), environ), 0);
   std::size_t frames_seen = 0;
-  for (int k = 0; k < 600 && frames_seen < 5; ++k) {
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (frames_seen < 5 && std::chrono::steady_clock::now() < give_up) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    try {
-      frames_seen = traj::Reader(path).frameCount();
-    } catch (const traj::Error&) {
-    }
+    frames_seen = framesWhileWritten(path);
   }
   kill(pid, SIGKILL);
   int status = 0;
