@@ -12,4 +12,8 @@ target_include_directories(shakebox PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(shakebox PRIVATE shakebox::core shakebox::traj shakebox::analysis
                       shakebox::render shakebox::figures shakebox::version CLI11::CLI11)
 shakebox_warnings(shakebox)
+# CLI11 2.1 (Debian 12) is header-only: every file that includes it compiles
+# all of its inline code again (~9 s per file in Release, 25-45 s under the
+# sanitizers). One translation unit for the whole app compiles it once.
+set_target_properties(shakebox PROPERTIES UNITY_BUILD ON)
 set_target_properties(shakebox PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
