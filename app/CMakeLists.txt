@@ -15,5 +15,5 @@ shakebox_warnings(shakebox)
 # CLI11 2.1 (Debian 12) is header-only: every file that includes it compiles
 # all of its inline code again (~9 s per file in Release, 25-45 s under the
 # sanitizers). One translation unit for the whole app compiles it once.
-set_target_properties(shakebox PROPERTIES UNITY_BUILD ON)
-set_target_properties(shakebox PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+set_target_properties(shakebox PROPERTIES UNITY_BUILD ON
+                                          RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -125,10 +125,6 @@ double triadGBps() {
   return best;
 }
 
-double median(const std::vector<double>& values) {
-  return analysis::percentile(values, 0.5);
-}
-
 // A table cell: the median, and with several rounds the smallest and largest.
 std::string cell(const std::vector<double>& values, const char* format) {
   auto text = [&](double v) {
@@ -136,7 +132,7 @@ std::string cell(const std::vector<double>& values, const char* format) {
     std::snprintf(out, sizeof out, format, v);
     return std::string(out);
   };
-  std::string c = text(median(values));
+  std::string c = text(analysis::percentile(values, 0.5));
   if (values.size() > 1)
     c += " [" + text(*std::min_element(values.begin(), values.end())) + "–" +
          text(*std::max_element(values.begin(), values.end())) + "]";
@@ -188,7 +184,7 @@ void scaling(const BenchArgs& args) {
                 cell(rate_one, "%.3g").c_str());
     if (two)
       std::printf(" %s | %s |", cell(rate_many, "%.3g").c_str(), cell(ratio, "%.2f").c_str());
-    std::printf(" %s | %.0f |\n", cell(cost, "%.2f").c_str(), median(bytes));
+    std::printf(" %s | %.0f |\n", cell(cost, "%.2f").c_str(), analysis::percentile(bytes, 0.5));
   }
   std::printf(
       "\none core's memory bandwidth (triad, best of 3): %.1f GB/s before, %.1f GB/s after; the "
