@@ -53,7 +53,7 @@ struct BenchArgs {
 
 struct Measured {
   double particle_steps_per_s = 0, bytes_per_particle = 0;
-  long particles = 0;
+  long particles = 0, dynamic = 0;
 };
 
 double jsonNumber(const std::string& json, const std::string& key) {
@@ -96,6 +96,7 @@ Measured measureInChild(const BenchArgs& args, long grains, int threads) {
   m.particle_steps_per_s = jsonNumber(out, "particle_steps_per_s");
   m.bytes_per_particle = jsonNumber(out, "bytes_per_particle");
   m.particles = std::lround(jsonNumber(out, "particles"));
+  m.dynamic = std::lround(jsonNumber(out, "dynamic"));
   return m;
 }
 
@@ -140,7 +141,9 @@ std::string cell(const std::vector<double>& values, const char* format) {
 }
 
 // The README's table: each size on one thread and on --threads threads,
-// and the cost per particle-step against the first size. With --repeats,
+// and the cost per particle-step against the first size; also per grain-step
+// (dynamic particles only), since the wall particles, cheap to step, are a
+// fifth of the paper box and 3 % of the widest. With --repeats,
 // rounds over all sizes one after another, so that a host that is slower
 // for a while slows every size alike; the ratios are taken within a round
 // (paired), then their median.
@@ -164,27 +167,33 @@ void scaling(const BenchArgs& args) {
       if (two) many[s].push_back(measureInChild(args, args.sizes[s], args.threads));
     }
   std::printf(
-      "| grains (particles) | 1 thread |%s cost per particle-step vs %ld grains | bytes "
-      "per particle |\n",
+      "| grains (particles; dynamic) | 1 thread |%s cost per particle-step vs %ld grains | "
+      "cost per grain-step | bytes per particle |\n",
       two ? (" " + std::to_string(args.threads) + " threads | ratio |").c_str() : "",
       args.sizes.front());
-  std::printf("|---|---|%s---|---|\n", two ? "---|---|" : "");
+  std::printf("|---|---|%s---|---|---|\n", two ? "---|---|" : "");
+  auto perGrain = [](const Measured& m) {
+    return m.particle_steps_per_s * static_cast<double>(m.dynamic) /
+           static_cast<double>(m.particles);
+  };
   for (std::size_t s = 0; s < sizes; ++s) {
-    std::vector<double> rate_one, rate_many, ratio, cost, bytes;
+    std::vector<double> rate_one, rate_many, ratio, cost, grain_cost, bytes;
     for (std::size_t r = 0; r < one[s].size(); ++r) {
       rate_one.push_back(one[s][r].particle_steps_per_s);
       cost.push_back(one[0][r].particle_steps_per_s / one[s][r].particle_steps_per_s);
+      grain_cost.push_back(perGrain(one[0][r]) / perGrain(one[s][r]));
       bytes.push_back(one[s][r].bytes_per_particle);
       if (two) {
         rate_many.push_back(many[s][r].particle_steps_per_s);
         ratio.push_back(many[s][r].particle_steps_per_s / one[s][r].particle_steps_per_s);
       }
     }
-    std::printf("| %ld (%ld) | %s |", args.sizes[s], one[s].front().particles,
-                cell(rate_one, "%.3g").c_str());
+    std::printf("| %ld (%ld; %ld) | %s |", args.sizes[s], one[s].front().particles,
+                one[s].front().dynamic, cell(rate_one, "%.3g").c_str());
     if (two)
       std::printf(" %s | %s |", cell(rate_many, "%.3g").c_str(), cell(ratio, "%.2f").c_str());
-    std::printf(" %s | %.0f |\n", cell(cost, "%.2f").c_str(), analysis::percentile(bytes, 0.5));
+    std::printf(" %s | %s | %.0f |\n", cell(cost, "%.2f").c_str(), cell(grain_cost, "%.2f").c_str(),
+                analysis::percentile(bytes, 0.5));
   }
   std::printf(
       "\none core's memory bandwidth (triad, best of 3): %.1f GB/s before, %.1f GB/s after; the "
@@ -321,7 +330,7 @@ void execute(const BenchArgs& args) {
   renumber(system, args.order);
   SimulationOptions options = simulationOptions(c, args.threads);
   if (args.skin_cm > 0.0) options.skin_cm = args.skin_cm;
-  if (args.steps_in_flight > 0) options.steps_in_flight = args.steps_in_flight;
+  if (args.steps_in_flight > 0) options.steps_in_flight_per_thread = args.steps_in_flight;
   Simulation sim(system, options);
   sim.restartClock(driveSpec(c));
   const double particles = static_cast<double>(sim.size());
@@ -348,14 +357,15 @@ void execute(const BenchArgs& args) {
         "\"dynamic\": %zu, \"copies\": %d, \"threads\": %d, \"steps\": %ld, \"seconds\": %.6g, "
         "\"neighbor_builds\": %zu, \"pairs\": %zu, \"bytes_per_particle\": %.0f, "
         "\"hardware_threads\": %u, \"order\": \"%s\", \"median_partner_gap\": %ld, "
-        "\"steps_in_flight\": %d, \"windows\": %lld, \"steps_in_windows\": %lld, "
+        "\"steps_in_flight\": %d, \"steps_in_flight_per_thread\": %d, \"windows\": %lld, "
+        "\"steps_in_windows\": %lld, "
         "\"windows_taken_again\": %lld}\n",
         particle_steps_per_s, steps_per_s, sim.size(), system.dynamic, copies, args.threads, steps,
         seconds, builds, sim.neighbors().pairCount(), bytes_per_particle,
         std::thread::hardware_concurrency(), args.order.c_str(),
-        sim.neighbors().medianGap(system.dynamic), options.steps_in_flight,
-        static_cast<long long>(windows), static_cast<long long>(windowed),
-        static_cast<long long>(taken_again));
+        sim.neighbors().medianGap(system.dynamic), sim.stepsInFlight(),
+        options.steps_in_flight_per_thread, static_cast<long long>(windows),
+        static_cast<long long>(windowed), static_cast<long long>(taken_again));
   } else {
     std::printf(
         "paper scenario%s: %zu particles (%zu dynamic, %zu wall), %ld steps on %d thread%s\n",
@@ -369,10 +379,11 @@ void execute(const BenchArgs& args) {
         sim.neighbors().medianGap(system.dynamic));
     if (windowed > 0)
       std::printf(
-          "  %lld of the %ld steps in %lld windows of up to %d steps in flight (%lld "
-          "taken again step by step)\n",
+          "  %lld of the %ld steps in %lld windows of up to %d steps in flight (%d per thread; "
+          "%lld taken again step by step)\n",
           static_cast<long long>(windowed), steps, static_cast<long long>(windows),
-          options.steps_in_flight, static_cast<long long>(taken_again));
+          sim.stepsInFlight(), options.steps_in_flight_per_thread,
+          static_cast<long long>(taken_again));
   }
 }
 
@@ -401,7 +412,7 @@ void addBenchCommand(CLI::App& app) {
                   "Steps one thread takes at a time in one sweep over memory, from " +
                       std::to_string(SimulationOptions{}.steps_in_flight_from_grains) +
                       " grains on (default: the engine's, " +
-                      std::to_string(SimulationOptions{}.steps_in_flight) +
+                      std::to_string(SimulationOptions{}.steps_in_flight_per_thread) +
                       "; 1: one at a time; results do not depend on it)")
       ->check(CLI::Range(1, 16));
   cmd->add_option("--order", args->order,

@@ -59,11 +59,14 @@ Simulation::Simulation(const System& system, const SimulationOptions& options)
   }
   // A box too small for steps in flight takes two buffers, unshared (the
   // mapping costs the paper box ~1.5 %).
-  const bool in_flight = options_.steps_in_flight >= 2 &&
+  const bool in_flight = options_.steps_in_flight_per_thread >= 2 &&
                          options_.steps_in_flight_from_grains > 0 &&
                          dynamic_ >= options_.steps_in_flight_from_grains;
   const auto buffers =
-      in_flight ? static_cast<std::size_t>(std::clamp(options_.steps_in_flight, 2, 16)) : 2;
+      in_flight ? static_cast<std::size_t>(
+                      std::min(options_.steps_in_flight_per_thread * std::max(1, options_.threads),
+                               kMaxStepsInFlight))
+                : 2;
   pred_.resize(buffers);
   force_.resize(buffers);
   block_normal_.resize(buffers);

@@ -49,12 +49,15 @@ struct SimulationOptions {
   // every measured run.
   double drag_per_s = 0.0;
   GearCoefficients gear = GearCoefficients::velocityDependent();
-  // From this many dynamic particles on (0: never), up to steps_in_flight
-  // steps are taken at a time in one sweep over memory, each a block behind
-  // the one before (threads share them out): a wide box's state does not
-  // fit in the caches, and one sweep for several steps saves most of the
-  // traffic. The same bytes either way (tests). 1: one step at a time.
-  int steps_in_flight = 8;
+  // From this many dynamic particles on (0: never), steps are taken several
+  // at a time in one sweep over memory, each a block behind the one before:
+  // a wide box's state does not fit in the caches, and one sweep for several
+  // steps saves most of the traffic. Each thread takes a sweep of this many
+  // steps, the threads' sweeps following each other (so a grain's data
+  // passes from one core to another once per sweep, not once per thread and
+  // sweep); in all at most kMaxStepsInFlight. The same bytes either way
+  // (tests). 1: one step at a time.
+  int steps_in_flight_per_thread = 8;
   std::size_t steps_in_flight_from_grains = 16384;
   // Tests only: false lets every window run to its full length, whatever the
   // displacements, so that windows in which the pair list had to be rebuilt
@@ -158,6 +161,10 @@ class Simulation {
     std::int64_t windows = 0, steps = 0, taken_again = 0;
   };
   const WindowStats& windowStats() const { return window_stats_; }
+  // How many steps a window takes at a time here (1: none in flight): the
+  // steps in flight per thread times the threads, at most this many.
+  static constexpr int kMaxStepsInFlight = 64;
+  int stepsInFlight() const;
 
  private:
   // The dissipation of the pairs is summed per block of pairs whose first

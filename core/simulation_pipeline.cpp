@@ -1,12 +1,18 @@
 // Steps in flight over memory (Simulation::runWindow).
 //
 // A wide box's state does not fit in the caches: one step after another
-// streams every array through memory once per step. Here up to
-// steps_in_flight steps follow each other through memory, each a block or
-// two behind the one before it, so that what a step's Gear pass has just
-// written is still in cache when the next step reads it. With threads, each
-// takes a run of the steps in flight, and a thread whose steps must wait
-// takes blocks of the leading step (see takeSteps).
+// streams every array through memory once per step. Here several steps
+// follow each other through memory, each a block or two behind the one
+// before it, so that what a step's Gear pass has just written is still in
+// cache when the next step reads it. With threads, each takes a run of the
+// steps in flight (steps_in_flight_per_thread of them), and a thread whose
+// steps must wait takes blocks of the leading step (see takeSteps). The
+// first step of a thread's run reads what the last of another thread's run
+// has just written, from the other core's cache: timed, that costs as much
+// as the leading step's reading from memory (10^5 grains, 2 threads: 44-54
+// against 27-38 thousand cycles per block for the others), so each thread
+// takes a whole sweep's worth of steps, not a share of one sweep (8 in
+// flight split 4 + 4 ran 0.95x of 8 + 8 at 10^5 grains, 0.91x at 2·10^5).
 //
 // Why the bytes are those of one step after another: block b's pairs (first
 // particle in block b, the second after it) read the predicted state of
@@ -51,9 +57,13 @@ bool finite(const NeighborList::Largest& l) {
 }
 }  // namespace
 
+int Simulation::stepsInFlight() const {
+  return shared_buffers_ ? static_cast<int>(pred_.size()) : 1;
+}
+
 std::int64_t Simulation::windowLength(std::int64_t remaining) {
   const std::size_t from = options_.steps_in_flight_from_grains;
-  if (from == 0 || options_.steps_in_flight < 2 || !shared_buffers_ || dynamic_ < from ||
+  if (from == 0 || options_.steps_in_flight_per_thread < 2 || !shared_buffers_ || dynamic_ < from ||
       options_.drag_per_s != 0.0 || check_after_step_ || !neighbors_.built())
     return 0;
   if (step_ > 0 && step_ % kResortEveryStep == 0) return 0;  // that step re-sorts memory

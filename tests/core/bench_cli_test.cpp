@@ -2,6 +2,7 @@
 // table (tiny sizes and few steps: the format and the arithmetic, not speed).
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -13,6 +14,15 @@ namespace {
 
 using testing::runCommand;
 using testing::shakebox;
+
+// A table row's cells, without the outer bars.
+std::vector<std::string> cellsOf(const std::string& row) {
+  std::vector<std::string> cells;
+  std::istringstream in(row.substr(1));
+  for (std::string c; std::getline(in, c, '|');)
+    if (!c.empty()) cells.push_back(c);
+  return cells;
+}
 
 std::vector<std::string> tableRows(const std::string& output) {
   std::vector<std::string> rows;
@@ -38,10 +48,25 @@ TEST(BenchCommand, ScalingPrintsOneRowPerSizeWithBothThreadCounts) {
   const auto rows = tableRows(r.output);
   ASSERT_EQ(rows.size(), 3u) << r.output;  // header and two sizes
   EXPECT_NE(rows[0].find("| 2 threads | ratio |"), std::string::npos) << rows[0];
-  EXPECT_EQ(rows[1].rfind("| 950 (1171) |", 0), 0u) << rows[1];
-  // Cost relative to the first size: exactly 1 there.
-  EXPECT_NE(rows[1].find("| 1.00 |"), std::string::npos) << rows[1];
+  EXPECT_NE(rows[0].find("| cost per grain-step |"), std::string::npos) << rows[0];
+  EXPECT_EQ(rows[1].rfind("| 950 (1171; 951) |", 0), 0u) << rows[1];
+  // Cost relative to the first size, per particle and per grain: exactly 1
+  // there.
+  EXPECT_NE(rows[1].find("| 1.00 | 1.00 |"), std::string::npos) << rows[1];
   EXPECT_EQ(rows[2].rfind("| 1900 (", 0), 0u) << rows[2];
+  // Per grain-step = per particle-step × (particles per grain here) /
+  // (particles per grain in the first size): the walls are not counted.
+  const auto cells = cellsOf(rows[2]);
+  ASSERT_EQ(cells.size(), 7u) << rows[2];
+  long particles = 0, dynamic = 0, grains = 0;
+  ASSERT_EQ(std::sscanf(cells[0].c_str(), " %ld (%ld; %ld)", &grains, &particles, &dynamic), 3)
+      << cells[0];
+  ASSERT_GT(dynamic, 0);
+  const double per_particle = std::stod(cells[4]), per_grain = std::stod(cells[5]);
+  const double expected = per_particle *
+                          (static_cast<double>(particles) / static_cast<double>(dynamic)) /
+                          (1171.0 / 951.0);
+  EXPECT_NEAR(per_grain, expected, 0.01) << rows[2];
   EXPECT_NE(r.output.find("memory bandwidth (triad, best of 3): "), std::string::npos) << r.output;
 }
 
@@ -56,13 +81,13 @@ TEST(BenchCommand, ScalingRepeatsGivesMediansAndRanges) {
   EXPECT_NE(r.output.find("round 3 of 3, 1900 grains"), std::string::npos) << r.output;
   const auto rows = tableRows(r.output);
   ASSERT_EQ(rows.size(), 3u) << r.output;
-  EXPECT_NE(rows[1].find("| 1.00 [1.00–1.00] |"), std::string::npos) << rows[1];
-  // Rates, ratio and cost: four cells with a range in each row.
+  EXPECT_NE(rows[1].find("| 1.00 [1.00–1.00] | 1.00 [1.00–1.00] |"), std::string::npos) << rows[1];
+  // Rates, ratio and the two costs: five cells with a range in each row.
   for (std::size_t row = 1; row < rows.size(); ++row) {
     std::size_t ranges = 0;
     for (auto at = rows[row].find(" ["); at != std::string::npos; at = rows[row].find(" [", at + 1))
       ++ranges;
-    EXPECT_EQ(ranges, 4u) << rows[row];
+    EXPECT_EQ(ranges, 5u) << rows[row];
   }
 }
 

@@ -46,7 +46,7 @@ Outcome shake(double skin_cm, int threads, std::int64_t chunk = 1, InFlight in_f
   const Config c = parseConfig(toml, "pair_order.toml");
   SimulationOptions o = simulationOptions(c, threads);
   o.skin_cm = skin_cm;
-  o.steps_in_flight = in_flight.steps;
+  o.steps_in_flight_per_thread = in_flight.steps;
   o.steps_in_flight_from_grains = 1;  // this small box too
   o.window_lookahead = in_flight.lookahead;
   Simulation sim(buildSystem(c), o);
@@ -185,11 +185,9 @@ TEST(StepsInFlight, FollowingThroughMemoryGivesTheBytesOfOneStepAtATime) {
   const Outcome one = shake(0.8, 1, 500, {}, kWide, kWideSteps);
   ASSERT_GT(one.builds, 10u) << "the list is rebuilt often";
   ASSERT_GT(one.xy.size(), 2u * 4 * 512) << "several blocks";
-  // On two threads each takes half the steps in flight, the step after the
-  // last of one thread's on the other, and a thread whose steps must wait
-  // takes blocks of another's; with two in flight on three or four threads,
-  // one or two threads have no steps of their own and only take blocks of
-  // the others'.
+  // With threads each takes a sweep of its own (the number in flight per
+  // thread), the step after the last of one thread's on the next, and a
+  // thread whose steps must wait takes blocks of another's.
   const std::vector<std::pair<InFlight, int>> cases = {{{4, true}, 1}, {{3, false}, 1},
                                                        {{8, true}, 2}, {{3, false}, 2},
                                                        {{2, true}, 3}, {{2, true}, 4}};
@@ -205,6 +203,26 @@ TEST(StepsInFlight, FollowingThroughMemoryGivesTheBytesOfOneStepAtATime) {
       EXPECT_GT(o.windows.steps, 0);
     }
   }
+}
+
+// Each thread takes its own sweep of steps: the steps in flight are the
+// number per thread times the threads, up to the engine's largest.
+TEST(StepsInFlight, AreTheNumberPerThreadTimesTheThreads) {
+  const Config c = parseConfig(kBox, "pair_order.toml");
+  auto inFlight = [&](int per_thread, int threads) {
+    SimulationOptions o = simulationOptions(c, threads);
+    o.steps_in_flight_per_thread = per_thread;
+    o.steps_in_flight_from_grains = 1;
+    return Simulation(buildSystem(c), o).stepsInFlight();
+  };
+  EXPECT_EQ(inFlight(3, 1), 3);
+  EXPECT_EQ(inFlight(3, 2), 6);
+  EXPECT_EQ(inFlight(8, 3), 24);
+  EXPECT_EQ(inFlight(1, 2), 1);  // one step at a time
+  EXPECT_EQ(inFlight(16, 8), Simulation::kMaxStepsInFlight);
+  SimulationOptions small = simulationOptions(c, 2);  // below the size for steps in flight
+  small.steps_in_flight_from_grains = 1u << 20;
+  EXPECT_EQ(Simulation(buildSystem(c), small).stepsInFlight(), 1);
 }
 
 // With the lookahead off every window runs to its full length, and those in
@@ -234,7 +252,7 @@ TEST(StepsInFlight, AStateGoneBadInsideAWindowIsReportedAsOneStepAtATime) {
   auto failure = [&](int steps_in_flight) {
     const Config c = parseConfig(kBox, "pair_order.toml");
     SimulationOptions o = simulationOptions(c, 1);
-    o.steps_in_flight = steps_in_flight;
+    o.steps_in_flight_per_thread = steps_in_flight;
     o.steps_in_flight_from_grains = 1;
     o.skin_cm = 4.0;  // no rebuild for a while: long windows, across the checks
     Simulation sim(buildSystem(c), o);
@@ -270,7 +288,7 @@ TEST(StepsInFlight, ARunawayOverlapIsReportedAsOneStepAtATime) {
   auto failure = [&](int steps_in_flight, int threads, Simulation::WindowStats& windows) {
     SimulationOptions o = simulationOptions(c, threads);
     o.max_overlap_ratio = 0.02;  // the first hard landing
-    o.steps_in_flight = steps_in_flight;
+    o.steps_in_flight_per_thread = steps_in_flight;
     o.steps_in_flight_from_grains = 1;
     Simulation sim(buildSystem(c), o);
     std::string what = "no failure";
