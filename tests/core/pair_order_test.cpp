@@ -219,7 +219,7 @@ TEST(StepsInFlight, AreTheNumberPerThreadTimesTheThreads) {
   EXPECT_EQ(inFlight(3, 2), 6);
   EXPECT_EQ(inFlight(8, 3), 24);
   EXPECT_EQ(inFlight(1, 2), 1);  // one step at a time
-  EXPECT_EQ(inFlight(16, 8), Simulation::kMaxStepsInFlight);
+  EXPECT_EQ(inFlight(40, 2), Simulation::kMaxStepsInFlight);
   SimulationOptions small = simulationOptions(c, 2);  // below the size for steps in flight
   small.steps_in_flight_from_grains = 1u << 20;
   EXPECT_EQ(Simulation(buildSystem(c), small).stepsInFlight(), 1);
