@@ -53,10 +53,11 @@ struct SimulationOptions {
   // at a time in one sweep over memory, each a block behind the one before:
   // a wide box's state does not fit in the caches, and one sweep for several
   // steps saves most of the traffic. Each thread takes a sweep of this many
-  // steps, the threads' sweeps following each other (so a grain's data
-  // passes from one core to another once per sweep, not once per thread and
-  // sweep); in all at most kMaxStepsInFlight. The same bytes either way
-  // (tests). 1: one step at a time.
+  // steps, the threads' sweeps following each other: a grain's data then
+  // crosses from one core to another once per threads × this many steps
+  // (one sweep shared out made it cross within every sweep). In all at most
+  // kMaxStepsInFlight. The same bytes either way (tests). 1: one step at a
+  // time.
   int steps_in_flight_per_thread = 8;
   std::size_t steps_in_flight_from_grains = 16384;
   // Tests only: false lets every window run to its full length, whatever the
