@@ -62,15 +62,11 @@ Simulation::Simulation(const System& system, const SimulationOptions& options)
   const bool in_flight = options_.steps_in_flight_per_thread >= 2 &&
                          options_.steps_in_flight_from_grains > 0 &&
                          dynamic_ >= options_.steps_in_flight_from_grains;
-  const auto buffers =
+  std::size_t buffers =
       in_flight ? static_cast<std::size_t>(
                       std::min(options_.steps_in_flight_per_thread * std::max(1, options_.threads),
                                kMaxStepsInFlight))
                 : 2;
-  pred_.resize(buffers);
-  force_.resize(buffers);
-  block_normal_.resize(buffers);
-  block_shear_.resize(buffers);
   for (auto* v : {&px_, &pvx_, &pw_}) v->assign(n_, 0.0);
   // The walls' x, v_x and spin never change (they move vertically only).
   for (std::size_t p = dynamic_; p < n_; ++p) px_[p] = system_.x_cm[p];
@@ -83,13 +79,19 @@ Simulation::Simulation(const System& system, const SimulationOptions& options)
     shared_buffers_ = shared_buffers_ && a->allocate(n_, dynamic_, buffers);
   // Separate buffers each begin at a place of their own in their pages (64
   // bytes apart), so that the step's loops over several of them do not
-  // alias in the low address bits (+2-3 % on the paper box).
+  // alias in the low address bits (+2-3 % on the paper box). Without sharing
+  // no window runs, so two do.
   if (!shared_buffers_) {
+    buffers = 2;
     constexpr std::size_t kApart = 64;
     for (std::size_t a = 0; a < arrays.size(); ++a)
       if (!arrays[a]->allocate(n_, 0, buffers, a * kApart, arrays.size() * kApart))
         throw std::bad_alloc();
   }
+  pred_.resize(buffers);
+  force_.resize(buffers);
+  block_normal_.resize(buffers);
+  block_shear_.resize(buffers);
   for (std::size_t b = 0; b < buffers; ++b) {
     pred_[b].y = pred_y_[b];
     pred_[b].vy = pred_vy_[b];
