@@ -74,7 +74,7 @@ Simulation::Simulation(const System& system, const SimulationOptions& options)
   // steps in flight need that), else each buffer its own.
   const std::array<SharedPrefixArrays*, 5> arrays = {&pred_y_, &pred_vy_, &force_x_, &force_y_,
                                                      &torque_};
-  shared_buffers_ = in_flight;
+  shared_buffers_ = in_flight && options_.share_buffers;
   for (SharedPrefixArrays* a : arrays)
     shared_buffers_ = shared_buffers_ && a->allocate(n_, dynamic_, buffers);
   // Separate buffers each begin at a place of their own in their pages (64

@@ -64,6 +64,9 @@ struct SimulationOptions {
   // displacements, so that windows in which the pair list had to be rebuilt
   // are met (and taken again step by step).
   bool window_lookahead = true;
+  // Tests only: false takes the way of a system that cannot share the
+  // buffers' grains part (no memfd): separate buffers, no steps in flight.
+  bool share_buffers = true;
 };
 
 struct Energies {

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstring>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "core/config.h"
@@ -223,6 +224,29 @@ TEST(StepsInFlight, AreTheNumberPerThreadTimesTheThreads) {
   SimulationOptions small = simulationOptions(c, 2);  // below the size for steps in flight
   small.steps_in_flight_from_grains = 1u << 20;
   EXPECT_EQ(Simulation(buildSystem(c), small).stepsInFlight(), 1);
+}
+
+// Where the buffers' grains part cannot be shared (a system without memfd),
+// two separate buffers and no windows: the same bytes, one step at a time.
+TEST(StepsInFlight, WithoutSharedBuffersStepsGoOneAtATimeWithTheSameBytes) {
+  const Config c = parseConfig(kBox, "pair_order.toml");
+  auto run = [&](bool share, int threads) {
+    SimulationOptions o = simulationOptions(c, threads);
+    o.steps_in_flight_from_grains = 1;
+    o.share_buffers = share;
+    Simulation sim(buildSystem(c), o);
+    sim.advance(2000);
+    return std::make_tuple(sim.stepsInFlight(), sim.windowStats().steps, sim.state().gear_x[0]);
+  };
+  const auto [shared_in_flight, shared_windowed, shared_x] = run(true, 2);
+  EXPECT_EQ(shared_in_flight, 16);
+  EXPECT_GT(shared_windowed, 1000);
+  for (const int threads : {1, 2}) {
+    const auto [in_flight, windowed, x] = run(false, threads);
+    EXPECT_EQ(in_flight, 1);
+    EXPECT_EQ(windowed, 0);
+    EXPECT_EQ(x, shared_x);
+  }
 }
 
 // With the lookahead off every window runs to its full length, and those in
