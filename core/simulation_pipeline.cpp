@@ -62,9 +62,9 @@ int Simulation::stepsInFlight() const {
 }
 
 std::int64_t Simulation::windowLength(std::int64_t remaining) {
-  const std::size_t from = options_.steps_in_flight_from_grains;
-  if (from == 0 || options_.steps_in_flight_per_thread < 2 || !shared_buffers_ || dynamic_ < from ||
-      options_.drag_per_s != 0.0 || check_after_step_ || !neighbors_.built())
+  // Shared buffers are made only where steps in flight apply (size, count
+  // per thread) and the system can share them.
+  if (!shared_buffers_ || options_.drag_per_s != 0.0 || check_after_step_ || !neighbors_.built())
     return 0;
   if (step_ > 0 && step_ % kResortEveryStep == 0) return 0;  // that step re-sorts memory
   // A window ends before the next re-sort.
