@@ -1,11 +1,22 @@
-// shakebox bench [--threads N] [--json] [--steps S] [--from settled.h5] [--grains N]
-//                [--steps-in-flight N] [--order settled|rows|shuffled] [--scaling [--sizes
-//                N,N,...] [--repeats R]]
+// shakebox bench [--threads N] [--json] [--steps S] [--warm-up W] [--runs K] [--from settled.h5]
+//                [--grains N] [--steps-in-flight N] [--order settled|rows|shuffled]
+//                [--scaling [--sizes N,N,...] [--repeats R] [--particle-steps P]]
 // Whole-step throughput on the paper scenario: 950 grains, walls, intruder
 // R1 = 4 cm, f = 2.8 Hz, Δt = 5e-5 s, from a settled packing. With --grains
 // the settled box is repeated side by side (same layer height, width grown)
 // for the scaling study; --scaling runs it over several sizes, each in a
 // process of its own (so that its memory is its own), and prints the table.
+//
+// Why --scaling times the same stretch of the motion for every size: the
+// cost of a step follows the phase of the drive (the paper box, one
+// thread, in 250-step pieces: 4.6·10^7 particle-steps/s while the bed is
+// pressed onto the floor, 9.0·10^7 while it flies), and the first period
+// after settling is dearer than later ones (a denser bed). A fixed budget of
+// particle-steps gave the paper box 29 periods and 10^6 grains their first
+// 280 steps: unlike stretches. Timed alike, 10^6 grains cost 1.25x the paper
+// box per particle-step over steps 201-1200 and 1.67x over a whole period
+// (Zen 5 VM, one thread, 2026-12-13): the small box gains more where few
+// grains touch, since all its state is in L2.
 #include <unistd.h>
 
 #include <algorithm>
@@ -39,7 +50,11 @@ std::string formatSkin(double skin_cm) {
 struct BenchArgs {
   int threads = 1;
   bool json = false;
-  long steps = 0;  // 0: about 2.4e8 particle-steps, at least 100 steps
+  long steps = 0;     // 0: about 2.4e8 particle-steps, at least 100 (--scaling: one period)
+  long warm_up = -1;  // untimed shaken steps first; -1: min(1000, steps / 5), at least 20
+                      // (--scaling: kScalingWarmUp)
+  long runs = 1;      // each a fresh engine from the same packing
+  double particle_steps = 2.4e8;  // --scaling: each size's runs add up to at least this
   std::string from_path;
   double settle_s = 5.0;
   long grains = 0;          // 0: the paper box itself
@@ -55,6 +70,32 @@ struct Measured {
   double particle_steps_per_s = 0, bytes_per_particle = 0;
   long particles = 0, dynamic = 0;
 };
+
+// The scenario every bench times (the paper's defaults otherwise).
+Config benchConfig() {
+  Config c;
+  c.intruder.radius_cm = 4.0;
+  c.box.frequency_hz = 2.8;
+  // As the figure recipes (figures/recipes/base.toml): the paper's soft bed
+  // lands on the floor with overlaps near 0.5 R at this frequency.
+  c.run.max_overlap_ratio = 0.9;
+  return c;
+}
+
+// --scaling: what every size times unless told otherwise, the same for all
+// sizes — one drive period (7143 steps) after 200 untimed ones.
+constexpr long kScalingWarmUp = 200;
+long scalingSteps(const BenchArgs& args) {
+  if (args.steps > 0) return args.steps;
+  const Config c = benchConfig();
+  return std::lround(1.0 / (c.box.frequency_hz * c.run.dt_s));
+}
+// Runs of `grains` that add up to at least --particle-steps (counting
+// grains, which is near enough for a budget).
+long scalingRuns(const BenchArgs& args, long grains) {
+  const double per_run = static_cast<double>(scalingSteps(args)) * static_cast<double>(grains);
+  return std::max(1L, static_cast<long>(std::ceil(args.particle_steps / per_run)));
+}
 
 double jsonNumber(const std::string& json, const std::string& key) {
   const std::string quoted = "\"" + key + "\": ";
@@ -80,7 +121,9 @@ Measured measureInChild(const BenchArgs& args, long grains, int threads) {
   std::string command = shellQuoted(exe) + " bench --json --threads " + std::to_string(threads) +
                         " --settle-s " + std::to_string(args.settle_s);
   if (grains != 950) command += " --grains " + std::to_string(grains);
-  if (args.steps > 0) command += " --steps " + std::to_string(args.steps);
+  command += " --steps " + std::to_string(scalingSteps(args)) + " --warm-up " +
+             std::to_string(args.warm_up >= 0 ? args.warm_up : kScalingWarmUp) + " --runs " +
+             std::to_string(scalingRuns(args, grains));
   if (args.skin_cm > 0.0) command += " --skin-cm " + formatSkin(args.skin_cm);
   if (args.steps_in_flight > 0)
     command += " --steps-in-flight " + std::to_string(args.steps_in_flight);
@@ -158,7 +201,18 @@ void scaling(const BenchArgs& args) {
       cpuModel().c_str(), std::thread::hardware_concurrency(), args.order.c_str());
   if (args.repeats > 1)
     std::printf("; medians of %d rounds [smallest–largest], ratios within a round", args.repeats);
-  std::printf("\n\n");
+  const long steps = scalingSteps(args),
+             warm_up = args.warm_up >= 0 ? args.warm_up : kScalingWarmUp;
+  std::printf(
+      "\nevery size times the same stretch of the motion: shaken steps %ld to %ld (%.3g × the "
+      "drive period) after %ld untimed, in runs from the same settled packing (",
+      warm_up + 1, warm_up + steps,
+      static_cast<double>(steps) * benchConfig().run.dt_s * benchConfig().box.frequency_hz,
+      warm_up);
+  for (std::size_t s = 0; s < args.sizes.size(); ++s)
+    std::printf("%s%ld grains: %ld", s ? ", " : "", args.sizes[s],
+                scalingRuns(args, args.sizes[s]));
+  std::printf(")\n\n");
   const double bandwidth_before = triadGBps();
   const std::size_t sizes = args.sizes.size();
   std::vector<std::vector<Measured>> one(sizes), many(sizes);
@@ -302,14 +356,42 @@ void renumber(System& system, const std::string& order) {
   system = renumberedGrains(system, from);
 }
 
+// One timed run: a fresh engine from `system`, `warm_up` untimed steps, then
+// `steps` timed ones.
+struct TimedRun {
+  double seconds = 0, bytes_after_warm_up = 0;
+  std::size_t builds = 0, pairs = 0, size = 0;
+  long median_gap = 0;
+  int steps_in_flight = 1;
+  Simulation::WindowStats windows;
+};
+
+TimedRun timeRun(const System& system, const SimulationOptions& options, const Config& c,
+                 long warm_up, long steps) {
+  Simulation sim(system, options);
+  sim.restartClock(driveSpec(c));
+  sim.advance(warm_up);  // caches, pair list capacity
+  TimedRun r;
+  r.bytes_after_warm_up = residentBytes();
+  const std::size_t builds_before = sim.neighbors().builds();
+  const Simulation::WindowStats windows_before = sim.windowStats();
+  const auto start = std::chrono::steady_clock::now();
+  sim.advance(steps);
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  r.builds = sim.neighbors().builds() - builds_before;
+  r.windows.steps = sim.windowStats().steps - windows_before.steps;
+  r.windows.windows = sim.windowStats().windows - windows_before.windows;
+  r.windows.taken_again = sim.windowStats().taken_again - windows_before.taken_again;
+  r.pairs = sim.neighbors().pairCount();
+  r.size = sim.size();
+  r.median_gap = sim.neighbors().medianGap(system.dynamic);
+  r.steps_in_flight = sim.stepsInFlight();
+  return r;
+}
+
 void execute(const BenchArgs& args) {
   if (args.scaling) return scaling(args);
-  Config c;  // the paper's defaults
-  c.intruder.radius_cm = 4.0;
-  c.box.frequency_hz = 2.8;
-  // As the figure recipes (figures/recipes/base.toml): the paper's soft bed
-  // lands on the floor with overlaps near 0.5 R at this frequency.
-  c.run.max_overlap_ratio = 0.9;
+  Config c = benchConfig();
   System system = args.from_path.empty() ? buildSystem(c) : systemFromTrajectory(args.from_path, c);
   checkTimeStep(system, c);
   // Settle (untimed) with the box at rest, then shake: the timed steps see
@@ -334,59 +416,70 @@ void execute(const BenchArgs& args) {
   SimulationOptions options = simulationOptions(c, args.threads);
   if (args.skin_cm > 0.0) options.skin_cm = args.skin_cm;
   if (args.steps_in_flight > 0) options.steps_in_flight_per_thread = args.steps_in_flight;
-  Simulation sim(system, options);
-  sim.restartClock(driveSpec(c));
-  const double particles = static_cast<double>(sim.size());
+  const double particles = static_cast<double>(system.size());
   const long steps = args.steps > 0 ? args.steps : std::max(100L, std::lround(2.4e8 / particles));
-  const long warm_up = std::min(1000L, std::max(20L, steps / 5));
-  sim.advance(warm_up);  // caches, pair list capacity
-  const double memory_after = residentBytes();
-  const std::size_t builds_before = sim.neighbors().builds();
-  const Simulation::WindowStats windows_before = sim.windowStats();
-  const auto start = std::chrono::steady_clock::now();
-  sim.advance(steps);
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const double steps_per_s = static_cast<double>(steps) / seconds;
+  const long warm_up = args.warm_up >= 0 ? args.warm_up : std::min(1000L, std::max(20L, steps / 5));
+  // The runs one after another, each from the same packing: they time the
+  // same steps of the same motion.
+  TimedRun total, last;
+  for (long run = 0; run < args.runs; ++run) {
+    last = timeRun(system, options, c, warm_up, steps);
+    if (run == 0) total.bytes_after_warm_up = last.bytes_after_warm_up;
+    total.seconds += last.seconds;
+    total.builds += last.builds;
+    total.windows.steps += last.windows.steps;
+    total.windows.windows += last.windows.windows;
+    total.windows.taken_again += last.windows.taken_again;
+  }
+  const double timed_steps = static_cast<double>(steps) * static_cast<double>(args.runs);
+  const double steps_per_s = timed_steps / total.seconds;
   const double particle_steps_per_s = steps_per_s * particles;
-  const double bytes_per_particle = (memory_after - memory_before) / particles;
-  const std::size_t builds = sim.neighbors().builds() - builds_before;
-  const std::int64_t windowed = sim.windowStats().steps - windows_before.steps,
-                     windows = sim.windowStats().windows - windows_before.windows,
-                     taken_again = sim.windowStats().taken_again - windows_before.taken_again;
+  // The first run's engine, after its warm-up (the later ones reuse the
+  // memory it gave back).
+  const double bytes_per_particle = (total.bytes_after_warm_up - memory_before) / particles;
+  const auto windowed = static_cast<long long>(total.windows.steps),
+             windows = static_cast<long long>(total.windows.windows),
+             taken_again = static_cast<long long>(total.windows.taken_again);
   if (args.json) {
     std::printf(
         "{\"particle_steps_per_s\": %.6g, \"steps_per_s\": %.6g, \"particles\": %zu, "
-        "\"dynamic\": %zu, \"copies\": %d, \"threads\": %d, \"steps\": %ld, \"seconds\": %.6g, "
+        "\"dynamic\": %zu, \"copies\": %d, \"threads\": %d, \"steps\": %ld, \"warm_up\": %ld, "
+        "\"runs\": %ld, \"seconds\": %.6g, "
         "\"neighbor_builds\": %zu, \"pairs\": %zu, \"bytes_per_particle\": %.0f, "
         "\"hardware_threads\": %u, \"order\": \"%s\", \"median_partner_gap\": %ld, "
         "\"steps_in_flight\": %d, \"steps_in_flight_per_thread\": %d, \"windows\": %lld, "
         "\"steps_in_windows\": %lld, "
         "\"windows_taken_again\": %lld}\n",
-        particle_steps_per_s, steps_per_s, sim.size(), system.dynamic, copies, args.threads, steps,
-        seconds, builds, sim.neighbors().pairCount(), bytes_per_particle,
-        std::thread::hardware_concurrency(), args.order.c_str(),
-        sim.neighbors().medianGap(system.dynamic), sim.stepsInFlight(),
-        options.steps_in_flight_per_thread, static_cast<long long>(windows),
-        static_cast<long long>(windowed), static_cast<long long>(taken_again));
+        particle_steps_per_s, steps_per_s, last.size, system.dynamic, copies, args.threads, steps,
+        warm_up, args.runs, total.seconds, total.builds, last.pairs, bytes_per_particle,
+        std::thread::hardware_concurrency(), args.order.c_str(), last.median_gap,
+        last.steps_in_flight, options.steps_in_flight_per_thread, windows, windowed, taken_again);
   } else {
     std::printf(
-        "paper scenario%s: %zu particles (%zu dynamic, %zu wall), %ld steps on %d thread%s\n",
+        "paper scenario%s: %zu particles (%zu dynamic, %zu wall), %ld steps on %d thread%s "
+        "after %ld untimed%s\n",
         copies > 1 ? (", " + std::to_string(copies) + " boxes side by side").c_str() : "",
-        sim.size(), system.dynamic, system.walls(), steps, args.threads,
-        args.threads == 1 ? "" : "s");
+        last.size, system.dynamic, system.walls(), steps, args.threads,
+        args.threads == 1 ? "" : "s", warm_up,
+        args.runs > 1 ? (", " + std::to_string(args.runs) + " runs from the same packing").c_str()
+                      : "");
     std::printf(
         "  %.3g particle-steps/s   %.0f steps/s   (%.2f s; %zu pair-list builds; %.0f bytes "
         "per particle; numbered %s, partners %ld places apart in memory at the median)\n",
-        particle_steps_per_s, steps_per_s, seconds, builds, bytes_per_particle, args.order.c_str(),
-        sim.neighbors().medianGap(system.dynamic));
+        particle_steps_per_s, steps_per_s, total.seconds, total.builds, bytes_per_particle,
+        args.order.c_str(), last.median_gap);
+    const double periods = static_cast<double>(steps) * c.run.dt_s * c.box.frequency_hz;
+    if (periods < 1.0)
+      std::printf(
+          "  (the timed steps are %.2g of a drive period, and a step's cost follows the phase: "
+          "compare sizes with --scaling, which times the same steps for all)\n",
+          periods);
     if (windowed > 0)
       std::printf(
-          "  %lld of the %ld steps in %lld windows of up to %d steps in flight (%d per thread; "
+          "  %lld of the %.0f steps in %lld windows of up to %d steps in flight (%d per thread; "
           "%lld taken again step by step)\n",
-          static_cast<long long>(windowed), steps, static_cast<long long>(windows),
-          sim.stepsInFlight(), options.steps_in_flight_per_thread,
-          static_cast<long long>(taken_again));
+          windowed, timed_steps, windows, last.steps_in_flight, options.steps_in_flight_per_thread,
+          taken_again);
   }
 }
 
@@ -398,8 +491,18 @@ void addBenchCommand(CLI::App& app) {
   cmd->add_option("--threads", args->threads, "Threads")->check(CLI::Range(1, 1024));
   cmd->add_flag("--json", args->json, "One JSON object on stdout");
   cmd->add_option("--steps", args->steps,
-                  "Timed steps (default: about 2.4e8 particle-steps, at least 100)")
+                  "Timed steps (default: about 2.4e8 particle-steps, at least 100; --scaling: one "
+                  "drive period, 7143 steps, for every size)")
       ->check(CLI::Range(1L, 100000000L));
+  cmd->add_option("--warm-up", args->warm_up,
+                  "Untimed shaken steps before the timed ones (default: a fifth of --steps, 20 to "
+                  "1000; --scaling: " +
+                      std::to_string(kScalingWarmUp) + ")")
+      ->check(CLI::Range(0L, 100000000L));
+  cmd->add_option("--runs", args->runs,
+                  "Timed runs, each a fresh engine from the same packing through the same steps "
+                  "(default 1; --scaling chooses them per size from --particle-steps)")
+      ->check(CLI::Range(1L, 1000000L));
   cmd->add_option("--from", args->from_path, "Settled packing to start from (skips settling)");
   cmd->add_option("--settle-s", args->settle_s, "Untimed settling before the timed steps, s")
       ->check(CLI::Range(0.0, 100.0));
@@ -431,6 +534,10 @@ void addBenchCommand(CLI::App& app) {
                   "Rounds of --scaling over all sizes, one after another; the table gives "
                   "medians and ranges, the ratios paired within a round (default 1)")
       ->check(CLI::Range(1, 100));
+  cmd->add_option("--particle-steps", args->particle_steps,
+                  "--scaling: each size takes as many runs of the same steps as add up to at "
+                  "least this many particle-steps (default 2.4e8)")
+      ->check(CLI::Range(1.0, 1e13));
   cmd->add_option("--sizes", args->sizes,
                   "Grain counts of --scaling (default 950,10000,100000,1000000)")
       ->delimiter(',')

@@ -43,7 +43,7 @@ TEST(BenchCommand, JsonNamesTheRunAndItsSpeed) {
 TEST(BenchCommand, ScalingPrintsOneRowPerSizeWithBothThreadCounts) {
   const auto r = runCommand(shakebox() +
                             " bench --scaling --sizes 950,1900 --threads 2 --steps 30 --settle-s "
-                            "0.05 2>/dev/null");
+                            "0.05 --particle-steps 1 2>/dev/null");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto rows = tableRows(r.output);
   ASSERT_EQ(rows.size(), 3u) << r.output;  // header and two sizes
@@ -75,7 +75,7 @@ TEST(BenchCommand, ScalingPrintsOneRowPerSizeWithBothThreadCounts) {
 TEST(BenchCommand, ScalingRepeatsGivesMediansAndRanges) {
   const auto r = runCommand(shakebox() +
                             " bench --scaling --sizes 950,1900 --threads 2 --steps 20 --settle-s "
-                            "0.05 --repeats 3");
+                            "0.05 --repeats 3 --particle-steps 1");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("medians of 3 rounds"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("round 3 of 3, 1900 grains"), std::string::npos) << r.output;
@@ -89,6 +89,51 @@ TEST(BenchCommand, ScalingRepeatsGivesMediansAndRanges) {
       ++ranges;
     EXPECT_EQ(ranges, 5u) << rows[row];
   }
+}
+
+// Runs start from the same packing, so they repeat the same steps: the
+// pair-list builds of three runs are three times one run's (from a bed
+// settled for 0.05 s only, whose grains still move enough to need them).
+TEST(BenchCommand, RunsTimeTheSameStepsFromTheSamePacking) {
+  auto numberOf = [](const std::string& json, const std::string& key) {
+    const auto at = json.find("\"" + key + "\": ");
+    if (at == std::string::npos) {
+      ADD_FAILURE() << "no " << key << " in " << json;
+      return -1L;
+    }
+    return std::stol(json.substr(at + key.size() + 4));
+  };
+  const std::string bench = shakebox() + " bench --json --steps 600 --warm-up 10 --settle-s 0.05";
+  const auto one = runCommand(bench + " --runs 1"), three = runCommand(bench + " --runs 3");
+  ASSERT_EQ(one.exit_code, 0) << one.output;
+  ASSERT_EQ(three.exit_code, 0) << three.output;
+  EXPECT_EQ(numberOf(three.output, "runs"), 3) << three.output;
+  EXPECT_EQ(numberOf(three.output, "warm_up"), 10) << three.output;
+  EXPECT_EQ(numberOf(three.output, "steps"), 600) << three.output;
+  const long builds = numberOf(one.output, "neighbor_builds");
+  EXPECT_GT(builds, 0) << one.output;
+  EXPECT_EQ(numberOf(three.output, "neighbor_builds"), 3 * builds) << three.output;
+}
+
+// Every size the same steps (by default one drive period, 7143 steps at
+// 2.8 Hz and 5e-5 s), in as many runs as make --particle-steps.
+TEST(BenchCommand, ScalingTimesTheSameStepsForEverySize) {
+  const auto r = runCommand(shakebox() +
+                            " bench --scaling --sizes 950,1900 --threads 1 --steps 30 --settle-s "
+                            "0.05 --particle-steps 2e5 2>/dev/null");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  // ceil(2e5 / (30 × 950)) = 8, ceil(2e5 / (30 × 1900)) = 4.
+  EXPECT_NE(r.output.find("shaken steps 201 to 230 (0.0042 × the drive period) after 200 untimed, "
+                          "in runs from the same settled packing (950 grains: 8, 1900 grains: 4)"),
+            std::string::npos)
+      << r.output;
+  const auto period = runCommand(shakebox() +
+                                 " bench --scaling --sizes 950 --threads 1 --settle-s 0.05 "
+                                 "--warm-up 0 --particle-steps 1 2>/dev/null");
+  ASSERT_EQ(period.exit_code, 0) << period.output;
+  EXPECT_NE(period.output.find("shaken steps 1 to 7143 (1 × the drive period) after 0 untimed"),
+            std::string::npos)
+      << period.output;
 }
 
 TEST(BenchCommand, BadRepeatsAreRefused) {
