@@ -14,6 +14,7 @@
 #include "analysis/results_io.h"
 #include "tests/analysis/synthetic.h"
 #include "tests/analysis/trajectory_fixture.h"
+#include "tests/common/test_output.h"
 
 namespace shakebox::analysis {
 namespace {
@@ -24,13 +25,8 @@ using testing::kIntruder;
 using testing::kWall;
 using testing::SyntheticRun;
 
-// A folder per test, so that tests run in parallel (ctest -j) never share a file.
 std::string outPath(const std::string& name) {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path dir = fs::path(SHAKEBOX_TEST_OUTPUT_DIR) / "analysis" /
-                       (std::string(info->test_suite_name()) + "." + info->name());
-  fs::create_directories(dir);
-  return (dir / name).string();
+  return shakebox::testing::perTestOutputPath("analysis", name);
 }
 
 std::string slurp(const std::string& path) {

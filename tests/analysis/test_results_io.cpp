@@ -6,19 +6,15 @@
 #include <fstream>
 
 #include "analysis/error.h"
+#include "tests/common/test_output.h"
 
 namespace shakebox::analysis {
 namespace {
 
 namespace fs = std::filesystem;
 
-// A folder per test, so that tests run in parallel (ctest -j) never share a file.
 std::string outPath(const std::string& name) {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path dir = fs::path(SHAKEBOX_TEST_OUTPUT_DIR) / "analysis" /
-                       (std::string(info->test_suite_name()) + "." + info->name());
-  fs::create_directories(dir);
-  return (dir / name).string();
+  return shakebox::testing::perTestOutputPath("analysis", name);
 }
 
 RingValues ring(double base) {
