@@ -47,6 +47,9 @@ std::string formatSkin(double skin_cm) {
   return text;
 }
 
+// What a bench times by default: enough steps for this many particle-steps.
+constexpr double kParticleStepBudget = 2.4e8;
+
 struct BenchArgs {
   int threads = 1;
   bool json = false;
@@ -54,7 +57,7 @@ struct BenchArgs {
   long warm_up = -1;  // untimed shaken steps first; -1: min(1000, steps / 5), at least 20
                       // (--scaling: kScalingWarmUp)
   long runs = 1;      // each a fresh engine from the same packing
-  double particle_steps = 2.4e8;  // --scaling: each size's runs add up to at least this
+  double particle_steps = kParticleStepBudget;  // --scaling: each size's runs add up to this
   std::string from_path;
   double settle_s = 5.0;
   long grains = 0;          // 0: the paper box itself
@@ -82,13 +85,19 @@ Config benchConfig() {
   return c;
 }
 
+// Steps of one drive period (7143 at 2.8 Hz and 5e-5 s).
+double stepsPerPeriod(const Config& c) {
+  return 1.0 / (c.box.frequency_hz * c.run.dt_s);
+}
+
 // --scaling: what every size times unless told otherwise, the same for all
-// sizes — one drive period (7143 steps) after 200 untimed ones.
+// sizes — one drive period after 200 untimed steps.
 constexpr long kScalingWarmUp = 200;
 long scalingSteps(const BenchArgs& args) {
-  if (args.steps > 0) return args.steps;
-  const Config c = benchConfig();
-  return std::lround(1.0 / (c.box.frequency_hz * c.run.dt_s));
+  return args.steps > 0 ? args.steps : std::lround(stepsPerPeriod(benchConfig()));
+}
+long scalingWarmUp(const BenchArgs& args) {
+  return args.warm_up >= 0 ? args.warm_up : kScalingWarmUp;
 }
 // Runs of `grains` that add up to at least --particle-steps (counting
 // grains, which is near enough for a budget).
@@ -122,7 +131,7 @@ Measured measureInChild(const BenchArgs& args, long grains, int threads) {
                         " --settle-s " + std::to_string(args.settle_s);
   if (grains != 950) command += " --grains " + std::to_string(grains);
   command += " --steps " + std::to_string(scalingSteps(args)) + " --warm-up " +
-             std::to_string(args.warm_up >= 0 ? args.warm_up : kScalingWarmUp) + " --runs " +
+             std::to_string(scalingWarmUp(args)) + " --runs " +
              std::to_string(scalingRuns(args, grains));
   if (args.skin_cm > 0.0) command += " --skin-cm " + formatSkin(args.skin_cm);
   if (args.steps_in_flight > 0)
@@ -201,13 +210,11 @@ void scaling(const BenchArgs& args) {
       cpuModel().c_str(), std::thread::hardware_concurrency(), args.order.c_str());
   if (args.repeats > 1)
     std::printf("; medians of %d rounds [smallest–largest], ratios within a round", args.repeats);
-  const long steps = scalingSteps(args),
-             warm_up = args.warm_up >= 0 ? args.warm_up : kScalingWarmUp;
+  const long steps = scalingSteps(args), warm_up = scalingWarmUp(args);
   std::printf(
       "\nevery size times the same stretch of the motion: shaken steps %ld to %ld (%.3g × the "
       "drive period) after %ld untimed, in runs from the same settled packing (",
-      warm_up + 1, warm_up + steps,
-      static_cast<double>(steps) * benchConfig().run.dt_s * benchConfig().box.frequency_hz,
+      warm_up + 1, warm_up + steps, static_cast<double>(steps) / stepsPerPeriod(benchConfig()),
       warm_up);
   for (std::size_t s = 0; s < args.sizes.size(); ++s)
     std::printf("%s%ld grains: %ld", s ? ", " : "", args.sizes[s],
@@ -357,22 +364,22 @@ void renumber(System& system, const std::string& order) {
 }
 
 // One timed run: a fresh engine from `system`, `warm_up` untimed steps, then
-// `steps` timed ones.
+// `steps` timed ones; the resident memory after the warm-up where asked.
 struct TimedRun {
   double seconds = 0, bytes_after_warm_up = 0;
-  std::size_t builds = 0, pairs = 0, size = 0;
+  std::size_t builds = 0, pairs = 0;
   long median_gap = 0;
   int steps_in_flight = 1;
   Simulation::WindowStats windows;
 };
 
 TimedRun timeRun(const System& system, const SimulationOptions& options, const Config& c,
-                 long warm_up, long steps) {
+                 long warm_up, long steps, bool measure_memory) {
   Simulation sim(system, options);
   sim.restartClock(driveSpec(c));
   sim.advance(warm_up);  // caches, pair list capacity
   TimedRun r;
-  r.bytes_after_warm_up = residentBytes();
+  if (measure_memory) r.bytes_after_warm_up = residentBytes();
   const std::size_t builds_before = sim.neighbors().builds();
   const Simulation::WindowStats windows_before = sim.windowStats();
   const auto start = std::chrono::steady_clock::now();
@@ -383,7 +390,6 @@ TimedRun timeRun(const System& system, const SimulationOptions& options, const C
   r.windows.windows = sim.windowStats().windows - windows_before.windows;
   r.windows.taken_again = sim.windowStats().taken_again - windows_before.taken_again;
   r.pairs = sim.neighbors().pairCount();
-  r.size = sim.size();
   r.median_gap = sim.neighbors().medianGap(system.dynamic);
   r.steps_in_flight = sim.stepsInFlight();
   return r;
@@ -417,13 +423,14 @@ void execute(const BenchArgs& args) {
   if (args.skin_cm > 0.0) options.skin_cm = args.skin_cm;
   if (args.steps_in_flight > 0) options.steps_in_flight_per_thread = args.steps_in_flight;
   const double particles = static_cast<double>(system.size());
-  const long steps = args.steps > 0 ? args.steps : std::max(100L, std::lround(2.4e8 / particles));
+  const long steps =
+      args.steps > 0 ? args.steps : std::max(100L, std::lround(kParticleStepBudget / particles));
   const long warm_up = args.warm_up >= 0 ? args.warm_up : std::min(1000L, std::max(20L, steps / 5));
   // The runs one after another, each from the same packing: they time the
   // same steps of the same motion.
   TimedRun total, last;
   for (long run = 0; run < args.runs; ++run) {
-    last = timeRun(system, options, c, warm_up, steps);
+    last = timeRun(system, options, c, warm_up, steps, run == 0);
     if (run == 0) total.bytes_after_warm_up = last.bytes_after_warm_up;
     total.seconds += last.seconds;
     total.builds += last.builds;
@@ -450,8 +457,8 @@ void execute(const BenchArgs& args) {
         "\"steps_in_flight\": %d, \"steps_in_flight_per_thread\": %d, \"windows\": %lld, "
         "\"steps_in_windows\": %lld, "
         "\"windows_taken_again\": %lld}\n",
-        particle_steps_per_s, steps_per_s, last.size, system.dynamic, copies, args.threads, steps,
-        warm_up, args.runs, total.seconds, total.builds, last.pairs, bytes_per_particle,
+        particle_steps_per_s, steps_per_s, system.size(), system.dynamic, copies, args.threads,
+        steps, warm_up, args.runs, total.seconds, total.builds, last.pairs, bytes_per_particle,
         std::thread::hardware_concurrency(), args.order.c_str(), last.median_gap,
         last.steps_in_flight, options.steps_in_flight_per_thread, windows, windowed, taken_again);
   } else {
@@ -459,7 +466,7 @@ void execute(const BenchArgs& args) {
         "paper scenario%s: %zu particles (%zu dynamic, %zu wall), %ld steps on %d thread%s "
         "after %ld untimed%s\n",
         copies > 1 ? (", " + std::to_string(copies) + " boxes side by side").c_str() : "",
-        last.size, system.dynamic, system.walls(), steps, args.threads,
+        system.size(), system.dynamic, system.walls(), steps, args.threads,
         args.threads == 1 ? "" : "s", warm_up,
         args.runs > 1 ? (", " + std::to_string(args.runs) + " runs from the same packing").c_str()
                       : "");
@@ -468,7 +475,7 @@ void execute(const BenchArgs& args) {
         "per particle; numbered %s, partners %ld places apart in memory at the median)\n",
         particle_steps_per_s, steps_per_s, total.seconds, total.builds, bytes_per_particle,
         args.order.c_str(), last.median_gap);
-    const double periods = static_cast<double>(steps) * c.run.dt_s * c.box.frequency_hz;
+    const double periods = static_cast<double>(steps) / stepsPerPeriod(c);
     if (periods < 1.0)
       std::printf(
           "  (the timed steps are %.2g of a drive period, and a step's cost follows the phase: "

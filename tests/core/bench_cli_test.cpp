@@ -24,6 +24,16 @@ std::vector<std::string> cellsOf(const std::string& row) {
   return cells;
 }
 
+// An integer of bench's JSON, or -1 (with a failure) where the key is missing.
+long jsonLong(const std::string& json, const std::string& key) {
+  const auto at = json.find("\"" + key + "\": ");
+  if (at == std::string::npos) {
+    ADD_FAILURE() << "no " << key << " in " << json;
+    return -1L;
+  }
+  return std::stol(json.substr(at + key.size() + 4));
+}
+
 std::vector<std::string> tableRows(const std::string& output) {
   std::vector<std::string> rows;
   std::istringstream in(output);
@@ -95,24 +105,16 @@ TEST(BenchCommand, ScalingRepeatsGivesMediansAndRanges) {
 // pair-list builds of three runs are three times one run's (from a bed
 // settled for 0.05 s only, whose grains still move enough to need them).
 TEST(BenchCommand, RunsTimeTheSameStepsFromTheSamePacking) {
-  auto numberOf = [](const std::string& json, const std::string& key) {
-    const auto at = json.find("\"" + key + "\": ");
-    if (at == std::string::npos) {
-      ADD_FAILURE() << "no " << key << " in " << json;
-      return -1L;
-    }
-    return std::stol(json.substr(at + key.size() + 4));
-  };
   const std::string bench = shakebox() + " bench --json --steps 600 --warm-up 10 --settle-s 0.05";
   const auto one = runCommand(bench + " --runs 1"), three = runCommand(bench + " --runs 3");
   ASSERT_EQ(one.exit_code, 0) << one.output;
   ASSERT_EQ(three.exit_code, 0) << three.output;
-  EXPECT_EQ(numberOf(three.output, "runs"), 3) << three.output;
-  EXPECT_EQ(numberOf(three.output, "warm_up"), 10) << three.output;
-  EXPECT_EQ(numberOf(three.output, "steps"), 600) << three.output;
-  const long builds = numberOf(one.output, "neighbor_builds");
+  EXPECT_EQ(jsonLong(three.output, "runs"), 3) << three.output;
+  EXPECT_EQ(jsonLong(three.output, "warm_up"), 10) << three.output;
+  EXPECT_EQ(jsonLong(three.output, "steps"), 600) << three.output;
+  const long builds = jsonLong(one.output, "neighbor_builds");
   EXPECT_GT(builds, 0) << one.output;
-  EXPECT_EQ(numberOf(three.output, "neighbor_builds"), 3 * builds) << three.output;
+  EXPECT_EQ(jsonLong(three.output, "neighbor_builds"), 3 * builds) << three.output;
 }
 
 // Every size the same steps (by default one drive period, 7143 steps at
@@ -150,12 +152,7 @@ TEST(BenchCommand, TheEngineSortsTheGrainsWhateverTheirNumbering) {
         runCommand(shakebox() + " bench --json --steps 20 --settle-s 0.05 --order " + order);
     EXPECT_EQ(r.exit_code, 0) << r.output;
     EXPECT_NE(r.output.find("\"order\": \"" + order + "\""), std::string::npos) << r.output;
-    const auto at = r.output.find("\"median_partner_gap\": ");
-    if (at == std::string::npos) {
-      ADD_FAILURE() << "no median_partner_gap in " << r.output;
-      return -1L;
-    }
-    return std::stol(r.output.substr(at + 22));
+    return jsonLong(r.output, "median_partner_gap");
   };
   // 950 grains, ~40 strips of one diameter: ~24 per strip. Numbered at
   // random, partners would be ~300 ids apart; in memory they are not.
