@@ -12,6 +12,7 @@
 #include <cmath>
 #include <set>
 #include <stdexcept>
+#include <string>
 #include <utility>
 
 #include "core/rng.h"
@@ -26,10 +27,10 @@ struct Cloud {
 
 // Polydisperse grains in a box, a row of fixed wall particles, and one
 // intruder of radius `big` (0 = none).
-Cloud makeCloud(std::uint64_t seed, std::size_t grains, double big) {
+Cloud makeCloud(std::uint64_t seed, std::size_t grains, double big, double width = 40.0,
+                double height = 40.0) {
   Rng rng(seed);
   Cloud c;
-  const double width = 40.0, height = 40.0;
   for (std::size_t k = 0; k < grains; ++k) {
     c.x.push_back(rng.uniform(0, width));
     c.y.push_back(rng.uniform(0, height));
@@ -37,8 +38,8 @@ Cloud makeCloud(std::uint64_t seed, std::size_t grains, double big) {
     c.fixed.push_back(0);
   }
   if (big > 0) {
-    c.x.push_back(rng.uniform(10, 30));
-    c.y.push_back(rng.uniform(10, 30));
+    c.x.push_back(rng.uniform(0.25 * width, 0.75 * width));
+    c.y.push_back(rng.uniform(0.25 * height, 0.75 * height));
     c.r.push_back(big);
     c.fixed.push_back(0);
   }
@@ -216,6 +217,27 @@ TEST(Neighbor, PairsAreInCanonicalOrderOnAnyThreadCount) {
         const std::uint32_t pi = one.first()[k - 1], pj = one.second()[k - 1];
         EXPECT_TRUE(pi < i || (pi == i && pj < j)) << "pair " << k << " out of order";
       }
+    }
+  }
+}
+
+// The grid runs along the cloud's shorter side first (a wide box's cells
+// column by column, a tall one's row by row): the same pairs either way.
+TEST(Neighbor, WideAndTallCloudsGiveTheBruteForcePairsOnAnyThreadCount) {
+  for (const auto& [width, height] : {std::pair{200.0, 12.0}, std::pair{12.0, 200.0}}) {
+    for (const double big : {0.0, 4.0}) {
+      const Cloud c = makeCloud(7, 700, big, width, height);
+      NeighborList one, two;
+      one.configure(c.r, c.fixed, 0.3);
+      two.configure(c.r, c.fixed, 0.3);
+      one.build(c.x.data(), c.y.data(), 0.0, 1);
+      two.build(c.x.data(), c.y.data(), 0.0, 2);
+      SCOPED_TRACE(std::to_string(width) + " x " + std::to_string(height) + " cm, intruder " +
+                   std::to_string(big));
+      ASSERT_GT(one.pairCount(), 700u);
+      EXPECT_EQ(listed(one), bruteForce(c, 0.3));
+      EXPECT_EQ(one.first(), two.first());
+      EXPECT_EQ(one.second(), two.second());
     }
   }
 }
