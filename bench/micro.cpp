@@ -157,21 +157,22 @@ Cloud sideBySide(std::size_t copies) {
   return c;
 }
 
-// Arg: copies of the paper box (1: the paper box; 1053: ~10^6 grains, which
-// the build reads from memory). The engine's skin.
+// Args: copies of the paper box (1: the paper box; 1053: ~10^6 grains, which
+// the build reads from memory), threads. The engine's skin.
 void BM_NeighborRebuild(benchmark::State& state) {
   const Cloud c = sideBySide(static_cast<std::size_t>(state.range(0)));
+  const auto threads = static_cast<int>(state.range(1));
   NeighborList list;
   list.configure(c.r, c.fixed, SimulationOptions{}.skin_cm);
   for (auto _ : state) {
-    list.build(c.x.data(), c.y.data());
+    list.build(c.x.data(), c.y.data(), 0.0, threads);
     benchmark::DoNotOptimize(list.pairCount());
   }
   state.counters["particles_per_s"] =
       benchmark::Counter(double(state.iterations() * c.x.size()), benchmark::Counter::kIsRate);
   state.counters["pairs"] = double(list.pairCount());
 }
-BENCHMARK(BM_NeighborRebuild)->Arg(1)->Arg(1053);
+BENCHMARK(BM_NeighborRebuild)->ArgsProduct({{1, 1053}, {1, 2}})->UseRealTime();
 
 void BM_GearPredictCorrect(benchmark::State& state) {
   const std::size_t n = 951;
