@@ -222,164 +222,107 @@ void NeighborList::build(const double* x, const double* y, double frame_dy, int 
   for (std::uint32_t p : ordinary_) cell_items_[fill_[cell_of_[p]]++] = p;
   findLargePairs(grid_x, grid_y, xmin, ymin, cell, nx, ny);
 
-  if (threads <= 1) {
-    buildHalfStencil(grid_x, grid_y, nx, ny);
-    return;
-  }
-  // With threads, each particle's pairs with higher ids: the ordinary ones
-  // from the 3x3 block of cells around it (the cells of a row are
-  // consecutive in the grid, so each row of the block is one run of
-  // cell_items_), the large ones merged in from their sorted list, the run
-  // then sorted by id. Threads take contiguous ranges of ids and their pairs
-  // are joined in range order: the canonical list, the one buildHalfStencil
-  // makes on one thread (tests).
-  const int chunks = std::max(1, threads);
-  if (chunk_first_.size() < static_cast<std::size_t>(chunks)) {
-    chunk_first_.resize(chunks);
-    chunk_second_.resize(chunks);
-  }
-  chunk_count_.assign(static_cast<std::size_t>(chunks) + 1, 0);
-  const double skin = skin_cm_;
-#pragma omp parallel for num_threads(chunks) schedule(static, 1) if (chunks > 1)
-  for (int chunk = 0; chunk < chunks; ++chunk) {
-    // One thread writes the list itself; more write runs that are joined.
-    std::vector<std::uint32_t>& out_first = chunks == 1 ? first_ : chunk_first_[chunk];
-    std::vector<std::uint32_t>& out_second = chunks == 1 ? second_ : chunk_second_[chunk];
-    // Candidates are written whether they are kept or not and the count
-    // advances by the test's outcome: no branch per candidate, whose outcome
-    // is a coin toss. The buffers are kept at least one row's run longer
-    // than the count.
-    std::size_t m = 0;
-    out_first.resize(std::max<std::size_t>(out_first.capacity(), 1024));
-    out_second.resize(out_first.size());
-    auto reserve = [&](std::size_t more) {
-      if (m + more > out_first.size()) {
-        out_first.resize(2 * (m + more));
-        out_second.resize(out_first.size());
-      }
-    };
-    const auto lo = static_cast<std::uint32_t>(n * chunk / chunks);
-    const auto hi = static_cast<std::uint32_t>(n * (chunk + 1) / chunks);
-    auto large = std::lower_bound(large_pairs_.begin(), large_pairs_.end(),
-                                  std::pair<std::uint32_t, std::uint32_t>(lo, 0));
-    for (std::uint32_t i = lo; i < hi; ++i) {
-      const std::size_t run = m;
-      if (!large_flag_[i]) {
-        const double xi = grid_x[i], yi = grid_y[i], ri = radius_[i];
-        const bool fixed_i = fixed_[i] != 0;
-        const std::size_t c = cell_of_[i];
-        const std::size_t cx = c % nx, cy = c / nx;
-        const std::size_t x0 = cx > 0 ? cx - 1 : 0, x1 = std::min(cx + 1, nx - 1);
-        for (std::size_t yy = cy > 0 ? cy - 1 : 0; yy <= std::min(cy + 1, ny - 1); ++yy) {
-          const std::uint32_t begin = cell_start_[yy * nx + x0],
-                              end = cell_start_[yy * nx + x1 + 1];
-          reserve(end - begin);
-          std::uint32_t* pf = out_first.data();
-          std::uint32_t* ps = out_second.data();
-          for (std::uint32_t k = begin; k < end; ++k) {
-            const std::uint32_t j = cell_items_[k];
-            const unsigned keep =
-                static_cast<unsigned>(j > i) & listable(xi, yi, ri, fixed_i, grid_x[j], grid_y[j],
-                                                        radius_[j], fixed_[j] != 0, skin);
-            pf[m] = i;
-            ps[m] = j;
-            m += keep;
-          }
-        }
-      }
-      for (; large != large_pairs_.end() && large->first == i; ++large) {
-        reserve(1);
-        out_first[m] = i;
-        out_second[m] = large->second;
-        ++m;
-      }
-      sortPartners(out_second.data(), static_cast<std::uint32_t>(run),
-                   static_cast<std::uint32_t>(m));
-    }
-    out_first.resize(m);
-    out_second.resize(m);
-    chunk_count_[static_cast<std::size_t>(chunk) + 1] = m;
-  }
-  if (chunks > 1) {
-    for (int chunk = 0; chunk < chunks; ++chunk) chunk_count_[chunk + 1] += chunk_count_[chunk];
-    first_.resize(chunk_count_[chunks]);
-    second_.resize(chunk_count_[chunks]);
-#pragma omp parallel for num_threads(chunks) schedule(static, 1)
-    for (int chunk = 0; chunk < chunks; ++chunk) {
-      std::copy(chunk_first_[chunk].begin(), chunk_first_[chunk].end(),
-                first_.begin() + static_cast<std::ptrdiff_t>(chunk_count_[chunk]));
-      std::copy(chunk_second_[chunk].begin(), chunk_second_[chunk].end(),
-                second_.begin() + static_cast<std::ptrdiff_t>(chunk_count_[chunk]));
-    }
-  }
+  buildHalfStencil(grid_x, grid_y, nx, ny, threads);
 }
 
 void NeighborList::buildHalfStencil(const double* x, const double* y, std::size_t nx,
-                                    std::size_t ny) {
+                                    std::size_t ny, int threads) {
   // Every particle against the later ones of its own cell, all of the cell
   // to its right and the three cells above: each two neighbouring cells are
-  // met once, half the candidates of the 3x3 block that build() with threads
-  // scans for every particle (where half of them fail j > i). listable() is
-  // the same to the bit with the roles of the two swapped, and, as there,
-  // candidates are written whether kept or not.
+  // met once. listable() is the same to the bit with the roles of the two
+  // swapped, and candidates are written whether kept or not (the count
+  // advances by the test's outcome: no branch per candidate, whose outcome
+  // is a coin toss). Threads take runs of whole rows of cells with about
+  // equal numbers of particles; the canonical order below makes the list
+  // independent of how they were cut.
   const std::size_t n = radius_.size();
   const double skin = skin_cm_;
-  std::size_t m = 0;
-  auto reserve = [&](std::size_t more) {
-    if (m + more > met_low_.size()) {
-      met_low_.resize(2 * (m + more));
-      met_high_.resize(met_low_.size());
-    }
-  };
-  for (std::size_t cy = 0; cy < ny; ++cy)
-    for (std::size_t cx = 0; cx < nx; ++cx) {
-      const std::size_t c = cy * nx + cx;
-      // The own cell's later items and the cell to the right are one run of
-      // cell_items_; the three cells above another.
-      const std::uint32_t same_row_end = cell_start_[cx + 1 < nx ? c + 2 : c + 1];
-      const bool above = cy + 1 < ny;
-      const std::size_t up = (cy + 1) * nx;
-      const std::uint32_t above_begin = above ? cell_start_[up + (cx > 0 ? cx - 1 : 0)] : 0;
-      const std::uint32_t above_end = above ? cell_start_[up + std::min(cx + 1, nx - 1) + 1] : 0;
-      for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
-        const std::uint32_t p = cell_items_[k];
-        const double xp = x[p], yp = y[p], rp = radius_[p];
-        const bool fixed_p = fixed_[p] != 0;
-        auto scan = [&](std::uint32_t begin, std::uint32_t end) {
-          reserve(end - begin);
-          std::uint32_t* low = met_low_.data();
-          std::uint32_t* high = met_high_.data();
-          for (std::uint32_t e = begin; e < end; ++e) {
-            const std::uint32_t q = cell_items_[e];
-            const unsigned keep =
-                listable(xp, yp, rp, fixed_p, x[q], y[q], radius_[q], fixed_[q] != 0, skin);
-            low[m] = std::min(p, q);
-            high[m] = std::max(p, q);
-            m += keep;
-          }
-        };
-        scan(k + 1, same_row_end);
-        scan(above_begin, above_end);
-      }
-    }
-  reserve(large_pairs_.size());
-  for (const auto& [i, j] : large_pairs_) {
-    met_low_[m] = i;
-    met_high_[m] = j;
-    ++m;
+  const auto parts = static_cast<std::size_t>(std::max(1, threads));
+  if (chunk_first_.size() < parts) {
+    chunk_first_.resize(parts);
+    chunk_second_.resize(parts);
   }
-  // Canonical order: a counting sort on the first id, then each particle's
-  // partners.
+  chunk_count_.assign(parts + 1, 0);
+  const std::uint32_t items = cell_start_[nx * ny];
+  // The first row whose particles start at or after `target`.
+  auto rowFrom = [&](std::uint32_t target) {
+    std::size_t lo = 0, hi = ny;
+    while (lo < hi) {
+      const std::size_t mid = (lo + hi) / 2;
+      if (cell_start_[mid * nx] < target)
+        lo = mid + 1;
+      else
+        hi = mid;
+    }
+    return lo;
+  };
+#pragma omp parallel for num_threads(static_cast <int>(parts)) schedule(static, 1) if (parts > 1)
+  for (std::size_t part = 0; part < parts; ++part) {
+    std::vector<std::uint32_t>& met_low = chunk_first_[part];
+    std::vector<std::uint32_t>& met_high = chunk_second_[part];
+    std::size_t m = 0;
+    auto reserve = [&](std::size_t more) {
+      if (m + more > met_low.size()) {
+        met_low.resize(2 * (m + more));
+        met_high.resize(met_low.size());
+      }
+    };
+    const std::size_t row_begin =
+        part == 0 ? 0 : rowFrom(static_cast<std::uint32_t>(items * part / parts));
+    const std::size_t row_end =
+        part + 1 == parts ? ny : rowFrom(static_cast<std::uint32_t>(items * (part + 1) / parts));
+    for (std::size_t cy = row_begin; cy < row_end; ++cy)
+      for (std::size_t cx = 0; cx < nx; ++cx) {
+        const std::size_t c = cy * nx + cx;
+        // The own cell's later items and the cell to the right are one run
+        // of cell_items_; the three cells above another.
+        const std::uint32_t same_row_end = cell_start_[cx + 1 < nx ? c + 2 : c + 1];
+        const bool above = cy + 1 < ny;
+        const std::size_t up = (cy + 1) * nx;
+        const std::uint32_t above_begin = above ? cell_start_[up + (cx > 0 ? cx - 1 : 0)] : 0;
+        const std::uint32_t above_end = above ? cell_start_[up + std::min(cx + 1, nx - 1) + 1] : 0;
+        for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
+          const std::uint32_t p = cell_items_[k];
+          const double xp = x[p], yp = y[p], rp = radius_[p];
+          const bool fixed_p = fixed_[p] != 0;
+          auto scan = [&](std::uint32_t begin, std::uint32_t end) {
+            reserve(end - begin);
+            std::uint32_t* low = met_low.data();
+            std::uint32_t* high = met_high.data();
+            for (std::uint32_t e = begin; e < end; ++e) {
+              const std::uint32_t q = cell_items_[e];
+              const unsigned keep =
+                  listable(xp, yp, rp, fixed_p, x[q], y[q], radius_[q], fixed_[q] != 0, skin);
+              low[m] = std::min(p, q);
+              high[m] = std::max(p, q);
+              m += keep;
+            }
+          };
+          scan(k + 1, same_row_end);
+          scan(above_begin, above_end);
+        }
+      }
+    chunk_count_[part + 1] = m;
+  }
+  // Canonical order: a counting sort on the first id (the parts' pairs and
+  // the large ones), then each particle's partners.
+  auto each = [&](auto&& pair) {
+    for (std::size_t part = 0; part < parts; ++part)
+      for (std::size_t e = 0; e < chunk_count_[part + 1]; ++e)
+        pair(chunk_first_[part][e], chunk_second_[part][e]);
+    for (const auto& [i, j] : large_pairs_) pair(i, j);
+  };
   run_start_.assign(n + 1, 0);
-  for (std::size_t e = 0; e < m; ++e) ++run_start_[met_low_[e] + 1];
+  each([&](std::uint32_t low, std::uint32_t) { ++run_start_[low + 1]; });
   for (std::size_t i = 0; i < n; ++i) run_start_[i + 1] += run_start_[i];
-  first_.resize(m);
-  second_.resize(m);
+  first_.resize(run_start_[n]);
+  second_.resize(run_start_[n]);
   fill_.assign(run_start_.begin(), run_start_.end() - 1);
-  for (std::size_t e = 0; e < m; ++e) second_[fill_[met_low_[e]]++] = met_high_[e];
-  for (std::uint32_t i = 0; i < n; ++i) {
+  each([&](std::uint32_t low, std::uint32_t high) { second_[fill_[low]++] = high; });
+#pragma omp parallel for num_threads(static_cast <int>(parts)) schedule(static) if (parts > 1)
+  for (std::size_t i = 0; i < n; ++i) {
     const std::uint32_t run = run_start_[i], end = run_start_[i + 1];
-    for (std::uint32_t a = run; a < end; ++a) first_[a] = i;
+    for (std::uint32_t a = run; a < end; ++a) first_[a] = static_cast<std::uint32_t>(i);
     sortPartners(second_.data(), run, end);
   }
 }

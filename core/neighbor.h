@@ -91,9 +91,10 @@ class NeighborList {
   // as (min, max) id, sorted.
   void findLargePairs(const double* x, const double* y, double xmin, double ymin, double cell,
                       std::size_t nx, std::size_t ny);
-  // The ordinary pairs and the large ones in canonical order, one thread:
-  // each two neighbouring cells are met once (build()).
-  void buildHalfStencil(const double* x, const double* y, std::size_t nx, std::size_t ny);
+  // The ordinary pairs and the large ones in canonical order, each two
+  // neighbouring cells met once, on `threads` (build()).
+  void buildHalfStencil(const double* x, const double* y, std::size_t nx, std::size_t ny,
+                        int threads);
   std::vector<double> radius_;
   std::vector<std::uint8_t> fixed_, large_flag_;
   std::vector<std::uint32_t> ordinary_, large_;
@@ -102,9 +103,11 @@ class NeighborList {
   std::vector<std::uint32_t> cell_start_, cell_items_, cell_of_, fill_;
   std::vector<std::uint32_t> first_, second_;
   std::vector<std::pair<std::uint32_t, std::uint32_t>> large_pairs_;
-  std::vector<std::vector<std::uint32_t>> chunk_first_, chunk_second_;  // per thread
-  std::vector<std::size_t> chunk_count_;  // pairs per thread, then where each run starts
-  std::vector<std::uint32_t> met_low_, met_high_, run_start_;  // of buildHalfStencil
+  // Of buildHalfStencil: each part's candidates (lower and higher id) and
+  // how many of them it kept, then where each particle's run starts.
+  std::vector<std::vector<std::uint32_t>> chunk_first_, chunk_second_;
+  std::vector<std::size_t> chunk_count_;
+  std::vector<std::uint32_t> run_start_;
   std::size_t builds_ = 0;
 };
 
