@@ -4,8 +4,6 @@
 // Counters are per particle (or pair) per second.
 #include <benchmark/benchmark.h>
 
-#include <algorithm>
-
 #include "core/config.h"
 #include "core/contact.h"
 #include "core/cpu.h"
@@ -37,6 +35,13 @@ const System& paperPacking() {
   return settled;
 }
 
+// 1 for the wall particles, as the engine marks them for its pair list.
+std::vector<std::uint8_t> wallsFixed(const System& s) {
+  std::vector<std::uint8_t> fixed(s.size(), 0);
+  for (std::size_t p = s.dynamic; p < s.size(); ++p) fixed[p] = 1;
+  return fixed;
+}
+
 void BM_PairKernel(benchmark::State& state) {
   const ContactLaw law;
   // Touching: d = 1.903 cm against R_a + R_b = 1.95 cm (the pair of earlier
@@ -65,9 +70,7 @@ struct PairScene {
   std::size_t touching = 0;
   explicit PairScene(bool avx2) {
     const System& s = paperPacking();
-    std::vector<std::uint8_t> fixed(s.size(), 0);
-    for (std::size_t p = s.dynamic; p < s.size(); ++p) fixed[p] = 1;
-    list.configure(s.radius_cm, fixed, 0.8);
+    list.configure(s.radius_cm, wallsFixed(s), 0.8);
     list.build(s.x_cm.data(), s.y_cm.data());
     Rng rng(1);
     for (std::size_t p = 0; p < s.size(); ++p) {
@@ -118,58 +121,32 @@ void BM_TouchingForces(benchmark::State& state) {
 }
 BENCHMARK(BM_TouchingForces)->Arg(0)->Arg(1);
 
-// The paper packing, `copies` of it side by side (a wide box, as bench
-// --grains makes one, though with the side walls of every copy), its grains
-// in the engine's memory order and its walls after them: what the engine's
-// pair-list build sees.
-struct Cloud {
-  std::vector<double> x, y, r;
-  std::vector<std::uint8_t> fixed;
-};
-Cloud sideBySide(std::size_t copies) {
-  const System& s = paperPacking();
-  const auto [lo, hi] = std::minmax_element(s.x_cm.begin(), s.x_cm.end());
-  const double shift_cm = *hi - *lo + 4.0;
-  const long intruder = s.intruder();
-  Cloud c;
-  std::size_t grains = 0;
-  for (const bool walls : {false, true})
-    for (std::size_t k = 0; k < copies; ++k)
-      for (std::size_t p = walls ? s.dynamic : 0; p < (walls ? s.size() : s.dynamic); ++p) {
-        if (k > 0 && static_cast<long>(p) == intruder) continue;  // one intruder, as bench's
-        if (!walls) ++grains;
-        c.x.push_back(s.x_cm[p] + static_cast<double>(k) * shift_cm);
-        c.y.push_back(s.y_cm[p]);
-        c.r.push_back(s.radius_cm[p]);
-        c.fixed.push_back(walls ? 1 : 0);
-      }
+// The paper packing, `copies` of it side by side (bench --grains's wide
+// box), its grains in the engine's memory order: what the engine's pair-list
+// build sees.
+System sideBySide(int copies) {
+  const System wide = repeatSideBySide(paperPacking(), copies, Config{}.box.width_cm);
   NeighborList radii;
-  radii.configure(c.r, c.fixed, 0.0);
+  radii.configure(wide.radius_cm, wallsFixed(wide), 0.0);
   SpatialOrder sorter;
-  const std::vector<std::uint32_t>& order =
-      sorter.sort(c.x.data(), c.y.data(), grains, 2.0 * radii.ordinaryMaxRadius_cm());
-  const Cloud unsorted = c;
-  for (std::size_t k = 0; k < order.size(); ++k) {
-    c.x[k] = unsorted.x[order[k]];
-    c.y[k] = unsorted.y[order[k]];
-    c.r[k] = unsorted.r[order[k]];
-  }
-  return c;
+  const std::vector<std::uint32_t>& order = sorter.sort(
+      wide.x_cm.data(), wide.y_cm.data(), wide.dynamic, 2.0 * radii.ordinaryMaxRadius_cm());
+  return renumberedGrains(wide, std::vector<std::size_t>(order.begin(), order.end()));
 }
 
 // Args: copies of the paper box (1: the paper box; 1053: ~10^6 grains, which
 // the build reads from memory), threads. The engine's skin.
 void BM_NeighborRebuild(benchmark::State& state) {
-  const Cloud c = sideBySide(static_cast<std::size_t>(state.range(0)));
+  const System s = sideBySide(static_cast<int>(state.range(0)));
   const auto threads = static_cast<int>(state.range(1));
   NeighborList list;
-  list.configure(c.r, c.fixed, SimulationOptions{}.skin_cm);
+  list.configure(s.radius_cm, wallsFixed(s), SimulationOptions{}.skin_cm);
   for (auto _ : state) {
-    list.build(c.x.data(), c.y.data(), 0.0, threads);
+    list.build(s.x_cm.data(), s.y_cm.data(), 0.0, threads);
     benchmark::DoNotOptimize(list.pairCount());
   }
   state.counters["particles_per_s"] =
-      benchmark::Counter(double(state.iterations() * c.x.size()), benchmark::Counter::kIsRate);
+      benchmark::Counter(double(state.iterations() * s.size()), benchmark::Counter::kIsRate);
   state.counters["pairs"] = double(list.pairCount());
 }
 BENCHMARK(BM_NeighborRebuild)->ArgsProduct({{1, 1053}, {1, 2}})->UseRealTime();

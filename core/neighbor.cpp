@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <ranges>
 #include <stdexcept>
 
 namespace shakebox {
@@ -238,28 +239,22 @@ void NeighborList::buildHalfStencil(const double* x, const double* y, std::size_
   const std::size_t n = radius_.size();
   const double skin = skin_cm_;
   const auto parts = static_cast<std::size_t>(std::max(1, threads));
-  if (chunk_first_.size() < parts) {
-    chunk_first_.resize(parts);
-    chunk_second_.resize(parts);
+  if (part_low_.size() < parts) {
+    part_low_.resize(parts);
+    part_high_.resize(parts);
   }
-  chunk_count_.assign(parts + 1, 0);
+  part_kept_.assign(parts, 0);
   const std::uint32_t items = cell_start_[nx * ny];
   // The first row whose particles start at or after `target`.
   auto rowFrom = [&](std::uint32_t target) {
-    std::size_t lo = 0, hi = ny;
-    while (lo < hi) {
-      const std::size_t mid = (lo + hi) / 2;
-      if (cell_start_[mid * nx] < target)
-        lo = mid + 1;
-      else
-        hi = mid;
-    }
-    return lo;
+    return *std::ranges::partition_point(
+        std::views::iota(std::size_t{0}, ny),
+        [&](std::size_t row) { return cell_start_[row * nx] < target; });
   };
 #pragma omp parallel for num_threads(static_cast <int>(parts)) schedule(static, 1) if (parts > 1)
   for (std::size_t part = 0; part < parts; ++part) {
-    std::vector<std::uint32_t>& met_low = chunk_first_[part];
-    std::vector<std::uint32_t>& met_high = chunk_second_[part];
+    std::vector<std::uint32_t>& met_low = part_low_[part];
+    std::vector<std::uint32_t>& met_high = part_high_[part];
     std::size_t m = 0;
     auto reserve = [&](std::size_t more) {
       if (m + more > met_low.size()) {
@@ -302,14 +297,14 @@ void NeighborList::buildHalfStencil(const double* x, const double* y, std::size_
           scan(above_begin, above_end);
         }
       }
-    chunk_count_[part + 1] = m;
+    part_kept_[part] = m;
   }
   // Canonical order: a counting sort on the first id (the parts' pairs and
   // the large ones), then each particle's partners.
   auto each = [&](auto&& pair) {
     for (std::size_t part = 0; part < parts; ++part)
-      for (std::size_t e = 0; e < chunk_count_[part + 1]; ++e)
-        pair(chunk_first_[part][e], chunk_second_[part][e]);
+      for (std::size_t e = 0; e < part_kept_[part]; ++e)
+        pair(part_low_[part][e], part_high_[part][e]);
     for (const auto& [i, j] : large_pairs_) pair(i, j);
   };
   run_start_.assign(n + 1, 0);

@@ -105,8 +105,8 @@ class NeighborList {
   std::vector<std::pair<std::uint32_t, std::uint32_t>> large_pairs_;
   // Of buildHalfStencil: each part's candidates (lower and higher id) and
   // how many of them it kept, then where each particle's run starts.
-  std::vector<std::vector<std::uint32_t>> chunk_first_, chunk_second_;
-  std::vector<std::size_t> chunk_count_;
+  std::vector<std::vector<std::uint32_t>> part_low_, part_high_;
+  std::vector<std::size_t> part_kept_;
   std::vector<std::uint32_t> run_start_;
   std::size_t builds_ = 0;
 };

@@ -39,6 +39,64 @@ System renumberedGrains(const System& s, const std::vector<std::size_t>& from) {
 }
 
 namespace {
+// Appends particle p of `from` to every per-particle array of `to`.
+void appendParticle(System& to, const System& from, std::size_t p) {
+  to.radius_cm.push_back(from.radius_cm[p]);
+  to.mass_g.push_back(from.mass_g[p]);
+  to.inv_mass_per_g.push_back(from.inv_mass_per_g[p]);
+  to.inv_inertia_per_g_cm2.push_back(from.inv_inertia_per_g_cm2[p]);
+  to.species.push_back(from.species[p]);
+  to.x_cm.push_back(from.x_cm[p]);
+  to.y_cm.push_back(from.y_cm[p]);
+  to.vx_cm_per_s.push_back(from.vx_cm_per_s[p]);
+  to.vy_cm_per_s.push_back(from.vy_cm_per_s[p]);
+  to.angle_rad.push_back(from.angle_rad[p]);
+  to.omega_rad_per_s.push_back(from.omega_rad_per_s[p]);
+}
+
+}  // namespace
+
+System repeatSideBySide(const System& box, int copies, double box_width_cm) {
+  double wall_r = 0.0;
+  for (std::size_t p = box.dynamic; p < box.size(); ++p)
+    wall_r = std::max(wall_r, box.radius_cm[p]);
+  const double width_cm = box_width_cm + 2.0 * wall_r;
+  System s;
+  // Particle p of the box at (x, y), angle 0; wall particles at rest.
+  auto add = [&s, &box](std::size_t p, double x, double y) {
+    appendParticle(s, box, p);
+    s.x_cm.back() = x;
+    s.y_cm.back() = y;
+    s.angle_rad.back() = 0.0;
+    if (p >= box.dynamic)
+      s.vx_cm_per_s.back() = s.vy_cm_per_s.back() = s.omega_rad_per_s.back() = 0.0;
+  };
+  const long intruder = box.intruder();
+  for (int c = 0; c < copies; ++c)
+    for (std::size_t p = 0; p < box.dynamic; ++p)
+      if (c == 0 || static_cast<long>(p) != intruder)
+        add(p, box.x_cm[p] + static_cast<double>(c) * width_cm, box.y_cm[p]);
+  s.dynamic = s.size();
+  const double total_cm = static_cast<double>(copies) * width_cm - 2.0 * wall_r;
+  std::size_t floor_model = box.dynamic, side_model = box.dynamic;
+  for (std::size_t p = box.dynamic; p < box.size(); ++p) {
+    if (box.y_cm[p] < 0.0) floor_model = p;
+    if (box.x_cm[p] < 0.0 && box.y_cm[p] > 0.0) side_model = p;
+  }
+  const double r = box.radius_cm[floor_model];
+  const auto floor_gaps = static_cast<std::size_t>(std::ceil((total_cm + 2 * r) / (2 * r) - 1e-9));
+  for (std::size_t k = 0; k <= floor_gaps; ++k)
+    add(floor_model,
+        -r + (total_cm + 2 * r) * static_cast<double>(k) / static_cast<double>(floor_gaps), -r);
+  for (std::size_t p = box.dynamic; p < box.size(); ++p)
+    if (box.y_cm[p] > 0.0) add(side_model, box.x_cm[p] < 0.0 ? -r : total_cm + r, box.y_cm[p]);
+  s.container = box.container;
+  s.container.width_cm = total_cm;
+  s.container.x_max_cm = total_cm + 2 * r;
+  return s;
+}
+
+namespace {
 
 constexpr std::int32_t kGrain = static_cast<std::int32_t>(traj::Species::Grain);
 constexpr std::int32_t kIntruder = static_cast<std::int32_t>(traj::Species::Intruder);

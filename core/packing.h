@@ -19,6 +19,14 @@ System systemFromTrajectory(const std::string& path, const Config& config);
 // (SPEC §3), with a message giving both.
 void checkTimeStep(const System& system, const Config& config);
 
+// The settled box `copies` times side by side (a wide box of the same layer
+// height, bench --grains): its grains shifted by the box width plus the side
+// walls' thickness (grains poke into the pockets between wall particles),
+// the intruder of the first copy only, one floor under all and side walls at
+// the two ends. Grains that leaned on an inner side wall settle a little
+// further when the run starts; the bed keeps its height.
+System repeatSideBySide(const System& box, int copies, double box_width_cm);
+
 double grainMass_g(double radius_cm, const GrainsConfig& grains);
 // Side-wall height used when [box] wall_height_cm is not given: 3x the
 // height of the particles (area π Σ R², all dynamic particles) packed at
