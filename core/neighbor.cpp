@@ -6,7 +6,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <ranges>
 #include <stdexcept>
 
 namespace shakebox {
@@ -245,12 +244,21 @@ void NeighborList::buildHalfStencil(const double* x, const double* y, std::size_
   }
   part_kept_.assign(parts, 0);
   const std::uint32_t items = cell_start_[nx * ny];
-  // The first row whose particles start at or after `target`.
+  // The first row whose particles start at or after `target` (a bisection:
+  // std::ranges::partition_point over views::iota does not build with clang
+  // 14 and libstdc++ 12, the fuzz and sanitizer builds' pair).
   auto rowFrom = [&](std::uint32_t target) {
-    return *std::ranges::partition_point(
-        std::views::iota(std::size_t{0}, ny),
-        [&](std::size_t row) { return cell_start_[row * nx] < target; });
+    std::size_t lo = 0, hi = ny;
+    while (lo < hi) {
+      const std::size_t mid = (lo + hi) / 2;
+      if (cell_start_[mid * nx] < target)
+        lo = mid + 1;
+      else
+        hi = mid;
+    }
+    return lo;
   };
+
 #pragma omp parallel for num_threads(static_cast <int>(parts)) schedule(static, 1) if (parts > 1)
   for (std::size_t part = 0; part < parts; ++part) {
     std::vector<std::uint32_t>& met_low = part_low_[part];
