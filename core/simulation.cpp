@@ -150,6 +150,7 @@ void Simulation::placeConstants() {
 }
 
 void Simulation::reorder(const std::vector<std::uint32_t>& order) {
+  ++state_changes_;
   reorder_scratch_.resize(dynamic_);
   auto move = [&](double* v) {
     for (std::size_t k = 0; k < dynamic_; ++k) reorder_scratch_[k] = v[order[k]];
@@ -170,6 +171,7 @@ void Simulation::reorder(const std::vector<std::uint32_t>& order) {
 }
 
 void Simulation::restartClock(const DriveSpec& drive) {
+  ++state_changes_;
   step_ = 0;
   drive_ = Drive(drive);
   options_.drive = drive;
@@ -231,6 +233,7 @@ void Simulation::restore(const SimulationState& s) {
       refuse("id_of_place is not a valid memory order");
     seen[id] = 1;
   }
+  ++state_changes_;
   id_of_place_ = s.id_of_place;
   placeConstants();
   neighbors_.restore(s.neighbors);
@@ -667,6 +670,7 @@ void Simulation::stepKeeping(bool keep_corrected) {
   const int threads = options_.threads;
   const std::size_t dynamic = dynamic_;
   if (step_ > 0 && step_ % kResortEveryStep == 0) {
+    ++state_changes_;  // whether or not the order changes
     const std::vector<std::uint32_t>& order =
         sorter_.sort(gx_.r[0].data(), gy_.r[0].data(), dynamic, strip_cm_);
     if (!isIdentity(order)) reorder(order);

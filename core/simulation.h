@@ -124,7 +124,10 @@ class Simulation {
   // Restarts the clock at t = 0 with another drive (after settling): the
   // state is kept, the box is at its rest position at φ = 0.
   void restartClock(const DriveSpec& drive);
-  void setDrag(double drag_per_s) { options_.drag_per_s = drag_per_s; }
+  void setDrag(double drag_per_s) {
+    options_.drag_per_s = drag_per_s;
+    ++state_changes_;
+  }
   SimulationState state() const;
   // Continues from a saved state of a Simulation built on the same System and
   // options: every later step gives the same bytes as the original would.
@@ -159,10 +162,12 @@ class Simulation {
   // Throws RunFailure when any dynamic particle is NaN or has left the box.
   void checkState() const;
   // How advance() took its steps: windows of steps in flight, the steps they
-  // took (not counting those taken again), and the windows taken again step
-  // by step (a pair-list rebuild or a failure fell inside).
+  // took (not counting those taken again), the windows taken again step by
+  // step (a pair-list rebuild or a failure fell inside), and the steps of
+  // earlier windows taken once more on the way (from the copy of the state
+  // an earlier window took: see runWindow).
   struct WindowStats {
-    std::int64_t windows = 0, steps = 0, taken_again = 0;
+    std::int64_t windows = 0, steps = 0, taken_again = 0, replayed = 0;
   };
   const WindowStats& windowStats() const { return window_stats_; }
   // How many steps a window takes at a time here (1: none in flight): the
@@ -324,10 +329,25 @@ class Simulation {
   NeighborList neighbors_;
   double max_overlap_ratio_ = 0.0;
   std::uint32_t worst_pair_ = 0;
-  // Of the windows: the Gear values at a window's start (to take it again
-  // step by step), each step's displacements, and how fast the sum of the
-  // two largest grew per step in the last windows, cm.
+  // Of the windows: the Gear values at the start of the first window since
+  // the pair list was built (to take a window again step by step from
+  // there), what else that needs, each step's displacements, and how fast
+  // the sum of the two largest grew per step in the last windows, cm.
   std::array<std::vector<double>, 18> window_start_;
+  struct WindowStart {
+    std::int64_t step = -1;  // < 0: none
+    int buffer = 0;
+    std::size_t builds = 0;
+    std::uint64_t state_changes = 0;
+    EnergyAudit audit;
+    std::array<double, 4> last_power{};
+    bool have_last_power = false;
+  };
+  WindowStart window_start_at_;
+  // Counts what changes the state other than a step (restore(), a new
+  // clock, the drag, a re-sort): a window start taken before is no longer
+  // one to take steps again from.
+  std::uint64_t state_changes_ = 0;
   std::vector<NeighborList::Largest> window_leaders_;
   std::vector<WorstOverlap> window_worst_;
   // A step in flight. With threads, the step after it reads `k` and

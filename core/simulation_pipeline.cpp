@@ -33,11 +33,17 @@
 // for every step of it (the displacements grow as it runs) and whether a
 // step fails (a runaway overlap, a state gone bad at the periodic check:
 // both report the corrected state of that step). All are checked as or
-// after it runs; where one is met, the window is taken again from a copy of
-// the Gear values at its start, one step after another up to that step,
-// which rebuilds the list or throws exactly where the steps alone would. The
-// window's length is chosen from how fast the displacements grew, so that
-// this is rare.
+// after it runs; where one is met, the window is taken again one step after
+// another up to that step, which rebuilds the list or throws exactly where
+// the steps alone would. The window's length is chosen from how fast the
+// displacements grew, so that this is rare. It starts again from a copy of
+// the Gear values that the first window since the last pair-list build took
+// (its first step writes them as it goes), through the steps since then,
+// again one by one: they had neither rebuilt the list nor failed, and do
+// the same again. One copy per build rather than per window: at 10^6 grains
+// the copy cost 2.8-4.6 % of a window's steps (windows without it timed
+// against windows with it, alternating in one run), and the ~2.8 windows
+// between builds now share one.
 #include "core/fpu.h"
 #include "core/simulation.h"
 
@@ -111,10 +117,21 @@ double Simulation::runWindow(std::int64_t steps, bool keep_last_of_call, std::in
   auto checked = [&](std::int64_t k) { return (first_step + k + 1) % kCheckEvery == 0; };
   auto kept = [&](std::int64_t k) { return checked(k) || (keep_last_of_call && k + 1 == steps); };
   const double dt = options_.dt_s;
-  // What taking the window again needs: the Gear values (the predicted state
-  // follows from them; the first step copies them as it goes), the clock,
-  // the audit.
-  for (auto& v : window_start_) v.resize(dynamic_);
+  // What taking the window again needs: the Gear values at the start of
+  // this window or of an earlier one since the list was built (the predicted
+  // state follows from them; the first step copies them as it goes), the
+  // clock, the audit. A bound on the steps between keeps taking a window
+  // again cheap.
+  constexpr std::int64_t kStepsSinceStartMax = kWindowMax;
+  WindowStart& at_start = window_start_at_;
+  const bool copying = at_start.step < 0 || at_start.builds != neighbors_.builds() ||
+                       at_start.state_changes != state_changes_ || at_start.step > first_step ||
+                       first_step - at_start.step > kStepsSinceStartMax;
+  if (copying) {
+    for (auto& v : window_start_) v.resize(dynamic_);
+    at_start = {first_step, first_buffer, neighbors_.builds(), state_changes_,
+                audit_,     last_power_,  have_last_power_};
+  }
   const std::array<std::vector<double>*, 18> gear = {
       &gx_.r[0], &gx_.r[1], &gx_.r[2], &gx_.r[3], &gx_.r[4], &gx_.r[5],
       &gy_.r[0], &gy_.r[1], &gy_.r[2], &gy_.r[3], &gy_.r[4], &gy_.r[5],
@@ -123,9 +140,6 @@ double Simulation::runWindow(std::int64_t steps, bool keep_last_of_call, std::in
     for (std::size_t k = 0; k < gear.size(); ++k)
       std::copy(gear[k]->data() + begin, gear[k]->data() + end, window_start_[k].data() + begin);
   };
-  const EnergyAudit audit = audit_;
-  const std::array<double, 4> last_power = last_power_;
-  const bool have_last_power = have_last_power_;
   window_worst_.assign(static_cast<std::size_t>(steps), WorstOverlap{});
 
   const std::size_t blocks = block_reach_.size();
@@ -169,7 +183,7 @@ double Simulation::runWindow(std::int64_t steps, bool keep_last_of_call, std::in
     const std::size_t geared = f.geared.load(std::memory_order_relaxed);
     const std::size_t end = std::min((b + 1) * kParticleBlock, dynamic_);
     if (end > geared) {
-      if (k == 0) keepStart(geared, end);
+      if (k == 0 && copying) keepStart(geared, end);
       correctAndPredict(f.buffer, geared, end, kept(k));
       if (checked(k) && k + 1 < steps)
         state_bad_here =
@@ -308,12 +322,16 @@ double Simulation::runWindow(std::int64_t steps, bool keep_last_of_call, std::in
     displacement_growth_cm_ = std::max(growth, 2.0 * displacement_growth_cm_);
     for (std::size_t k = 0; k < gear.size(); ++k)
       std::copy(window_start_[k].begin(), window_start_[k].end(), gear[k]->begin());
-    step_ = first_step;
-    cur_ = first_buffer;
-    audit_ = audit;
-    last_power_ = last_power;
-    have_last_power_ = have_last_power;
+    step_ = at_start.step;
+    cur_ = at_start.buffer;
+    audit_ = at_start.audit;
+    last_power_ = at_start.last_power;
+    have_last_power_ = at_start.have_last_power;
     loadDynamic(cur_, 0, dynamic_);
+    // The earlier windows' steps since the copy, again (the periodic check
+    // as before: it reads the corrected state).
+    window_stats_.replayed += first_step - step_;
+    while (step_ < first_step) stepKeeping((step_ + 1) % kCheckEvery == 0);
     // Step by step up to the one that rebuilds the list or fails (where the
     // state check failed, which step is not known: all of them); the steps
     // after it go back to windows.

@@ -261,11 +261,49 @@ TEST(StepsInFlight, WindowsTakenAgainGiveTheSameBytes) {
       SCOPED_TRACE(std::to_string(steps) + " in flight, chunks of " + std::to_string(chunk));
       const Outcome o = shake(0.8, 1, chunk, {steps, false});
       EXPECT_GT(o.windows.taken_again, 10);
+      // Most taken again from the state an earlier window since the last
+      // pair-list build started from, through its steps and those after it.
+      EXPECT_GT(o.windows.replayed, 100);
       if (chunk == 37) {
         EXPECT_LT(o.windows.taken_again, o.windows.windows);
       }
       expectSameBytes(o, one);
     }
+  }
+}
+
+// restore() between windows: a window taken again after it starts from the
+// restored state (through the steps since), not from where a window before
+// the restore started.
+TEST(StepsInFlight, AWindowTakenAgainAfterRestoreStartsFromTheRestoredState) {
+  const Config c = parseConfig(kBox, "pair_order.toml");
+  auto options = [&](int in_flight) {
+    SimulationOptions o = simulationOptions(c, 1);
+    o.steps_in_flight_per_thread = in_flight;
+    o.steps_in_flight_from_grains = 1;
+    o.window_lookahead = false;  // windows in which the list is rebuilt: taken again
+    return o;
+  };
+  Simulation windows(buildSystem(c), options(4));
+  for (int k = 0; k < 30; ++k) windows.advance(37);
+  // Every grain 1 % faster: another state at the same step, with the same
+  // pair list and count of builds.
+  SimulationState s = windows.state();
+  for (auto* g : {&s.gear_x, &s.gear_y})
+    for (double& rate : (*g)[1]) rate *= 1.01;
+  windows.restore(s);
+  Simulation alone(buildSystem(c), options(1));
+  alone.restore(s);
+  const Simulation::WindowStats before = windows.windowStats();
+  for (int k = 0; k < 20; ++k) {
+    windows.advance(37);
+    alone.advance(37);
+  }
+  EXPECT_GT(windows.windowStats().taken_again, before.taken_again);
+  EXPECT_GT(windows.windowStats().replayed, before.replayed);
+  for (std::size_t k = 0; k < 6; ++k) {
+    EXPECT_TRUE(sameBytes(windows.state().gear_x[k], alone.state().gear_x[k])) << "x, r" << k;
+    EXPECT_TRUE(sameBytes(windows.state().gear_y[k], alone.state().gear_y[k])) << "y, r" << k;
   }
 }
 
