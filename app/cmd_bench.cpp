@@ -17,6 +17,7 @@
 // box per particle-step over steps 201-1200 and 1.67x over a whole period
 // (Zen 5 VM, one thread, 2026-12-13): the small box gains more where few
 // grains touch, since all its state is in L2.
+#include <sched.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -26,6 +27,7 @@
 #include <fstream>
 #include <numeric>
 #include <random>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
@@ -67,6 +69,8 @@ struct BenchArgs {
   std::vector<long> sizes{950, 10000, 100000, 1000000};
   int repeats = 1;  // rounds of --scaling
   std::string order = "settled";
+  int cpu =
+      -1;  // -1: wherever the kernel runs it (--scaling: its one-thread runs on allowedCpus()[0])
 };
 
 struct Measured {
@@ -120,8 +124,46 @@ std::string shellQuoted(const std::string& text) {
   return q + "'";
 }
 
+// The CPUs this process may run on, ascending.
+std::vector<int> allowedCpus() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  std::vector<int> cpus;
+  if (sched_getaffinity(0, sizeof set, &set) == 0)
+    for (int c = 0; c < CPU_SETSIZE; ++c)
+      if (CPU_ISSET(c, &set)) cpus.push_back(c);
+  return cpus;
+}
+
+// Runs this process on `cpu` only, or says why it cannot.
+void pinTo(int cpu) {
+  const std::vector<int> allowed = allowedCpus();
+  if (std::find(allowed.begin(), allowed.end(), cpu) == allowed.end()) {
+    std::string list;
+    for (const int c : allowed) {
+      if (!list.empty()) list += ',';
+      list += std::to_string(c);
+    }
+    throw std::invalid_argument("bench --cpu " + std::to_string(cpu) +
+                                ": not a CPU this process may run on (allowed: " + list + ")");
+  }
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  CPU_SET(cpu, &set);
+  if (sched_setaffinity(0, sizeof set, &set) != 0)
+    throw std::runtime_error("bench --cpu " + std::to_string(cpu) + ": sched_setaffinity failed");
+}
+
+// The CPU of --scaling's one-thread runs: --cpu, else the first allowed.
+int scalingCpu(const BenchArgs& args) {
+  if (args.cpu >= 0) return args.cpu;
+  const std::vector<int> allowed = allowedCpus();
+  return allowed.empty() ? -1 : allowed.front();
+}
+
 // One size on `threads` threads, in a child process: this executable's
-// `bench --json`.
+// `bench --json` (one thread: on scalingCpu(), so that every round and size
+// runs on the same CPU; the CPUs of a VM can differ in speed).
 Measured measureInChild(const BenchArgs& args, long grains, int threads) {
   char exe[4096];
   const ssize_t length = readlink("/proc/self/exe", exe, sizeof exe - 1);
@@ -138,6 +180,8 @@ Measured measureInChild(const BenchArgs& args, long grains, int threads) {
     command += " --steps-in-flight " + std::to_string(args.steps_in_flight);
   if (!args.from_path.empty()) command += " --from " + shellQuoted(args.from_path);
   command += " --order " + args.order;
+  if (threads == 1 && scalingCpu(args) >= 0)
+    command += " --cpu " + std::to_string(scalingCpu(args));
   FILE* child = popen(command.c_str(), "r");
   if (child == nullptr) throw std::runtime_error("bench --scaling: cannot run " + command);
   std::string out;
@@ -208,6 +252,7 @@ void scaling(const BenchArgs& args) {
       "shakebox bench --scaling: %s, %u hardware threads; particle-steps/s; grains numbered "
       "%s",
       cpuModel().c_str(), std::thread::hardware_concurrency(), args.order.c_str());
+  if (scalingCpu(args) >= 0) std::printf("; one thread on CPU %d", scalingCpu(args));
   if (args.repeats > 1)
     std::printf("; medians of %d rounds [smallest–largest], ratios within a round", args.repeats);
   const long steps = scalingSteps(args), warm_up = scalingWarmUp(args);
@@ -335,7 +380,11 @@ TimedRun timeRun(const System& system, const SimulationOptions& options, const C
 }
 
 void execute(const BenchArgs& args) {
-  if (args.scaling) return scaling(args);
+  if (args.scaling) {
+    if (args.cpu >= 0) pinTo(args.cpu);  // checked here, before the first child
+    return scaling(args);
+  }
+  if (args.cpu >= 0) pinTo(args.cpu);
   Config c = benchConfig();
   System system = args.from_path.empty() ? buildSystem(c) : systemFromTrajectory(args.from_path, c);
   checkTimeStep(system, c);
@@ -395,11 +444,12 @@ void execute(const BenchArgs& args) {
         "\"hardware_threads\": %u, \"order\": \"%s\", \"median_partner_gap\": %ld, "
         "\"steps_in_flight\": %d, \"steps_in_flight_per_thread\": %d, \"windows\": %lld, "
         "\"steps_in_windows\": %lld, "
-        "\"windows_taken_again\": %lld}\n",
+        "\"windows_taken_again\": %lld, \"cpus_allowed\": %zu}\n",
         particle_steps_per_s, steps_per_s, system.size(), system.dynamic, copies, args.threads,
         steps, warm_up, args.runs, total.seconds, total.builds, last.pairs, bytes_per_particle,
         std::thread::hardware_concurrency(), args.order.c_str(), last.median_gap,
-        last.steps_in_flight, options.steps_in_flight_per_thread, windows, windowed, taken_again);
+        last.steps_in_flight, options.steps_in_flight_per_thread, windows, windowed, taken_again,
+        allowedCpus().size());
   } else {
     std::printf(
         "paper scenario%s: %zu particles (%zu dynamic, %zu wall), %ld steps on %d thread%s "
@@ -473,6 +523,11 @@ void addBenchCommand(CLI::App& app) {
                   "mixing drifts to). The engine sorts them in memory by position, so the "
                   "results should not depend on it")
       ->check(CLI::IsMember({"settled", "rows", "shuffled"}));
+  cmd->add_option("--cpu", args->cpu,
+                  "Run on this CPU only (numbered as the kernel numbers them; default: wherever "
+                  "the kernel puts it). --scaling runs its one-thread runs on this CPU, by "
+                  "default on the first one this process may use")
+      ->check(CLI::Range(0, CPU_SETSIZE - 1));
   cmd->add_flag("--scaling", args->scaling,
                 "Run the scaling study: each of --sizes on 1 thread and on --threads threads, "
                 "each in a process of its own; prints a Markdown table");

@@ -175,5 +175,43 @@ TEST(BenchCommand, BadSizesAreRefused) {
   EXPECT_NE(r.output.find("--sizes"), std::string::npos) << r.output;
 }
 
+// --cpu runs bench on that CPU only (the one-thread runs of --scaling on the
+// first CPU allowed, unless it says otherwise); a CPU it may not use is an
+// error that names it.
+TEST(BenchCommand, CpuPinsTheRunAndScalingPinsItsOneThreadRuns) {
+  // The first CPU this machine lets the tests use, as --scaling reports it.
+  const auto scaling = runCommand(shakebox() +
+                                  " bench --scaling --sizes 950 --threads 1 --steps 20 --settle-s "
+                                  "0.05 --particle-steps 1 2>/dev/null");
+  ASSERT_EQ(scaling.exit_code, 0) << scaling.output;
+  const auto at = scaling.output.find("; one thread on CPU ");
+  ASSERT_NE(at, std::string::npos) << scaling.output;
+  const int cpu = std::stoi(scaling.output.substr(at + 20));
+
+  const std::string bench = shakebox() + " bench --json --steps 30 --settle-s 0.05";
+  const auto pinned = runCommand(bench + " --cpu " + std::to_string(cpu));
+  ASSERT_EQ(pinned.exit_code, 0) << pinned.output;
+  EXPECT_EQ(jsonLong(pinned.output, "cpus_allowed"), 1) << pinned.output;
+  const auto free = runCommand(bench);
+  ASSERT_EQ(free.exit_code, 0) << free.output;
+  EXPECT_GE(jsonLong(free.output, "cpus_allowed"), 1) << free.output;
+  const auto told = runCommand(shakebox() +
+                               " bench --scaling --sizes 950 --threads 1 --steps 20 --settle-s "
+                               "0.05 --particle-steps 1 2>/dev/null --cpu " +
+                               std::to_string(cpu));
+  ASSERT_EQ(told.exit_code, 0) << told.output;
+  EXPECT_NE(told.output.find("; one thread on CPU " + std::to_string(cpu)), std::string::npos)
+      << told.output;
+
+  const auto wrong = runCommand(shakebox() + " bench --cpu 1023 --steps 30 --settle-s 0.05");
+  EXPECT_NE(wrong.exit_code, 0) << wrong.output;
+  EXPECT_NE(wrong.output.find("bench --cpu 1023: not a CPU this process may run on (allowed: "),
+            std::string::npos)
+      << wrong.output;
+  const auto out_of_range = runCommand(shakebox() + " bench --cpu 5000 --steps 30");
+  EXPECT_NE(out_of_range.exit_code, 0) << out_of_range.output;
+  EXPECT_NE(out_of_range.output.find("--cpu"), std::string::npos) << out_of_range.output;
+}
+
 }  // namespace
 }  // namespace shakebox
