@@ -69,8 +69,7 @@ struct BenchArgs {
   std::vector<long> sizes{950, 10000, 100000, 1000000};
   int repeats = 1;  // rounds of --scaling
   std::string order = "settled";
-  int cpu =
-      -1;  // -1: wherever the kernel runs it (--scaling: its one-thread runs on allowedCpus()[0])
+  int cpu = -1;  // -1: wherever the kernel puts it (see scalingCpu)
 };
 
 struct Measured {
@@ -380,11 +379,8 @@ TimedRun timeRun(const System& system, const SimulationOptions& options, const C
 }
 
 void execute(const BenchArgs& args) {
-  if (args.scaling) {
-    if (args.cpu >= 0) pinTo(args.cpu);  // checked here, before the first child
-    return scaling(args);
-  }
-  if (args.cpu >= 0) pinTo(args.cpu);
+  if (args.cpu >= 0) pinTo(args.cpu);  // --scaling: checked before the first child
+  if (args.scaling) return scaling(args);
   Config c = benchConfig();
   System system = args.from_path.empty() ? buildSystem(c) : systemFromTrajectory(args.from_path, c);
   checkTimeStep(system, c);

@@ -150,7 +150,6 @@ void Simulation::placeConstants() {
 }
 
 void Simulation::reorder(const std::vector<std::uint32_t>& order) {
-  ++state_changes_;
   reorder_scratch_.resize(dynamic_);
   auto move = [&](double* v) {
     for (std::size_t k = 0; k < dynamic_; ++k) reorder_scratch_[k] = v[order[k]];
