@@ -245,6 +245,12 @@ std::string cell(const std::vector<double>& values, const char* format) {
 // rounds over all sizes one after another, so that a host that is slower
 // for a while slows every size alike; the ratios are taken within a round
 // (paired), then their median.
+//
+// Each later size's cost is against the first size timed again just before
+// and just after its one-thread run (the geometric mean of the two): on the
+// Zen 5 VM the paper box ran at 3.5-4.0e7 in one round and 5.3-5.5e7 a few
+// minutes later, same binary, same CPU, while 10^6 grains ran the same, so
+// a reference timed minutes earlier could move the cost by 1.4x.
 void scaling(const BenchArgs& args) {
   const bool two = args.threads > 1;
   std::printf(
@@ -267,29 +273,51 @@ void scaling(const BenchArgs& args) {
   const double bandwidth_before = triadGBps();
   const std::size_t sizes = args.sizes.size();
   std::vector<std::vector<Measured>> one(sizes), many(sizes);
-  for (int round = 1; round <= args.repeats; ++round)
+  // reference[s][round]: the first size's one-thread rate around size s's.
+  std::vector<std::vector<double>> reference(sizes);
+  std::vector<double> bracket_rates;
+  for (int round = 1; round <= args.repeats; ++round) {
+    // The first size's latest one-thread rate, while nothing has run since.
+    double fresh_reference = 0.0;
     for (std::size_t s = 0; s < sizes; ++s) {
       std::fprintf(stderr, "shakebox bench --scaling: round %d of %d, %ld grains...\n", round,
                    args.repeats, args.sizes[s]);
+      auto timeReference = [&] {
+        const double rate = measureInChild(args, args.sizes.front(), 1).particle_steps_per_s;
+        bracket_rates.push_back(rate);
+        return rate;
+      };
+      const double before = s == 0 || fresh_reference > 0.0 ? fresh_reference : timeReference();
       one[s].push_back(measureInChild(args, args.sizes[s], 1));
-      if (two) many[s].push_back(measureInChild(args, args.sizes[s], args.threads));
+      if (s == 0) {
+        reference[s].push_back(one[s].back().particle_steps_per_s);
+        fresh_reference = one[s].back().particle_steps_per_s;
+      } else {
+        fresh_reference = timeReference();
+        reference[s].push_back(std::sqrt(before * fresh_reference));
+      }
+      if (two) {
+        many[s].push_back(measureInChild(args, args.sizes[s], args.threads));
+        fresh_reference = 0.0;
+      }
     }
+  }
   std::printf(
       "| grains (particles; dynamic) | 1 thread |%s cost per particle-step vs %ld grains | "
       "cost per grain-step | bytes per particle |\n",
       two ? (" " + std::to_string(args.threads) + " threads | ratio |").c_str() : "",
       args.sizes.front());
   std::printf("|---|---|%s---|---|---|\n", two ? "---|---|" : "");
-  auto perGrain = [](const Measured& m) {
-    return m.particle_steps_per_s * static_cast<double>(m.dynamic) /
-           static_cast<double>(m.particles);
+  auto grainsPerParticle = [](const Measured& m) {
+    return static_cast<double>(m.dynamic) / static_cast<double>(m.particles);
   };
   for (std::size_t s = 0; s < sizes; ++s) {
     std::vector<double> rate_one, rate_many, ratio, cost, grain_cost, bytes;
     for (std::size_t r = 0; r < one[s].size(); ++r) {
       rate_one.push_back(one[s][r].particle_steps_per_s);
-      cost.push_back(one[0][r].particle_steps_per_s / one[s][r].particle_steps_per_s);
-      grain_cost.push_back(perGrain(one[0][r]) / perGrain(one[s][r]));
+      cost.push_back(reference[s][r] / one[s][r].particle_steps_per_s);
+      grain_cost.push_back(cost.back() * grainsPerParticle(one[0][r]) /
+                           grainsPerParticle(one[s][r]));
       bytes.push_back(one[s][r].bytes_per_particle);
       if (two) {
         rate_many.push_back(many[s][r].particle_steps_per_s);
@@ -303,6 +331,13 @@ void scaling(const BenchArgs& args) {
     std::printf(" %s | %s | %.0f |\n", cell(cost, "%.2f").c_str(), cell(grain_cost, "%.2f").c_str(),
                 analysis::percentile(bytes, 0.5));
   }
+  if (!bracket_rates.empty())
+    std::printf(
+        "\ncost: against %ld grains timed on one thread just before and just after each other "
+        "size's one-thread run (the geometric mean of the two); %ld grains timed so %zu time%s: "
+        "%s\n",
+        args.sizes.front(), args.sizes.front(), bracket_rates.size(),
+        bracket_rates.size() == 1 ? "" : "s", cell(bracket_rates, "%.3g").c_str());
   std::printf(
       "\none core's memory bandwidth (triad, best of 3): %.1f GB/s before, %.1f GB/s after; the "
       "largest sizes are bound by it\n",

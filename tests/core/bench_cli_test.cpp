@@ -80,6 +80,31 @@ TEST(BenchCommand, ScalingPrintsOneRowPerSizeWithBothThreadCounts) {
   EXPECT_NE(r.output.find("memory bandwidth (triad, best of 3): "), std::string::npos) << r.output;
 }
 
+// Each later size's cost is against the first size timed again around its
+// one-thread run: before it (unless the first size's one-thread run was the
+// last thing timed, which then serves) and after it.
+TEST(BenchCommand, ScalingTimesTheFirstSizeAroundEachLaterSize) {
+  const std::string scaling = shakebox() +
+                              " bench --scaling --steps 20 --settle-s 0.05 --particle-steps 1 "
+                              "2>/dev/null --sizes ";
+  // One thread: 950 serves before 1900, 950 after 1900 serves before 2850.
+  const auto one = runCommand(scaling + "950,1900,2850 --threads 1");
+  ASSERT_EQ(one.exit_code, 0) << one.output;
+  EXPECT_NE(one.output.find("cost: against 950 grains timed on one thread just before and just "
+                            "after each other size's one-thread run (the geometric mean of the "
+                            "two); 950 grains timed so 2 times: "),
+            std::string::npos)
+      << one.output;
+  // Two threads: the two-thread runs come between, so both are timed anew.
+  const auto two = runCommand(scaling + "950,1900 --threads 2 --repeats 2");
+  ASSERT_EQ(two.exit_code, 0) << two.output;
+  EXPECT_NE(two.output.find("950 grains timed so 4 times: "), std::string::npos) << two.output;
+  // One size: nothing to compare, no such line.
+  const auto alone = runCommand(scaling + "950 --threads 1");
+  ASSERT_EQ(alone.exit_code, 0) << alone.output;
+  EXPECT_EQ(alone.output.find("timed so"), std::string::npos) << alone.output;
+}
+
 // Rounds: every cell a median with its range; the ratios within a round,
 // so the first size's cost is exactly 1 in every round.
 TEST(BenchCommand, ScalingRepeatsGivesMediansAndRanges) {
