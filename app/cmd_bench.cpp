@@ -205,7 +205,9 @@ std::string cpuModel() {
 // One core's memory bandwidth now, GB/s: the best of three passes of the
 // triad c = a + 1.5 b over arrays far larger than any cache, counting the
 // three streams (not the write-allocate read of c). On a shared machine it
-// varies from minute to minute, and the large sizes follow it.
+// varies from minute to minute; the large sizes followed it on the Xeon VM
+// (10^6 grains 1.41-1.66e7 while it read 5.9-11.5 GB/s), not on the Zen 5
+// one (3.46-3.66e7 while it read 20-34 GB/s, 2026-12-14).
 double triadGBps() {
   // 64 MiB per array: the same rate as 256 MiB on the Zen 5 VM (27.3–27.6
   // against 27.4–32.1 GB/s) in a quarter of the time (0.7 against 2.6–3.2 s,
@@ -276,17 +278,18 @@ void scaling(const BenchArgs& args) {
   // reference[s][round]: the first size's one-thread rate around size s's.
   std::vector<std::vector<double>> reference(sizes);
   std::vector<double> bracket_rates;
+  auto timeReference = [&] {
+    const double rate = measureInChild(args, args.sizes.front(), 1).particle_steps_per_s;
+    bracket_rates.push_back(rate);
+    return rate;
+  };
   for (int round = 1; round <= args.repeats; ++round) {
-    // The first size's latest one-thread rate, while nothing has run since.
+    // The first size's latest one-thread rate while nothing has run since
+    // (0: something has).
     double fresh_reference = 0.0;
     for (std::size_t s = 0; s < sizes; ++s) {
       std::fprintf(stderr, "shakebox bench --scaling: round %d of %d, %ld grains...\n", round,
                    args.repeats, args.sizes[s]);
-      auto timeReference = [&] {
-        const double rate = measureInChild(args, args.sizes.front(), 1).particle_steps_per_s;
-        bracket_rates.push_back(rate);
-        return rate;
-      };
       const double before = s == 0 || fresh_reference > 0.0 ? fresh_reference : timeReference();
       one[s].push_back(measureInChild(args, args.sizes[s], 1));
       if (s == 0) {
@@ -339,8 +342,8 @@ void scaling(const BenchArgs& args) {
         args.sizes.front(), args.sizes.front(), bracket_rates.size(),
         bracket_rates.size() == 1 ? "" : "s", cell(bracket_rates, "%.3g").c_str());
   std::printf(
-      "\none core's memory bandwidth (triad, best of 3): %.1f GB/s before, %.1f GB/s after; the "
-      "largest sizes are bound by it\n",
+      "\none core's memory bandwidth (triad, best of 3): %.1f GB/s before, %.1f GB/s after; on a "
+      "shared host it varies, and the largest sizes may follow it\n",
       bandwidth_before, triadGBps());
 }
 
