@@ -179,8 +179,8 @@ Measured measureInChild(const BenchArgs& args, long grains, int threads) {
     command += " --steps-in-flight " + std::to_string(args.steps_in_flight);
   if (!args.from_path.empty()) command += " --from " + shellQuoted(args.from_path);
   command += " --order " + args.order;
-  if (threads == 1 && scalingCpu(args) >= 0)
-    command += " --cpu " + std::to_string(scalingCpu(args));
+  const int cpu = threads == 1 ? scalingCpu(args) : -1;
+  if (cpu >= 0) command += " --cpu " + std::to_string(cpu);
   FILE* child = popen(command.c_str(), "r");
   if (child == nullptr) throw std::runtime_error("bench --scaling: cannot run " + command);
   std::string out;
@@ -259,7 +259,7 @@ void scaling(const BenchArgs& args) {
       "shakebox bench --scaling: %s, %u hardware threads; particle-steps/s; grains numbered "
       "%s",
       cpuModel().c_str(), std::thread::hardware_concurrency(), args.order.c_str());
-  if (scalingCpu(args) >= 0) std::printf("; one thread on CPU %d", scalingCpu(args));
+  if (const int cpu = scalingCpu(args); cpu >= 0) std::printf("; one thread on CPU %d", cpu);
   if (args.repeats > 1)
     std::printf("; medians of %d rounds [smallest–largest], ratios within a round", args.repeats);
   const long steps = scalingSteps(args), warm_up = scalingWarmUp(args);
@@ -284,25 +284,25 @@ void scaling(const BenchArgs& args) {
     return rate;
   };
   for (int round = 1; round <= args.repeats; ++round) {
-    // The first size's latest one-thread rate while nothing has run since
-    // (0: something has).
-    double fresh_reference = 0.0;
+    // The first size's latest one-thread rate, and whether nothing has run
+    // since.
+    double latest_reference = 0.0;
+    bool reference_fresh = false;
     for (std::size_t s = 0; s < sizes; ++s) {
       std::fprintf(stderr, "shakebox bench --scaling: round %d of %d, %ld grains...\n", round,
                    args.repeats, args.sizes[s]);
-      const double before = s == 0 || fresh_reference > 0.0 ? fresh_reference : timeReference();
-      one[s].push_back(measureInChild(args, args.sizes[s], 1));
       if (s == 0) {
-        reference[s].push_back(one[s].back().particle_steps_per_s);
-        fresh_reference = one[s].back().particle_steps_per_s;
+        one[s].push_back(measureInChild(args, args.sizes[s], 1));
+        latest_reference = one[s].back().particle_steps_per_s;
+        reference[s].push_back(latest_reference);
       } else {
-        fresh_reference = timeReference();
-        reference[s].push_back(std::sqrt(before * fresh_reference));
+        const double before = reference_fresh ? latest_reference : timeReference();
+        one[s].push_back(measureInChild(args, args.sizes[s], 1));
+        latest_reference = timeReference();
+        reference[s].push_back(std::sqrt(before * latest_reference));
       }
-      if (two) {
-        many[s].push_back(measureInChild(args, args.sizes[s], args.threads));
-        fresh_reference = 0.0;
-      }
+      reference_fresh = !two;
+      if (two) many[s].push_back(measureInChild(args, args.sizes[s], args.threads));
     }
   }
   std::printf(
