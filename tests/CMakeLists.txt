@@ -2,20 +2,37 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # One test executable per module; tests mirror the source tree.
-function(shakebox_test name)
-  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
-  add_executable(${name} ${T_SOURCES})
-  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
-  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
-  target_compile_definitions(${name} PRIVATE
+set(shakebox_test_definitions
     SHAKEBOX_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SHAKEBOX_BINARY="$<TARGET_FILE:shakebox>"
     SHAKEBOX_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test-output")
-  shakebox_warnings(${name})
+
+function(shakebox_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  # The sources compile as an object library, beside the shakebox executable
+  # rather than after it: only the test executable, which runs it, waits.
+  add_library(${name}_objects OBJECT ${T_SOURCES})
+  target_include_directories(${name}_objects PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(${name}_objects PUBLIC ${T_LIBS} GTest::gtest GTest::gtest_main
+                                               OpenMP::OpenMP_CXX)
+  target_compile_definitions(${name}_objects PRIVATE ${shakebox_test_definitions})
+  target_precompile_headers(${name}_objects REUSE_FROM shakebox_test_pch)
+  shakebox_warnings(${name}_objects)
+  add_executable(${name})
+  target_link_libraries(${name} PRIVATE ${name}_objects)
   add_dependencies(${name} shakebox)
   gtest_discover_tests(${name} WORKING_DIRECTORY ${CMAKE_BINARY_DIR} DISCOVERY_TIMEOUT 60
                        PROPERTIES TIMEOUT 600)
 endfunction()
+
+# GoogleTest's headers are ~1.7 s of every test file's compile: parsed once, as
+# a precompiled header every suite reuses (its flags and definitions must be
+# theirs, or the compiler falls back to the plain header).
+add_library(shakebox_test_pch OBJECT common/test_pch.cpp)
+target_link_libraries(shakebox_test_pch PUBLIC GTest::gtest OpenMP::OpenMP_CXX)
+target_compile_definitions(shakebox_test_pch PRIVATE ${shakebox_test_definitions})
+target_precompile_headers(shakebox_test_pch PRIVATE <gtest/gtest.h>)
+shakebox_warnings(shakebox_test_pch)
 
 file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/test-output)
 add_subdirectory(core)

@@ -13,5 +13,5 @@ shakebox_test(shakebox_analysis_tests
     test_analyze_file.cpp
   LIBS shakebox::analysis)
 # The file-level tests build a foreign HDF5 file with analysis/h5.h.
-target_include_directories(shakebox_analysis_tests SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
+target_include_directories(shakebox_analysis_tests_objects SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
 target_link_libraries(shakebox_analysis_tests PRIVATE ${HDF5_C_LIBRARIES})

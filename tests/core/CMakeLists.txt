@@ -9,5 +9,5 @@ shakebox_test(core_tests
 shakebox_test(bad_input_tests
   SOURCES bad_input_catalogue_test.cpp
   LIBS shakebox::core ${HDF5_C_LIBRARIES})
-target_include_directories(bad_input_tests SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
-target_compile_definitions(bad_input_tests PRIVATE ${HDF5_DEFINITIONS})
+target_include_directories(bad_input_tests_objects SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
+target_compile_definitions(bad_input_tests_objects PRIVATE ${HDF5_DEFINITIONS})
