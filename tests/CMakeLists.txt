@@ -1,12 +1,22 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# One test executable per module; tests mirror the source tree.
+# The tests' own code (set-up and assertions) compiles at -Og in Release: at
+# -O3 it was 45 % of the build's compiling, at -Og a third less (GCC 12's -O1
+# warns falsely of array bounds in a string concatenation). What they test,
+# the libraries and the executable, is built as shipped; the arithmetic is
+# the same to the bit either way (no -ffast-math, no contraction).
+function(shakebox_test_flags target)
+  shakebox_warnings(${target})
+  target_compile_options(${target} PRIVATE $<$<CONFIG:Release>:-Og>)
+endfunction()
+
 set(shakebox_test_definitions
     SHAKEBOX_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SHAKEBOX_BINARY="$<TARGET_FILE:shakebox>"
     SHAKEBOX_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test-output")
 
+# One test executable per module; tests mirror the source tree.
 function(shakebox_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
   # The sources compile as an object library, beside the shakebox executable
@@ -17,7 +27,7 @@ function(shakebox_test name)
                                                OpenMP::OpenMP_CXX)
   target_compile_definitions(${name}_objects PRIVATE ${shakebox_test_definitions})
   target_precompile_headers(${name}_objects REUSE_FROM shakebox_test_pch)
-  shakebox_warnings(${name}_objects)
+  shakebox_test_flags(${name}_objects)
   add_executable(${name})
   target_link_libraries(${name} PRIVATE ${name}_objects)
   add_dependencies(${name} shakebox)
@@ -32,7 +42,7 @@ add_library(shakebox_test_pch OBJECT common/test_pch.cpp)
 target_link_libraries(shakebox_test_pch PUBLIC GTest::gtest OpenMP::OpenMP_CXX)
 target_compile_definitions(shakebox_test_pch PRIVATE ${shakebox_test_definitions})
 target_precompile_headers(shakebox_test_pch PRIVATE <gtest/gtest.h>)
-shakebox_warnings(shakebox_test_pch)
+shakebox_test_flags(shakebox_test_pch)
 
 file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/test-output)
 add_subdirectory(core)
