@@ -16,9 +16,13 @@ set(shakebox_test_definitions
     SHAKEBOX_BINARY="$<TARGET_FILE:shakebox>"
     SHAKEBOX_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test-output")
 
-# One test executable per module; tests mirror the source tree.
+# One test executable per module; tests mirror the source tree. THREADED:
+# gtest patterns of the tests that run two or more threads (or time a
+# two-thread run); ctest gives each of them two cores to itself. Beside
+# another test their threads wait on each other's time slices: 1 s alone,
+# up to 15 s so in CI.
 function(shakebox_test name)
-  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS;THREADED" ${ARGN})
   # The sources compile as an object library, beside the shakebox executable
   # rather than after it: only the test executable, which runs it, waits.
   add_library(${name}_objects OBJECT ${T_SOURCES})
@@ -31,8 +35,16 @@ function(shakebox_test name)
   add_executable(${name})
   target_link_libraries(${name} PRIVATE ${name}_objects)
   add_dependencies(${name} shakebox)
-  gtest_discover_tests(${name} WORKING_DIRECTORY ${CMAKE_BINARY_DIR} DISCOVERY_TIMEOUT 60
-                       PROPERTIES TIMEOUT 600)
+  if(T_THREADED)
+    list(JOIN T_THREADED ":" threaded)
+    gtest_discover_tests(${name} TEST_FILTER "${threaded}" WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
+                         DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 PROCESSORS 2)
+    gtest_discover_tests(${name} TEST_FILTER "-${threaded}" WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
+                         DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  else()
+    gtest_discover_tests(${name} WORKING_DIRECTORY ${CMAKE_BINARY_DIR} DISCOVERY_TIMEOUT 60
+                         PROPERTIES TIMEOUT 600)
+  endif()
 endfunction()
 
 # GoogleTest's headers are ~1.7 s of every test file's compile: parsed once, as
