@@ -19,8 +19,8 @@ set(shakebox_test_definitions
 # One test executable per module; tests mirror the source tree. THREADED:
 # gtest patterns of the tests that run two or more threads (or time a
 # two-thread run); ctest gives each of them two cores to itself. Beside
-# another test their threads wait on each other's time slices: 1 s alone,
-# up to 15 s so in CI.
+# another test their threads wait on each other's time slices: 1-5 s alone,
+# up to 26 s so.
 function(shakebox_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS;THREADED" ${ARGN})
   # The sources compile as an object library, beside the shakebox executable
@@ -48,8 +48,9 @@ function(shakebox_test name)
 endfunction()
 
 # GoogleTest's headers are ~1.7 s of every test file's compile: parsed once, as
-# a precompiled header every suite reuses (its flags and definitions must be
-# theirs, or the compiler falls back to the plain header).
+# a precompiled header every suite reuses. Its flags and definitions must be
+# theirs (GCC falls back to the plain header where they differ; clang may
+# stop), -fopenmp's _REENTRANT included: every suite links OpenMP.
 add_library(shakebox_test_pch OBJECT common/test_pch.cpp)
 target_link_libraries(shakebox_test_pch PUBLIC GTest::gtest OpenMP::OpenMP_CXX)
 target_compile_definitions(shakebox_test_pch PRIVATE ${shakebox_test_definitions})
