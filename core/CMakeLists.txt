@@ -12,6 +12,7 @@ add_library(shakebox_core STATIC
   pair_kernel.cpp
   cpu.cpp
   simulation.cpp
+  simulation_pairs.cpp
   simulation_pipeline.cpp
   shared_prefix.cpp
 )

@@ -3,6 +3,7 @@
 #include "core/cpu.h"
 
 #include <immintrin.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
@@ -164,19 +165,43 @@ void NeighborList::findLargePairs(const double* x, const double* y, double xmin,
 void NeighborList::build(const double* x, const double* y, double frame_dy, int threads) {
   const std::size_t n = radius_.size();
   ++builds_;
-  x_at_build_.assign(x, x + n);
+  x_at_build_.resize(n);
   y_at_build_.resize(n);
-  for (std::size_t p = 0; p < n; ++p) y_at_build_[p] = y[p] - frame_dy;
   first_.clear();
   second_.clear();
   if (n == 0) return;
 
+  // The copies, the bounding box and (below) each particle's cell go on the
+  // threads: per particle, or min/max, which are exact in any order; a NaN
+  // never enters a bound (std::min(m, NaN) is m), so each part's bounds and
+  // their merge are the one-thread ones.
+  const int team = n >= kThreadedFrom ? std::max(1, threads) : 1;
+  const std::size_t ordinary = ordinary_.size();
+  bounds_of_part_.assign(static_cast<std::size_t>(team), Bounds{});
+#pragma omp parallel num_threads(team) if (team > 1)
+  {
+    const auto part = static_cast<std::size_t>(omp_get_thread_num());
+    const auto parts = static_cast<std::size_t>(omp_get_num_threads());
+    for (std::size_t p = n * part / parts; p < n * (part + 1) / parts; ++p) {
+      x_at_build_[p] = x[p];
+      y_at_build_[p] = y[p] - frame_dy;
+    }
+    Bounds b;
+    for (std::size_t k = ordinary * part / parts; k < ordinary * (part + 1) / parts; ++k) {
+      const std::uint32_t p = ordinary_[k];
+      b.xmin = std::min(b.xmin, x[p]);
+      b.xmax = std::max(b.xmax, x[p]);
+      b.ymin = std::min(b.ymin, y[p]);
+      b.ymax = std::max(b.ymax, y[p]);
+    }
+    bounds_of_part_[part] = b;
+  }
   double xmin = INFINITY, xmax = -INFINITY, ymin = INFINITY, ymax = -INFINITY;
-  for (std::uint32_t p : ordinary_) {
-    xmin = std::min(xmin, x[p]);
-    xmax = std::max(xmax, x[p]);
-    ymin = std::min(ymin, y[p]);
-    ymax = std::max(ymax, y[p]);
+  for (const Bounds& b : bounds_of_part_) {
+    xmin = std::min(xmin, b.xmin);
+    xmax = std::max(xmax, b.xmax);
+    ymin = std::min(ymin, b.ymin);
+    ymax = std::max(ymax, b.ymax);
   }
   // The grid's rows (its cells numbered along grid_x, row after row) run
   // along the cloud's shorter side, as the particles do in memory
@@ -209,13 +234,16 @@ void NeighborList::build(const double* x, const double* y, double frame_dy, int 
   const std::size_t cells = nx * ny;
 
   // Counting sort of the ordinary particles into cells, in index order.
+  // (cell_of_ is read for the ordinary particles only.)
   cell_start_.assign(cells + 1, 0);
-  cell_of_.assign(n, 0);
-  for (std::uint32_t p : ordinary_) {
+  cell_of_.resize(n);
+#pragma omp parallel for num_threads(team) schedule(static) if (team > 1)
+  for (std::size_t k = 0; k < ordinary; ++k) {
+    const std::uint32_t p = ordinary_[k];
     cell_of_[p] = static_cast<std::uint32_t>(cellAlong(grid_y[p], ymin, cell, ny) * nx +
                                              cellAlong(grid_x[p], xmin, cell, nx));
-    ++cell_start_[cell_of_[p] + 1];
   }
+  for (std::uint32_t p : ordinary_) ++cell_start_[cell_of_[p] + 1];
   for (std::size_t c = 0; c < cells; ++c) cell_start_[c + 1] += cell_start_[c];
   cell_items_.resize(ordinary_.size());
   fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
@@ -307,21 +335,64 @@ void NeighborList::buildHalfStencil(const double* x, const double* y, std::size_
       }
     part_kept_[part] = m;
   }
-  // Canonical order: a counting sort on the first id (the parts' pairs and
-  // the large ones), then each particle's partners.
-  auto each = [&](auto&& pair) {
-    for (std::size_t part = 0; part < parts; ++part)
-      for (std::size_t e = 0; e < part_kept_[part]; ++e)
-        pair(part_low_[part][e], part_high_[part][e]);
-    for (const auto& [i, j] : large_pairs_) pair(i, j);
-  };
-  run_start_.assign(n + 1, 0);
-  each([&](std::uint32_t low, std::uint32_t) { ++run_start_[low + 1]; });
-  for (std::size_t i = 0; i < n; ++i) run_start_[i + 1] += run_start_[i];
-  first_.resize(run_start_[n]);
-  second_.resize(run_start_[n]);
-  fill_.assign(run_start_.begin(), run_start_.end() - 1);
-  each([&](std::uint32_t low, std::uint32_t high) { second_[fill_[low]++] = high; });
+  // Canonical order: a counting sort on the first id, then each particle's
+  // partners sorted. Each part counts its own pairs by first id (the last
+  // part the large ones too) and puts them in place, after the earlier
+  // parts' pairs of the same id: the order in which one thread would put
+  // the parts' pairs and then the large ones, whatever the thread count.
+  if (part_run_.size() < parts) part_run_.resize(parts);
+#pragma omp parallel for num_threads(static_cast <int>(parts)) schedule(static, 1) if (parts > 1)
+  for (std::size_t part = 0; part < parts; ++part) {
+    std::vector<std::uint32_t>& count = part_run_[part];
+    count.assign(n, 0);
+    const std::uint32_t* low = part_low_[part].data();
+    for (std::size_t e = 0; e < part_kept_[part]; ++e) ++count[low[e]];
+    if (part + 1 == parts)
+      for (const auto& pair : large_pairs_) ++count[pair.first];
+  }
+  // Where each id's run starts, and in it each part's pairs: a running sum
+  // over ids and parts, by ranges of ids on the threads (each range's total
+  // first, then the sums within it from where the earlier ranges end).
+  run_start_.resize(n + 1);
+  range_total_.assign(parts + 1, 0);
+#pragma omp parallel num_threads(static_cast <int>(parts)) if (parts > 1)
+  {
+    const auto range = static_cast<std::size_t>(omp_get_thread_num());
+    const auto ranges = static_cast<std::size_t>(omp_get_num_threads());
+    const std::size_t begin = n * range / ranges, end = n * (range + 1) / ranges;
+    std::uint32_t total = 0;
+    for (std::size_t part = 0; part < parts; ++part) {
+      const std::uint32_t* count = part_run_[part].data();
+      for (std::size_t i = begin; i < end; ++i) total += count[i];
+    }
+    range_total_[range + 1] = total;
+#pragma omp barrier
+#pragma omp single
+    for (std::size_t r = 0; r < ranges; ++r) range_total_[r + 1] += range_total_[r];
+    std::uint32_t at = range_total_[range];
+    for (std::size_t i = begin; i < end; ++i) {
+      run_start_[i] = at;
+      for (std::size_t part = 0; part < parts; ++part) {
+        const std::uint32_t here = part_run_[part][i];
+        part_run_[part][i] = at;
+        at += here;
+      }
+    }
+  }
+  std::size_t pairs = large_pairs_.size();
+  for (std::size_t part = 0; part < parts; ++part) pairs += part_kept_[part];
+  run_start_[n] = static_cast<std::uint32_t>(pairs);
+  first_.resize(pairs);
+  second_.resize(pairs);
+#pragma omp parallel for num_threads(static_cast <int>(parts)) schedule(static, 1) if (parts > 1)
+  for (std::size_t part = 0; part < parts; ++part) {
+    std::uint32_t* at = part_run_[part].data();
+    const std::uint32_t* low = part_low_[part].data();
+    const std::uint32_t* high = part_high_[part].data();
+    for (std::size_t e = 0; e < part_kept_[part]; ++e) second_[at[low[e]]++] = high[e];
+    if (part + 1 == parts)
+      for (const auto& [i, j] : large_pairs_) second_[at[i]++] = j;
+  }
 #pragma omp parallel for num_threads(static_cast <int>(parts)) schedule(static) if (parts > 1)
   for (std::size_t i = 0; i < n; ++i) {
     const std::uint32_t run = run_start_[i], end = run_start_[i + 1];

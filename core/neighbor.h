@@ -95,6 +95,13 @@ class NeighborList {
   // neighbouring cells met once, on `threads` (build()).
   void buildHalfStencil(const double* x, const double* y, std::size_t nx, std::size_t ny,
                         int threads);
+  // From this many particles the build's per-particle passes go on the
+  // threads (below, a team costs more than it saves).
+  static constexpr std::size_t kThreadedFrom = 16384;
+  struct Bounds {
+    double xmin = INFINITY, xmax = -INFINITY, ymin = INFINITY, ymax = -INFINITY;
+  };
+  std::vector<Bounds> bounds_of_part_;
   std::vector<double> radius_;
   std::vector<std::uint8_t> fixed_, large_flag_;
   std::vector<std::uint32_t> ordinary_, large_;
@@ -108,6 +115,10 @@ class NeighborList {
   std::vector<std::vector<std::uint32_t>> part_low_, part_high_;
   std::vector<std::size_t> part_kept_;
   std::vector<std::uint32_t> run_start_;
+  // Of the canonical sort: each part's pairs per first id, then where they
+  // go; the running sum's totals per range of ids.
+  std::vector<std::vector<std::uint32_t>> part_run_;
+  std::vector<std::uint32_t> range_total_;
   std::size_t builds_ = 0;
 };
 

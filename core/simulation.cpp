@@ -14,8 +14,6 @@ namespace shakebox {
 namespace {
 // A block's pairs are screened for touching ones this many at a time.
 constexpr std::size_t kPairBlock = 256;
-// Owner of a particle with threads: a part's number, or one of these.
-constexpr std::uint16_t kShared = 0xFFFF, kNobody = 0xFFFE;
 
 const char* speciesName(std::int32_t s) {
   switch (s) {
@@ -516,88 +514,6 @@ std::array<double, 3> Simulation::powersOf(int buffer) const {
   for (std::size_t p = dynamic_; p < n_; ++p) on_walls_y += force_[buffer].y[p];
   const double v_box = n_ > dynamic_ ? pred_[buffer].vy[dynamic_] : 0.0;
   return {-v_box * on_walls_y, normal, shear};
-}
-
-void Simulation::resizePairArrays() {
-  const std::size_t pairs = neighbors_.pairCount();
-  const std::uint32_t* first = neighbors_.first().data();
-  const std::uint32_t* second = neighbors_.second().data();
-  // Where each block's pairs start (pairs are sorted by their first id).
-  const std::size_t blocks = (n_ + kParticleBlock - 1) / kParticleBlock;
-  // and how far the pairs of blocks 0 … b reach.
-  block_start_.resize(blocks + 1);
-  block_reach_.resize(blocks);
-  std::size_t reach = 0;
-  for (std::size_t b = 0, k = 0; b < blocks; ++b) {
-    block_start_[b] = k;
-    reach = std::max(reach, std::min((b + 1) * kParticleBlock, dynamic_));
-    for (; k < pairs && first[k] < (b + 1) * kParticleBlock; ++k)
-      if (second[k] < dynamic_) reach = std::max<std::size_t>(reach, second[k] + 1);
-    block_reach_[b] = reach;
-  }
-  block_start_[blocks] = pairs;
-  for (auto* sums : {&block_normal_, &block_shear_})
-    for (auto& v : *sums)
-      if (v.size() < blocks) v.resize(blocks);
-  // Each listed pair's effective mass, once per build instead of a division
-  // per touching pair and step (the same expression, so the same bytes).
-  pair_m_eff_.resize(pairs);
-  for (std::size_t k = 0; k < pairs; ++k)
-    pair_m_eff_[k] = 1.0 / (inv_mass_[first[k]] + inv_mass_[second[k]]);
-  if (options_.threads <= 1) return;
-
-  // Parts of whole blocks with about equal numbers of pairs, and who owns
-  // each particle (see computeForces). Pairs ascend, so the parts a particle
-  // meets ascend too.
-  const auto parts = std::min<std::size_t>(static_cast<std::size_t>(options_.threads), kNobody);
-  part_block_.resize(parts + 1);
-  part_block_[0] = 0;
-  for (std::size_t part = 1; part <= parts; ++part) {
-    std::size_t b = part_block_[part - 1];
-    while (b < blocks && block_start_[b] < pairs * part / parts) ++b;
-    part_block_[part] = part == parts ? blocks : b;
-  }
-  owner_.assign(n_, kNobody);
-  for (std::size_t part = 0; part < parts; ++part) {
-    const auto mark = static_cast<std::uint16_t>(part);
-    const std::size_t end = block_start_[part_block_[part + 1]];
-    for (std::size_t k = block_start_[part_block_[part]]; k < end; ++k)
-      for (const std::uint32_t p : {first[k], second[k]}) {
-        if (owner_[p] == kNobody)
-          owner_[p] = mark;
-        else if (owner_[p] != mark)
-          owner_[p] = kShared;
-      }
-  }
-  // The shared particles, their pairs' slots and incidence lists (slot·2 +
-  // side, ascending).
-  shared_.clear();
-  shared_index_.resize(n_);
-  for (std::uint32_t p = 0; p < n_; ++p)
-    if (owner_[p] == kShared) {
-      shared_index_[p] = static_cast<std::uint32_t>(shared_.size());
-      shared_.push_back(p);
-    }
-  shared_offset_.assign(shared_.size() + 1, 0);
-  shared_slot_.resize(pairs);
-  std::uint32_t slots = 0;
-  for (std::size_t k = 0; k < pairs; ++k) {
-    const bool shared_i = owner_[first[k]] == kShared, shared_j = owner_[second[k]] == kShared;
-    if (!shared_i && !shared_j) continue;
-    shared_slot_[k] = slots++;
-    if (shared_i) ++shared_offset_[shared_index_[first[k]] + 1];
-    if (shared_j) ++shared_offset_[shared_index_[second[k]] + 1];
-  }
-  for (std::size_t s = 0; s < shared_.size(); ++s) shared_offset_[s + 1] += shared_offset_[s];
-  shared_incidence_.resize(shared_offset_.back());
-  shared_fill_.assign(shared_offset_.begin(), shared_offset_.end() - 1);
-  for (std::size_t k = 0; k < pairs; ++k) {
-    const bool shared_i = owner_[first[k]] == kShared, shared_j = owner_[second[k]] == kShared;
-    if (shared_i) shared_incidence_[shared_fill_[shared_index_[first[k]]]++] = 2 * shared_slot_[k];
-    if (shared_j)
-      shared_incidence_[shared_fill_[shared_index_[second[k]]]++] = 2 * shared_slot_[k] + 1;
-  }
-  shared_force_.resize(slots);
 }
 
 void Simulation::correctAndPredict(int buffer, std::size_t begin, std::size_t end,

@@ -311,10 +311,18 @@ class Simulation {
     double fx = 0.0, fy = 0.0, torque_i = 0.0, torque_j = 0.0;
   };
   std::vector<std::size_t> part_block_;
+  // Owner of a particle with threads: a part's number, or one of these.
+  static constexpr std::uint16_t kShared = 0xFFFF, kNobody = 0xFFFE;
   std::vector<std::uint16_t> owner_;
   std::vector<std::uint32_t> shared_, shared_index_, shared_slot_;
   std::vector<std::uint32_t> shared_offset_, shared_incidence_, shared_fill_;
   std::vector<PairForce> shared_force_;
+  // Of resizePairArrays on threads: which particles each part's pairs name,
+  // the shared particles and the slotted pairs up to each range or part,
+  // the slotted pairs in order.
+  std::vector<std::vector<std::uint8_t>> named_by_part_;
+  std::vector<std::size_t> shared_before_, slots_before_;
+  std::vector<std::uint32_t> slotted_pair_;
   std::vector<std::size_t> block_start_;  // first pair of each block
   // Dynamic particles [0, block_reach_[b]) hold every dynamic particle that
   // blocks 0 … b's pairs name (at least the block's own).

@@ -242,6 +242,40 @@ TEST(Neighbor, WideAndTallCloudsGiveTheBruteForcePairsOnAnyThreadCount) {
   }
 }
 
+// From 16384 particles the build's per-particle passes (the copies, the
+// bounding box, the cells) go on the threads too; a sweep along x is the
+// reference (a brute-force search of 20 000 grains is too slow for the
+// sanitizer build).
+TEST(Neighbor, ALargeCloudGivesTheSweptPairsOnAnyThreadCount) {
+  const Cloud c = makeCloud(11, 20000, 4.0, 800.0, 25.0);
+  const double skin = 0.3;
+  std::vector<std::uint32_t> by_x(c.x.size());
+  for (std::uint32_t p = 0; p < by_x.size(); ++p) by_x[p] = p;
+  std::sort(by_x.begin(), by_x.end(), [&](auto a, auto b) { return c.x[a] < c.x[b]; });
+  const double reach_max = 2.0 * *std::max_element(c.r.begin(), c.r.end()) + skin;
+  std::set<std::pair<std::uint32_t, std::uint32_t>> swept;
+  for (std::size_t a = 0; a < by_x.size(); ++a)
+    for (std::size_t b = a + 1; b < by_x.size() && c.x[by_x[b]] - c.x[by_x[a]] < reach_max; ++b) {
+      const std::uint32_t i = std::min(by_x[a], by_x[b]), j = std::max(by_x[a], by_x[b]);
+      if (c.fixed[i] && c.fixed[j]) continue;
+      const double reach = c.r[i] + c.r[j] + skin;
+      const double dx = c.x[i] - c.x[j], dy = c.y[i] - c.y[j];
+      if (dx * dx + dy * dy < reach * reach) swept.insert({i, j});
+    }
+  NeighborList one;
+  one.configure(c.r, c.fixed, skin);
+  one.build(c.x.data(), c.y.data(), 0.0, 1);
+  ASSERT_GT(one.pairCount(), 20000u);
+  EXPECT_EQ(listed(one), swept);
+  for (const int threads : {2, 3}) {
+    NeighborList more;
+    more.configure(c.r, c.fixed, skin);
+    more.build(c.x.data(), c.y.data(), 0.0, threads);
+    EXPECT_EQ(one.first(), more.first()) << threads << " threads";
+    EXPECT_EQ(one.second(), more.second()) << threads << " threads";
+  }
+}
+
 TEST(Neighbor, RestoreRefusesPairsOutOfOrder) {
   const Cloud c = makeCloud(5, 100, 0.0);
   NeighborList list;
