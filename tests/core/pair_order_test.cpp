@@ -22,7 +22,7 @@ namespace {
 struct Outcome {
   std::vector<double> xy, v, spin, force;
   double wall_work_erg = 0, dissipated_erg = 0, energy_erg = 0, max_overlap_ratio = 0;
-  std::size_t builds = 0;
+  std::size_t builds = 0, pairs = 0;
   std::array<std::vector<double>, 6> gear;
   Simulation::WindowStats windows;
 };
@@ -68,6 +68,7 @@ Outcome shake(double skin_cm, int threads, std::int64_t chunk = 1, InFlight in_f
   out.wall_work_erg = sim.audit().wall_work_erg;
   out.dissipated_erg = sim.audit().dissipated_erg();
   out.builds = sim.neighbors().builds();
+  out.pairs = sim.neighbors().pairCount();
   const Energies e = sim.energies();
   out.energy_erg = e.kinetic_translational_erg + e.kinetic_rotational_erg +
                    e.potential_gravitational_erg + e.potential_elastic_erg;
@@ -149,6 +150,26 @@ TEST(Advance, GivesTheBytesOfSingleSteps) {
   for (const std::int64_t chunk : {37, 1000}) {
     SCOPED_TRACE("chunks of " + std::to_string(chunk) + " steps");
     expectSameBytes(shake(0.8, 1, chunk), one);
+  }
+}
+
+// From 16384 particles the pair-list build's per-particle passes, and from
+// 32768 listed pairs those of the pair arrays (block reaches, owners, shared
+// particles, slots), go on the threads, split by ranges of particles and
+// parts of the list: a box that large, one step at a time on two and three
+// threads, gives the bytes of one thread.
+TEST(PairOrder, ALargeBoxWhosePairPassesGoOnTheThreadsGivesTheBytesOfOneThread) {
+  constexpr const char* kLarge =
+      "[box]\nwidth_cm = 700.0\namplitude_cm = 1.5\nfrequency_hz = 5.0\n[grains]\n"
+      "count = 17000\n[intruder]\nradius_cm = 4.0\n[run]\nmax_overlap_ratio = 0.9\n";
+  constexpr std::int64_t kLargeSteps = 600;
+  const Outcome one = shake(0.8, 1, 200, {}, kLarge, kLargeSteps);
+  ASSERT_GE(one.builds, 2u) << "the list is rebuilt";
+  ASSERT_GT(one.xy.size(), 2u * 16384);
+  ASSERT_GT(one.pairs, 32768u);
+  for (const int threads : {2, 3}) {
+    SCOPED_TRACE(std::to_string(threads) + " threads");
+    expectSameBytes(shake(0.8, threads, 200, {}, kLarge, kLargeSteps), one);
   }
 }
 
