@@ -153,23 +153,29 @@ TEST(Advance, GivesTheBytesOfSingleSteps) {
   }
 }
 
+// `grains` grains and a 4 cm intruder in a box `width_cm` wide shaken at
+// Γ = 1.5 (1.5 cm at 5 Hz).
+std::string wideBox(int width_cm, int grains) {
+  return "[box]\nwidth_cm = " + std::to_string(width_cm) +
+         ".0\namplitude_cm = 1.5\nfrequency_hz = 5.0\n[grains]\ncount = " + std::to_string(grains) +
+         "\n[intruder]\nradius_cm = 4.0\n[run]\nmax_overlap_ratio = 0.9\n";
+}
+
 // From 16384 particles the pair-list build's per-particle passes, and from
 // 32768 listed pairs those of the pair arrays (block reaches, owners, shared
 // particles, slots), go on the threads, split by ranges of particles and
 // parts of the list: a box that large, one step at a time on two and three
 // threads, gives the bytes of one thread.
 TEST(PairOrder, ALargeBoxWhosePairPassesGoOnTheThreadsGivesTheBytesOfOneThread) {
-  constexpr const char* kLarge =
-      "[box]\nwidth_cm = 700.0\namplitude_cm = 1.5\nfrequency_hz = 5.0\n[grains]\n"
-      "count = 17000\n[intruder]\nradius_cm = 4.0\n[run]\nmax_overlap_ratio = 0.9\n";
+  const std::string large = wideBox(700, 17000);
   constexpr std::int64_t kLargeSteps = 600;
-  const Outcome one = shake(0.8, 1, 200, {}, kLarge, kLargeSteps);
+  const Outcome one = shake(0.8, 1, 200, {}, large.c_str(), kLargeSteps);
   ASSERT_GE(one.builds, 2u) << "the list is rebuilt";
   ASSERT_GT(one.xy.size(), 2u * 16384);
   ASSERT_GT(one.pairs, 32768u);
   for (const int threads : {2, 3}) {
     SCOPED_TRACE(std::to_string(threads) + " threads");
-    expectSameBytes(shake(0.8, threads, 200, {}, kLarge, kLargeSteps), one);
+    expectSameBytes(shake(0.8, threads, 200, {}, large.c_str(), kLargeSteps), one);
   }
 }
 
@@ -200,11 +206,9 @@ TEST(StepsInFlight, GiveTheBytesOfOneStepAtATime) {
 // one before it through memory (the small box above has one block: each step
 // waits for the whole step before it).
 TEST(StepsInFlight, FollowingThroughMemoryGivesTheBytesOfOneStepAtATime) {
-  constexpr const char* kWide =
-      "[box]\nwidth_cm = 90.0\namplitude_cm = 1.5\nfrequency_hz = 5.0\n[grains]\ncount = 2200\n"
-      "[intruder]\nradius_cm = 4.0\n[run]\nmax_overlap_ratio = 0.9\n";
+  const std::string wide = wideBox(90, 2200);
   constexpr std::int64_t kWideSteps = 2500;
-  const Outcome one = shake(0.8, 1, 500, {}, kWide, kWideSteps);
+  const Outcome one = shake(0.8, 1, 500, {}, wide.c_str(), kWideSteps);
   ASSERT_GT(one.builds, 10u) << "the list is rebuilt often";
   ASSERT_GT(one.xy.size(), 2u * 4 * 512) << "several blocks";
   // With threads each takes a sweep of its own (the number in flight per
@@ -216,7 +220,7 @@ TEST(StepsInFlight, FollowingThroughMemoryGivesTheBytesOfOneStepAtATime) {
   for (const auto& [in_flight, threads] : cases) {
     SCOPED_TRACE(std::to_string(in_flight.steps) + " in flight, " + std::to_string(threads) +
                  " threads");
-    const Outcome o = shake(0.8, threads, 500, in_flight, kWide, kWideSteps);
+    const Outcome o = shake(0.8, threads, 500, in_flight, wide.c_str(), kWideSteps);
     expectSameBytes(o, one);
     if (in_flight.lookahead) {
       EXPECT_GT(o.windows.steps, kWideSteps / 2);
