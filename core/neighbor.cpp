@@ -172,9 +172,7 @@ void NeighborList::build(const double* x, const double* y, double frame_dy, int 
   if (n == 0) return;
 
   // The copies, the bounding box and (below) each particle's cell go on the
-  // threads: per particle, or min/max, which are exact in any order; a NaN
-  // never enters a bound (std::min(m, NaN) is m), so each part's bounds and
-  // their merge are the one-thread ones.
+  // threads: per particle, or a box per part merged (the one-thread box).
   const int team = n >= kThreadedFrom ? std::max(1, threads) : 1;
   const std::size_t ordinary = ordinary_.size();
   bounds_of_part_.assign(static_cast<std::size_t>(team), Bounds{});
@@ -186,23 +184,14 @@ void NeighborList::build(const double* x, const double* y, double frame_dy, int 
       x_at_build_[p] = x[p];
       y_at_build_[p] = y[p] - frame_dy;
     }
-    Bounds b;
-    for (std::size_t k = ordinary * part / parts; k < ordinary * (part + 1) / parts; ++k) {
-      const std::uint32_t p = ordinary_[k];
-      b.xmin = std::min(b.xmin, x[p]);
-      b.xmax = std::max(b.xmax, x[p]);
-      b.ymin = std::min(b.ymin, y[p]);
-      b.ymax = std::max(b.ymax, y[p]);
-    }
-    bounds_of_part_[part] = b;
+    Bounds box;
+    for (std::size_t k = ordinary * part / parts; k < ordinary * (part + 1) / parts; ++k)
+      box.add(x[ordinary_[k]], y[ordinary_[k]]);
+    bounds_of_part_[part] = box;
   }
-  double xmin = INFINITY, xmax = -INFINITY, ymin = INFINITY, ymax = -INFINITY;
-  for (const Bounds& b : bounds_of_part_) {
-    xmin = std::min(xmin, b.xmin);
-    xmax = std::max(xmax, b.xmax);
-    ymin = std::min(ymin, b.ymin);
-    ymax = std::max(ymax, b.ymax);
-  }
+  Bounds box;
+  for (const Bounds& b : bounds_of_part_) box.add(b);
+  double xmin = box.xmin, xmax = box.xmax, ymin = box.ymin, ymax = box.ymax;
   // The grid's rows (its cells numbered along grid_x, row after row) run
   // along the cloud's shorter side, as the particles do in memory
   // (core/memory_order.h): a wide box's cells then go column by column, and

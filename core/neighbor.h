@@ -98,8 +98,22 @@ class NeighborList {
   // From this many particles the build's per-particle passes go on the
   // threads (below, a team costs more than it saves).
   static constexpr std::size_t kThreadedFrom = 16384;
+  // The ordinary particles' bounding box, cm; a NaN never enters it
+  // (std::min(m, NaN) is m), and min/max are exact in any order.
   struct Bounds {
     double xmin = INFINITY, xmax = -INFINITY, ymin = INFINITY, ymax = -INFINITY;
+    void add(double x, double y) {
+      xmin = std::min(xmin, x);
+      xmax = std::max(xmax, x);
+      ymin = std::min(ymin, y);
+      ymax = std::max(ymax, y);
+    }
+    void add(const Bounds& other) {  // (an empty one adds nothing)
+      xmin = std::min(xmin, other.xmin);
+      xmax = std::max(xmax, other.xmax);
+      ymin = std::min(ymin, other.ymin);
+      ymax = std::max(ymax, other.ymax);
+    }
   };
   std::vector<Bounds> bounds_of_part_;
   std::vector<double> radius_;

@@ -52,15 +52,20 @@ Cloud makeCloud(std::uint64_t seed, std::size_t grains, double big, double width
   return c;
 }
 
+// Whether the list must hold the pair (i, j): not both walls, and closer
+// than R_i + R_j + skin.
+bool mustList(const Cloud& c, std::uint32_t i, std::uint32_t j, double skin) {
+  if (c.fixed[i] && c.fixed[j]) return false;
+  const double reach = c.r[i] + c.r[j] + skin;
+  const double dx = c.x[i] - c.x[j], dy = c.y[i] - c.y[j];
+  return dx * dx + dy * dy < reach * reach;
+}
+
 std::set<std::pair<std::uint32_t, std::uint32_t>> bruteForce(const Cloud& c, double skin) {
   std::set<std::pair<std::uint32_t, std::uint32_t>> pairs;
   for (std::uint32_t i = 0; i < c.x.size(); ++i)
-    for (std::uint32_t j = i + 1; j < c.x.size(); ++j) {
-      if (c.fixed[i] && c.fixed[j]) continue;
-      const double reach = c.r[i] + c.r[j] + skin;
-      const double dx = c.x[i] - c.x[j], dy = c.y[i] - c.y[j];
-      if (dx * dx + dy * dy < reach * reach) pairs.insert({i, j});
-    }
+    for (std::uint32_t j = i + 1; j < c.x.size(); ++j)
+      if (mustList(c, i, j, skin)) pairs.insert({i, j});
   return pairs;
 }
 
@@ -257,10 +262,7 @@ TEST(Neighbor, ALargeCloudGivesTheSweptPairsOnAnyThreadCount) {
   for (std::size_t a = 0; a < by_x.size(); ++a)
     for (std::size_t b = a + 1; b < by_x.size() && c.x[by_x[b]] - c.x[by_x[a]] < reach_max; ++b) {
       const std::uint32_t i = std::min(by_x[a], by_x[b]), j = std::max(by_x[a], by_x[b]);
-      if (c.fixed[i] && c.fixed[j]) continue;
-      const double reach = c.r[i] + c.r[j] + skin;
-      const double dx = c.x[i] - c.x[j], dy = c.y[i] - c.y[j];
-      if (dx * dx + dy * dy < reach * reach) swept.insert({i, j});
+      if (mustList(c, i, j, skin)) swept.insert({i, j});
     }
   NeighborList one;
   one.configure(c.r, c.fixed, skin);
