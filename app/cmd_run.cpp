@@ -50,6 +50,12 @@ struct StopOnSignals {
   void (*previous_term)(int);
 };
 
+// Below this many grains a run on several threads was slower than on one
+// (bench, 2-core Zen 5 VM, 2026-12-14, two threads against one: 950 grains
+// 0.50-0.53x, 1900 0.65-0.75x, 3800 0.85-0.97x, 7600 1.14-1.30x): the run
+// says so, and leaves the choice to the user.
+constexpr std::size_t kThreadsPayFromGrains = 5000;
+
 void execute(const RunArgs& args) {
   RunRequest request;
   try {
@@ -120,6 +126,13 @@ void execute(const RunArgs& args) {
       static_cast<double>(s.shake_steps) * request.config.run.dt_s,
       static_cast<long long>(s.shake_steps), s.max_overlap_ratio, s.frames,
       args.output_path.c_str(), s.wall_seconds, rate, args.threads, args.threads == 1 ? "" : "s");
+  if (args.threads > 1 && s.grains < kThreadsPayFromGrains)
+    std::fprintf(stderr,
+                 "shakebox run: note: %zu grains on %d threads; below about %zu grains the "
+                 "threads' hand-overs cost more than they share out (the paper box ran at about "
+                 "half the speed of one thread on two, README \"Running a simulation\"): "
+                 "--threads 1 is likely faster; the results are the same\n",
+                 s.grains, args.threads, kThreadsPayFromGrains);
   if (s.shake_steps > 0 || s.resumed_at_step >= 0)
     std::fprintf(stderr,
                  "shakebox run: energy audit while shaking: walls did %.6g erg of work, %.6g erg "

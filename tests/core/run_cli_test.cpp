@@ -58,11 +58,17 @@ TEST(RunCommand, SameConfigAndSeedGiveIdenticalBytes) {
 TEST(RunCommand, OneAndTwoThreadsGiveIdenticalBytes) {
   const std::string config = writeFile("small_threads.toml", kSmall);
   const std::string a = outputDir() + "/thr_1.h5", b = outputDir() + "/thr_2.h5";
-  ASSERT_EQ(runCommand(shakebox() + " run " + config + " -o " + a + " -q --threads 1").exit_code,
-            0);
-  ASSERT_EQ(runCommand(shakebox() + " run " + config + " -o " + b + " -q --threads 2").exit_code,
-            0);
+  const auto one = runCommand(shakebox() + " run " + config + " -o " + a + " -q --threads 1");
+  ASSERT_EQ(one.exit_code, 0) << one.output;
+  const auto two = runCommand(shakebox() + " run " + config + " -o " + b + " -q --threads 2");
+  ASSERT_EQ(two.exit_code, 0) << two.output;
   EXPECT_TRUE(sameBytes(a, b));
+  // So small a box runs slower on two threads than on one: the run says so
+  // (and only where threads were asked for).
+  EXPECT_NE(two.output.find("shakebox run: note: 60 grains on 2 threads; below about 5000 grains"),
+            std::string::npos)
+      << two.output;
+  EXPECT_EQ(one.output.find("note:"), std::string::npos) << one.output;
 }
 
 TEST(RunCommand, SeedChangesThePacking) {
