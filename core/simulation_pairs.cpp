@@ -153,23 +153,25 @@ void Simulation::resizePairArrays() {
     }
   }
   // The shared particles' incidence lists (slot·2 + side, ascending): few
-  // pairs, on one thread.
-  const std::size_t slots = slotted_pair_.size();
+  // pairs, on one thread. sharedEnds(slot, each) calls each(s, side) for
+  // every shared end of that slot's pair: s its index among the shared
+  // particles, side 0 for the first particle, 1 for the second.
+  const auto slots = static_cast<std::uint32_t>(slotted_pair_.size());
+  auto sharedEnds = [&](std::uint32_t slot, auto&& each) {
+    const std::uint32_t k = slotted_pair_[slot];
+    if (owner_[first[k]] == kShared) each(shared_index_[first[k]], 0u);
+    if (owner_[second[k]] == kShared) each(shared_index_[second[k]], 1u);
+  };
   shared_offset_.assign(shared_.size() + 1, 0);
-  for (const std::uint32_t k : slotted_pair_) {
-    if (owner_[first[k]] == kShared) ++shared_offset_[shared_index_[first[k]] + 1];
-    if (owner_[second[k]] == kShared) ++shared_offset_[shared_index_[second[k]] + 1];
-  }
+  for (std::uint32_t slot = 0; slot < slots; ++slot)
+    sharedEnds(slot, [&](std::uint32_t s, std::uint32_t) { ++shared_offset_[s + 1]; });
   for (std::size_t s = 0; s < shared_.size(); ++s) shared_offset_[s + 1] += shared_offset_[s];
   shared_incidence_.resize(shared_offset_.back());
   shared_fill_.assign(shared_offset_.begin(), shared_offset_.end() - 1);
-  for (std::uint32_t slot = 0; slot < slots; ++slot) {
-    const std::uint32_t k = slotted_pair_[slot];
-    if (owner_[first[k]] == kShared)
-      shared_incidence_[shared_fill_[shared_index_[first[k]]]++] = 2 * slot;
-    if (owner_[second[k]] == kShared)
-      shared_incidence_[shared_fill_[shared_index_[second[k]]]++] = 2 * slot + 1;
-  }
+  for (std::uint32_t slot = 0; slot < slots; ++slot)
+    sharedEnds(slot, [&](std::uint32_t s, std::uint32_t side) {
+      shared_incidence_[shared_fill_[s]++] = 2 * slot + side;
+    });
   shared_force_.resize(slots);
 }
 

@@ -69,6 +69,14 @@ std::set<std::pair<std::uint32_t, std::uint32_t>> bruteForce(const Cloud& c, dou
   return pairs;
 }
 
+// The cloud's list with that skin, built on `threads`.
+NeighborList builtList(const Cloud& c, double skin, int threads) {
+  NeighborList list;
+  list.configure(c.r, c.fixed, skin);
+  list.build(c.x.data(), c.y.data(), 0.0, threads);
+  return list;
+}
+
 std::set<std::pair<std::uint32_t, std::uint32_t>> listed(const NeighborList& list) {
   std::set<std::pair<std::uint32_t, std::uint32_t>> pairs;
   for (std::size_t k = 0; k < list.pairCount(); ++k) {
@@ -207,11 +215,7 @@ TEST(Neighbor, CommonVerticalShiftNeedsNoRebuild) {
 TEST(Neighbor, PairsAreInCanonicalOrderOnAnyThreadCount) {
   for (const double big : {0.0, 4.0, 12.0}) {
     const Cloud c = makeCloud(3, 600, big);
-    NeighborList one, two;
-    one.configure(c.r, c.fixed, 0.3);
-    two.configure(c.r, c.fixed, 0.3);
-    one.build(c.x.data(), c.y.data(), 0.0, 1);
-    two.build(c.x.data(), c.y.data(), 0.0, 2);
+    const NeighborList one = builtList(c, 0.3, 1), two = builtList(c, 0.3, 2);
     ASSERT_GT(one.pairCount(), 0u);
     EXPECT_EQ(one.first(), two.first());
     EXPECT_EQ(one.second(), two.second());
@@ -232,11 +236,7 @@ TEST(Neighbor, WideAndTallCloudsGiveTheBruteForcePairsOnAnyThreadCount) {
   for (const auto& [width, height] : {std::pair{200.0, 12.0}, std::pair{12.0, 200.0}}) {
     for (const double big : {0.0, 4.0}) {
       const Cloud c = makeCloud(7, 700, big, width, height);
-      NeighborList one, two;
-      one.configure(c.r, c.fixed, 0.3);
-      two.configure(c.r, c.fixed, 0.3);
-      one.build(c.x.data(), c.y.data(), 0.0, 1);
-      two.build(c.x.data(), c.y.data(), 0.0, 2);
+      const NeighborList one = builtList(c, 0.3, 1), two = builtList(c, 0.3, 2);
       SCOPED_TRACE(std::to_string(width) + " x " + std::to_string(height) + " cm, intruder " +
                    std::to_string(big));
       ASSERT_GT(one.pairCount(), 700u);
@@ -264,15 +264,11 @@ TEST(Neighbor, ALargeCloudGivesTheSweptPairsOnAnyThreadCount) {
       const std::uint32_t i = std::min(by_x[a], by_x[b]), j = std::max(by_x[a], by_x[b]);
       if (mustList(c, i, j, skin)) swept.insert({i, j});
     }
-  NeighborList one;
-  one.configure(c.r, c.fixed, skin);
-  one.build(c.x.data(), c.y.data(), 0.0, 1);
+  const NeighborList one = builtList(c, skin, 1);
   ASSERT_GT(one.pairCount(), 20000u);
   EXPECT_EQ(listed(one), swept);
   for (const int threads : {2, 3}) {
-    NeighborList more;
-    more.configure(c.r, c.fixed, skin);
-    more.build(c.x.data(), c.y.data(), 0.0, threads);
+    const NeighborList more = builtList(c, skin, threads);
     EXPECT_EQ(one.first(), more.first()) << threads << " threads";
     EXPECT_EQ(one.second(), more.second()) << threads << " threads";
   }
