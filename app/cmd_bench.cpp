@@ -410,6 +410,7 @@ TimedRun timeRun(const System& system, const SimulationOptions& options, const C
   r.windows.steps = sim.windowStats().steps - windows_before.steps;
   r.windows.windows = sim.windowStats().windows - windows_before.windows;
   r.windows.taken_again = sim.windowStats().taken_again - windows_before.taken_again;
+  r.windows.builds_ahead = sim.windowStats().builds_ahead - windows_before.builds_ahead;
   r.pairs = sim.neighbors().pairCount();
   r.median_gap = sim.neighbors().medianGap(system.dynamic);
   r.steps_in_flight = sim.stepsInFlight();
@@ -459,6 +460,7 @@ void execute(const BenchArgs& args) {
     total.windows.steps += last.windows.steps;
     total.windows.windows += last.windows.windows;
     total.windows.taken_again += last.windows.taken_again;
+    total.windows.builds_ahead += last.windows.builds_ahead;
   }
   const double timed_steps = static_cast<double>(steps) * static_cast<double>(args.runs);
   const double steps_per_s = timed_steps / total.seconds;
@@ -468,7 +470,8 @@ void execute(const BenchArgs& args) {
   const double bytes_per_particle = (total.bytes_after_warm_up - memory_before) / particles;
   const auto windowed = static_cast<long long>(total.windows.steps),
              windows = static_cast<long long>(total.windows.windows),
-             taken_again = static_cast<long long>(total.windows.taken_again);
+             taken_again = static_cast<long long>(total.windows.taken_again),
+             builds_ahead = static_cast<long long>(total.windows.builds_ahead);
   if (args.json) {
     std::printf(
         "{\"particle_steps_per_s\": %.6g, \"steps_per_s\": %.6g, \"particles\": %zu, "
@@ -478,12 +481,12 @@ void execute(const BenchArgs& args) {
         "\"hardware_threads\": %u, \"order\": \"%s\", \"median_partner_gap\": %ld, "
         "\"steps_in_flight\": %d, \"steps_in_flight_per_thread\": %d, \"windows\": %lld, "
         "\"steps_in_windows\": %lld, "
-        "\"windows_taken_again\": %lld, \"cpus_allowed\": %zu}\n",
+        "\"windows_taken_again\": %lld, \"builds_ahead_of_need\": %lld, \"cpus_allowed\": %zu}\n",
         particle_steps_per_s, steps_per_s, system.size(), system.dynamic, copies, args.threads,
         steps, warm_up, args.runs, total.seconds, total.builds, last.pairs, bytes_per_particle,
         std::thread::hardware_concurrency(), args.order.c_str(), last.median_gap,
         last.steps_in_flight, options.steps_in_flight_per_thread, windows, windowed, taken_again,
-        allowedCpus().size());
+        builds_ahead, allowedCpus().size());
   } else {
     std::printf(
         "paper scenario%s: %zu particles (%zu dynamic, %zu wall), %ld steps on %d thread%s "
@@ -507,9 +510,11 @@ void execute(const BenchArgs& args) {
     if (windowed > 0)
       std::printf(
           "  %lld of the %.0f steps in %lld windows of up to %d steps in flight (%d per thread; "
-          "%lld taken again step by step)\n",
+          "%lld taken again step by step; %lld of the pair-list builds ahead of need, at a "
+          "window's "
+          "start)\n",
           windowed, timed_steps, windows, last.steps_in_flight, options.steps_in_flight_per_thread,
-          taken_again);
+          taken_again, builds_ahead);
   }
 }
 

@@ -64,6 +64,11 @@ struct SimulationOptions {
   // displacements, so that windows in which the pair list had to be rebuilt
   // are met (and taken again step by step).
   bool window_lookahead = true;
+  // Where the skin's room would allow only a short window, the pair list
+  // is built ahead of need, at that window's start (core/simulation_pipeline.cpp).
+  // The same bytes either way; false: built only where a step alone would
+  // build it (tests compare the builds).
+  bool early_rebuild = true;
   // Tests only: false takes the way of a system that cannot share the
   // buffers' grains part (no memfd): separate buffers, no steps in flight.
   bool share_buffers = true;
@@ -168,6 +173,7 @@ class Simulation {
   // an earlier window took: see runWindow).
   struct WindowStats {
     std::int64_t windows = 0, steps = 0, taken_again = 0, replayed = 0;
+    std::int64_t builds_ahead = 0;  // pair-list builds ahead of need (early_rebuild)
   };
   const WindowStats& windowStats() const { return window_stats_; }
   // How many steps a window takes at a time here (1: none in flight): the
@@ -254,12 +260,16 @@ class Simulation {
   std::string describe(std::size_t p) const;
 
   // Steps in flight (core/simulation_pipeline.cpp): how many of the next
-  // `remaining` steps a window can take (0: none, step one by one), and the
+  // `remaining` steps a window can take (0: none, step one by one; the pair
+  // list built first where it is due or has room for only a short window), and the
   // window itself, which takes them (or, where one of them would have
   // rebuilt the pair list or failed, takes them again one by one from a
   // copy of the state at its start, up to that step: the same bytes as one
   // by one).
   std::int64_t windowLength(std::int64_t remaining);
+  // How many steps the skin's room left allows a window from displacements
+  // `leaders`, as far as the growth seen lately tells.
+  std::int64_t stepsTheSkinAllows(const NeighborList::Largest& leaders) const;
   // Returns the largest overlap ratio met; `taken` says how many of the
   // steps it took (fewer where it was taken again up to a rebuild).
   double runWindow(std::int64_t steps, bool keep_last, std::int64_t& taken);

@@ -36,14 +36,15 @@
 // after it runs; where one is met, the window is taken again one step after
 // another up to that step, which rebuilds the list or throws exactly where
 // the steps alone would. The window's length is chosen from how fast the
-// displacements grew, so that this is rare. It starts again from a copy of
-// the Gear values that the first window since the last pair-list build took
-// (its first step writes them as it goes), through the steps since then,
-// again one by one: they had neither rebuilt the list nor failed, and do
-// the same again. One copy per build rather than per window: at 10^6 grains
-// the copy cost 2.8-4.6 % of a window's steps (windows without it timed
-// against windows with it, alternating in one run), and the ~2.8 windows
-// between builds now share one.
+// displacements grew, so that this is rare (where that leaves room for only
+// a short window, the list is built at the window's start instead). It
+// starts again from a copy of the Gear values that the first window since
+// the last pair-list build took (its first step writes them as it goes),
+// through the steps since then, again one by one: they had neither rebuilt
+// the list nor failed, and do the same again. One copy per build rather
+// than per window: at 10^6 grains the copy cost 2.8-4.6 % of a window's
+// steps (windows without it timed against windows with it, alternating in
+// one run), and the windows between builds share one.
 #include "core/fpu.h"
 #include "core/simulation.h"
 
@@ -67,6 +68,20 @@ int Simulation::stepsInFlight() const {
   return shared_buffers_ ? static_cast<int>(pred_.size()) : 1;
 }
 
+std::int64_t Simulation::stepsTheSkinAllows(const NeighborList::Largest& leaders) const {
+  if (!options_.window_lookahead) return kWindowMax;
+  // The sum of the two largest displacements grows by at most 1.25 times
+  // the fastest growth per step seen lately, or the window is taken again
+  // (at 10^6 grains: none in 20 rebuilds with 1.25; 1.0 took one window in
+  // five again, which cost a third of the speed; 2.0 made windows shorter,
+  // −5 %).
+  if (displacement_growth_cm_ < 0.0) return 8;
+  if (displacement_growth_cm_ == 0.0) return kWindowMax;
+  const double room_cm = neighbors_.skin_cm() - displacementSum_cm(leaders);
+  return static_cast<std::int64_t>(
+      std::floor(std::clamp(room_cm / (1.25 * displacement_growth_cm_), 0.0, 1e9)));
+}
+
 std::int64_t Simulation::windowLength(std::int64_t remaining) {
   // Shared buffers are made only where steps in flight apply (size, count
   // per thread) and the system can share them.
@@ -86,20 +101,34 @@ std::int64_t Simulation::windowLength(std::int64_t remaining) {
   dynamic_leaders_fresh_ = true;
   NeighborList::Largest leaders = dynamic_leaders_;
   leaders.add(neighbors_.largestDisplacements(px_.data(), at.y, at.offset_cm, dynamic_, n_));
-  if (!finite(leaders) || neighbors_.needsRebuild(leaders)) return 0;
-  if (options_.window_lookahead) {
-    // The sum of the two largest displacements grows by at most 1.25 times
-    // the fastest growth per step seen lately, or the window is taken again
-    // (at 10^6 grains: none in 20 rebuilds with 1.25; 1.0 took one window in
-    // five again, which cost a third of the speed; 2.0 made windows shorter,
-    // −5 %).
-    const double room_cm = neighbors_.skin_cm() - displacementSum_cm(leaders);
-    if (displacement_growth_cm_ < 0.0)
-      length = std::min<std::int64_t>(length, 8);
-    else if (displacement_growth_cm_ > 0.0)
-      length = std::min(length, static_cast<std::int64_t>(std::floor(
-                                    std::min(1e9, room_cm / (1.25 * displacement_growth_cm_)))));
+  if (!finite(leaders)) return 0;
+  const bool must_build = neighbors_.needsRebuild(leaders);
+  std::int64_t room = must_build ? 0 : stepsTheSkinAllows(leaders);
+  // Where the skin has room for less than one thread's sweep of steps, the
+  // list is built here, for a full window after it, rather than by the
+  // steps alone that would follow the short window (each of them slower
+  // than a step in a window: at 10^6 grains on two threads a step alone
+  // took 1.5 times as long, and the build itself went into a step alone).
+  // The trajectory does not depend on when the list is built (its order is
+  // canonical: pair_order_test). Only once half the skin is used, so that a
+  // passing overestimate of the growth cannot make every window build.
+  const bool build_here =
+      options_.early_rebuild &&
+      (must_build || (room < std::min<std::int64_t>(length, options_.steps_in_flight_per_thread) &&
+                      displacementSum_cm(leaders) > 0.5 * neighbors_.skin_cm()));
+  if (must_build && !build_here) return 0;  // the step alone builds it
+  if (build_here) {
+    // A state gone bad is reported by the step alone (computeForces).
+    if (!predictedStateOk(buffer)) return 0;
+    neighbors_.build(px_.data(), at.y, at.offset_cm, options_.threads);
+    resizePairArrays();
+    if (!must_build) ++window_stats_.builds_ahead;
+    dynamic_leaders_ = neighbors_.largestDisplacements(px_.data(), at.y, at.offset_cm, 0, dynamic_);
+    leaders = dynamic_leaders_;
+    leaders.add(neighbors_.largestDisplacements(px_.data(), at.y, at.offset_cm, dynamic_, n_));
+    room = stepsTheSkinAllows(leaders);
   }
+  length = std::min(length, room);
   window_leaders_.assign(static_cast<std::size_t>(length) + 1, NeighborList::Largest{});
   window_leaders_[0] = leaders;
   return length >= 2 ? length : 0;

@@ -31,6 +31,7 @@ struct Outcome {
 struct InFlight {
   int steps = 1;  // 1: one at a time
   bool lookahead = true;
+  bool early_rebuild = true;  // the pair list built ahead of need at a window's start
 };
 
 // 0.3 s: the grains fall from their lattice, land and collide; long enough
@@ -50,6 +51,7 @@ Outcome shake(double skin_cm, int threads, std::int64_t chunk = 1, InFlight in_f
   o.steps_in_flight_per_thread = in_flight.steps;
   o.steps_in_flight_from_grains = 1;  // this small box too
   o.window_lookahead = in_flight.lookahead;
+  o.early_rebuild = in_flight.early_rebuild;
   Simulation sim(buildSystem(c), o);
   Outcome out;
   for (std::int64_t k = 0; k < steps; k += chunk) {
@@ -91,7 +93,11 @@ void expectSameBytes(const Outcome& o, const Outcome& one) {
   EXPECT_EQ(std::memcmp(&o.wall_work_erg, &one.wall_work_erg, sizeof(double)), 0);
   EXPECT_EQ(std::memcmp(&o.dissipated_erg, &one.dissipated_erg, sizeof(double)), 0);
   EXPECT_EQ(o.max_overlap_ratio, one.max_overlap_ratio);
-  EXPECT_EQ(o.builds, one.builds) << "the pair list is rebuilt where one step at a time does";
+  // Built ahead of need, the list is built at other steps (the bytes are
+  // the claim); otherwise at the very steps.
+  if (o.windows.builds_ahead == 0) {
+    EXPECT_EQ(o.builds, one.builds) << "the pair list is rebuilt where one step at a time does";
+  }
 }
 
 TEST(PairOrder, TrajectoryDoesNotDependOnSkinOrThreads) {
@@ -228,6 +234,26 @@ TEST(StepsInFlight, FollowingThroughMemoryGivesTheBytesOfOneStepAtATime) {
       EXPECT_GT(o.windows.taken_again, 5);  // and windows after each, past the rebuild
       EXPECT_GT(o.windows.steps, 0);
     }
+  }
+}
+
+// Where the skin has room left for only a short window, the pair list is
+// built at that window's start instead, and the steps that would have gone
+// one at a time up to the build go in windows: the bytes of one step at a
+// time, and more of the steps in windows than with builds only where needed.
+TEST(StepsInFlight, APairListBuiltAheadOfNeedGivesTheBytesOfOneStepAtATime) {
+  const std::string wide = wideBox(90, 2200);
+  constexpr std::int64_t kWideSteps = 2500;
+  const Outcome one = shake(0.8, 1, 500, {}, wide.c_str(), kWideSteps);
+  for (const int threads : {1, 2}) {
+    SCOPED_TRACE(std::to_string(threads) + " threads");
+    const Outcome ahead = shake(0.8, threads, 500, {8, true, true}, wide.c_str(), kWideSteps);
+    const Outcome needed = shake(0.8, threads, 500, {8, true, false}, wide.c_str(), kWideSteps);
+    expectSameBytes(ahead, one);
+    expectSameBytes(needed, one);
+    EXPECT_GT(ahead.windows.builds_ahead, 5);
+    EXPECT_EQ(needed.windows.builds_ahead, 0);
+    EXPECT_GT(ahead.windows.steps, needed.windows.steps);
   }
 }
 
