@@ -96,11 +96,16 @@ std::int64_t Simulation::windowLength(std::int64_t remaining) {
   const int buffer = cur_;
   loadWalls(buffer, static_cast<double>(step_ + 1) * options_.dt_s);
   const Predicted& at = pred_[buffer];
-  if (!dynamic_leaders_fresh_)
-    dynamic_leaders_ = neighbors_.largestDisplacements(px_.data(), at.y, at.offset_cm, 0, dynamic_);
-  dynamic_leaders_fresh_ = true;
-  NeighborList::Largest leaders = dynamic_leaders_;
-  leaders.add(neighbors_.largestDisplacements(px_.data(), at.y, at.offset_cm, dynamic_, n_));
+  auto displacements = [&] {
+    if (!dynamic_leaders_fresh_)
+      dynamic_leaders_ =
+          neighbors_.largestDisplacements(px_.data(), at.y, at.offset_cm, 0, dynamic_);
+    dynamic_leaders_fresh_ = true;
+    NeighborList::Largest all = dynamic_leaders_;
+    all.add(neighbors_.largestDisplacements(px_.data(), at.y, at.offset_cm, dynamic_, n_));
+    return all;
+  };
+  NeighborList::Largest leaders = displacements();
   if (!finite(leaders)) return 0;
   const bool must_build = neighbors_.needsRebuild(leaders);
   std::int64_t room = must_build ? 0 : stepsTheSkinAllows(leaders);
@@ -123,9 +128,8 @@ std::int64_t Simulation::windowLength(std::int64_t remaining) {
     neighbors_.build(px_.data(), at.y, at.offset_cm, options_.threads);
     resizePairArrays();
     if (!must_build) ++window_stats_.builds_ahead;
-    dynamic_leaders_ = neighbors_.largestDisplacements(px_.data(), at.y, at.offset_cm, 0, dynamic_);
-    leaders = dynamic_leaders_;
-    leaders.add(neighbors_.largestDisplacements(px_.data(), at.y, at.offset_cm, dynamic_, n_));
+    dynamic_leaders_fresh_ = false;
+    leaders = displacements();
     room = stepsTheSkinAllows(leaders);
   }
   length = std::min(length, room);
