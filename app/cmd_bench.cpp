@@ -510,9 +510,8 @@ void execute(const BenchArgs& args) {
     if (windowed > 0)
       std::printf(
           "  %lld of the %.0f steps in %lld windows of up to %d steps in flight (%d per thread; "
-          "%lld taken again step by step; %lld of the pair-list builds ahead of need, at a "
-          "window's "
-          "start)\n",
+          "%lld taken again step by step;\n"
+          "  %lld of the pair-list builds ahead of need, at a window's start)\n",
           windowed, timed_steps, windows, last.steps_in_flight, options.steps_in_flight_per_thread,
           taken_again, builds_ahead);
   }
