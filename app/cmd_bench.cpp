@@ -407,10 +407,7 @@ TimedRun timeRun(const System& system, const SimulationOptions& options, const C
   sim.advance(steps);
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   r.builds = sim.neighbors().builds() - builds_before;
-  r.windows.steps = sim.windowStats().steps - windows_before.steps;
-  r.windows.windows = sim.windowStats().windows - windows_before.windows;
-  r.windows.taken_again = sim.windowStats().taken_again - windows_before.taken_again;
-  r.windows.builds_ahead = sim.windowStats().builds_ahead - windows_before.builds_ahead;
+  r.windows = sim.windowStats().since(windows_before);
   r.pairs = sim.neighbors().pairCount();
   r.median_gap = sim.neighbors().medianGap(system.dynamic);
   r.steps_in_flight = sim.stepsInFlight();
@@ -457,10 +454,7 @@ void execute(const BenchArgs& args) {
     if (run == 0) total.bytes_after_warm_up = last.bytes_after_warm_up;
     total.seconds += last.seconds;
     total.builds += last.builds;
-    total.windows.steps += last.windows.steps;
-    total.windows.windows += last.windows.windows;
-    total.windows.taken_again += last.windows.taken_again;
-    total.windows.builds_ahead += last.windows.builds_ahead;
+    total.windows += last.windows;
   }
   const double timed_steps = static_cast<double>(steps) * static_cast<double>(args.runs);
   const double steps_per_s = timed_steps / total.seconds;

@@ -312,8 +312,7 @@ void Simulation::computeForces(int buffer) {
     // copes with it (the grid is clamped), and the step reports it once its
     // corrected state is there to describe.
     if (!predictedStateOk(buffer)) check_after_step_ = true;
-    neighbors_.build(px_.data(), at.y, at.offset_cm, threads);
-    resizePairArrays();
+    buildPairList(buffer);
   }
   const std::size_t blocks = block_start_.size() - 1;
   WorstOverlap worst;

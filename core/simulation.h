@@ -174,6 +174,19 @@ class Simulation {
   struct WindowStats {
     std::int64_t windows = 0, steps = 0, taken_again = 0, replayed = 0;
     std::int64_t builds_ahead = 0;  // pair-list builds ahead of need (early_rebuild)
+    // What happened since `before` (an earlier windowStats()), and sums.
+    WindowStats since(const WindowStats& before) const {
+      return {windows - before.windows, steps - before.steps, taken_again - before.taken_again,
+              replayed - before.replayed, builds_ahead - before.builds_ahead};
+    }
+    WindowStats& operator+=(const WindowStats& o) {
+      windows += o.windows;
+      steps += o.steps;
+      taken_again += o.taken_again;
+      replayed += o.replayed;
+      builds_ahead += o.builds_ahead;
+      return *this;
+    }
   };
   const WindowStats& windowStats() const { return window_stats_; }
   // How many steps a window takes at a time here (1: none in flight): the
@@ -253,6 +266,8 @@ class Simulation {
   // (into pred_[next(buffer)]) for dynamic particles [begin, end).
   void correctAndPredict(int buffer, std::size_t begin, std::size_t end, bool keep_corrected);
   void resizePairArrays();
+  // The pair list built at pred_[buffer], and the pair arrays that follow it.
+  void buildPairList(int buffer);
   void accumulateAudit();
   // Kinetic and gravitational energy of the dynamic particles, added to e.
   void addBodyEnergies(Energies& e) const;

@@ -21,6 +21,12 @@ namespace {
 constexpr std::size_t kThreadedPairsFrom = 1 << 15;
 }  // namespace
 
+void Simulation::buildPairList(int buffer) {
+  const Predicted& at = pred_[buffer];
+  neighbors_.build(px_.data(), at.y, at.offset_cm, options_.threads);
+  resizePairArrays();
+}
+
 void Simulation::resizePairArrays() {
   const std::size_t pairs = neighbors_.pairCount();
   const std::uint32_t* first = neighbors_.first().data();

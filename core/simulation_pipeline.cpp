@@ -125,8 +125,7 @@ std::int64_t Simulation::windowLength(std::int64_t remaining) {
   if (build_here) {
     // A state gone bad is reported by the step alone (computeForces).
     if (!predictedStateOk(buffer)) return 0;
-    neighbors_.build(px_.data(), at.y, at.offset_cm, options_.threads);
-    resizePairArrays();
+    buildPairList(buffer);
     if (!must_build) ++window_stats_.builds_ahead;
     dynamic_leaders_fresh_ = false;
     leaders = displacements();
