@@ -39,10 +39,10 @@ void correct(double* __restrict r0, double* __restrict r1, double* __restrict r2
 // The corrector of one step from the forces, then the predictor of the next,
 // in one pass over memory, with the arithmetic of correct() and predict().
 // `next_rate` receives the next step's predicted rate.
-template <bool kValue, bool kDrag, bool kCorrected>
+template <bool kValue, bool kDrag, bool kCorrected, bool kZero>
 [[gnu::always_inline]] inline void correctThenPredict(
     double* __restrict r0, double* __restrict r1, double* __restrict r2, double* __restrict r3,
-    double* __restrict r4, double* __restrict r5, const double* __restrict force,
+    double* __restrict r4, double* __restrict r5, double* __restrict force,
     const double* __restrict inv_mass, double g, double drag, double half_dt2, const double* c,
     double inv_dt, double* __restrict next_rate, double* __restrict corrected_value,
     double* __restrict corrected_rate, double* __restrict predicted_value, std::size_t n) {
@@ -53,6 +53,7 @@ template <bool kValue, bool kDrag, bool kCorrected>
     // never −0, so neither is the acceleration). The rate is the one the
     // force evaluation read: r_1·(1/Δt), as the last pass wrote it.
     double a = force[i] * inv_mass[i] - g;
+    if constexpr (kZero) force[i] = 0.0;
     if constexpr (kDrag) a -= drag * (r1[i] * inv_dt);
     const double delta = half_dt2 * a - r2[i];
     const double x0 = r0[i] + c0 * delta, x1 = r1[i] + c1 * delta, x2 = r2[i] + c2 * delta,
@@ -77,7 +78,7 @@ template <bool kValue, bool kDrag, bool kCorrected>
 // One range of gearCorrectThenPredict, its outputs chosen (null: not written).
 struct PassArgs {
   double* r[6];
-  const double* force;
+  double* force;  // written only where zero_force
   const double* inv_mass;
   double g, drag, half_dt2;
   const double* c;
@@ -86,36 +87,38 @@ struct PassArgs {
   double* corrected_value;
   double* corrected_rate;
   double* predicted_value;
+  bool zero_force;
   std::size_t n;
 };
 
 // Unpacked into restrict-qualified parameters: GCC honours restrict there,
 // not on local pointers (taking PassArgs directly lost the vectorisation:
 // 13 instead of 4 us per BM_GearPass on the paper box).
-template <bool kValue, bool kDrag, bool kCorrected>
+template <bool kValue, bool kDrag, bool kCorrected, bool kZero>
 [[gnu::always_inline]] inline void run(const PassArgs& a) {
-  correctThenPredict<kValue, kDrag, kCorrected>(
+  correctThenPredict<kValue, kDrag, kCorrected, kZero>(
       a.r[0], a.r[1], a.r[2], a.r[3], a.r[4], a.r[5], a.force, a.inv_mass, a.g, a.drag, a.half_dt2,
       a.c, a.inv_dt, a.next_rate, a.corrected_value, a.corrected_rate, a.predicted_value, a.n);
 }
 
-// The loop for this combination of outputs and drag. Written out rather than
-// built from lambdas: it is inlined into each ISA's entry below, and a lambda
-// would be compiled for the baseline ISA only.
+// The loop for this combination of outputs, drag and zeroing: each run-time
+// flag in turn becomes a template argument. Templates rather than lambdas:
+// they are inlined into each ISA's entry below, and a lambda would be
+// compiled for the baseline ISA only.
+template <bool... kChosen>
+[[gnu::always_inline]] inline void runChosen(const PassArgs& a) {
+  run<kChosen...>(a);
+}
+template <bool... kChosen, typename... Flags>
+[[gnu::always_inline]] inline void runChosen(const PassArgs& a, bool flag, Flags... rest) {
+  if (flag)
+    runChosen<kChosen..., true>(a, rest...);
+  else
+    runChosen<kChosen..., false>(a, rest...);
+}
 [[gnu::always_inline]] inline void dispatch(const PassArgs& a) {
-  const bool value = a.predicted_value != nullptr, drag = a.drag != 0.0,
-             corrected = a.corrected_value != nullptr;
-  if (value) {
-    if (drag)
-      corrected ? run<true, true, true>(a) : run<true, true, false>(a);
-    else
-      corrected ? run<true, false, true>(a) : run<true, false, false>(a);
-  } else {
-    if (drag)
-      corrected ? run<false, true, true>(a) : run<false, true, false>(a);
-    else
-      corrected ? run<false, false, true>(a) : run<false, false, false>(a);
-  }
+  runChosen<>(a, a.predicted_value != nullptr, a.drag != 0.0, a.corrected_value != nullptr,
+              a.zero_force);
 }
 
 // The same loops compiled for 4 doubles per instruction. Every operation is
@@ -157,9 +160,11 @@ void gearCorrectThenPredict(GearState& s, const GearForcing& in, double dt_s,
                             std::size_t end, GearIsa isa) {
   if (end <= begin) return;
   const bool corrected = in.corrected_value != nullptr, value = in.predicted_value != nullptr;
+  // Written only where the caller asked for zeroing (and gave writable forces).
+  double* force = const_cast<double*>(in.force);
   const PassArgs a{{s.r[0].data() + begin, s.r[1].data() + begin, s.r[2].data() + begin,
                     s.r[3].data() + begin, s.r[4].data() + begin, s.r[5].data() + begin},
-                   in.force + begin,
+                   force + begin,
                    in.inv_mass + begin,
                    in.g,
                    in.drag,
@@ -170,6 +175,7 @@ void gearCorrectThenPredict(GearState& s, const GearForcing& in, double dt_s,
                    corrected ? in.corrected_value + begin : nullptr,
                    corrected ? in.corrected_rate + begin : nullptr,
                    value ? in.predicted_value + begin : nullptr,
+                   in.zero_force,
                    end - begin};
   switch (isa) {
     case GearIsa::kAvx2:

@@ -49,6 +49,10 @@ struct GearForcing {
   double* corrected_value;
   double* corrected_rate;
   double* predicted_value;
+  // Each force is set to +0.0 once read (force must point to writable
+  // memory): the next step's sums then start from zeros without a pass of
+  // their own over the forces.
+  bool zero_force = false;
 };
 // The instruction sets the pass is compiled for, chosen at run time: on the
 // paper box its ~400 bytes per particle come from L2, and AVX2 moves them

@@ -250,6 +250,7 @@ void Simulation::restore(const SimulationState& s) {
   cw_ = s.corrected[5];
   std::copy(s.force_x.begin(), s.force_x.end(), force_[previous(cur_)].x);
   std::copy(s.force_y.begin(), s.force_y.end(), force_[previous(cur_)].y);
+  grain_sums_zero_ = false;
   loadDynamic(cur_, 0, dynamic_);
   audit_ = s.audit;
   last_power_ = s.last_power;
@@ -321,7 +322,7 @@ void Simulation::computeForces(int buffer) {
     // order, which is exactly the order of the gather below; the bytes are
     // the same as with any number of threads.
     zeroForces(buffer, dynamic_, n_);
-    std::size_t zeroed = 0;
+    std::size_t zeroed = grain_sums_zero_ ? dynamic_ : 0;
     for (std::size_t b = 0; b < blocks; ++b) blockForces(buffer, b, 0, worst, zeroed);
   } else {
     const std::uint32_t* first = neighbors_.first().data();
@@ -363,7 +364,7 @@ void Simulation::computeForces(int buffer) {
       const auto slot = static_cast<std::size_t>(omp_get_thread_num());
       WorstOverlap& worst_here = worst_of_slot_[slot];
 #pragma omp for schedule(static) nowait
-      for (std::size_t p = 0; p < n_; ++p) {
+      for (std::size_t p = grain_sums_zero_ ? dynamic_ : 0; p < n_; ++p) {
         f.x[p] = 0.0;
         f.y[p] = 0.0;
         f.torque[p] = 0.0;
@@ -525,13 +526,16 @@ void Simulation::correctAndPredict(int buffer, std::size_t begin, std::size_t en
   const Forces& f = force_[buffer];
   Predicted& ahead = pred_[next(buffer)];
   auto kept = [&](std::vector<double>& v) { return keep_corrected ? v.data() : nullptr; };
-  gearCorrectThenPredict(gx_,
-                         {f.x, inv_mass, 0.0, drag, pvx_.data(), kept(cx_), kept(cvx_), px_.data()},
-                         dt, k, begin, end);
-  gearCorrectThenPredict(gy_, {f.y, inv_mass, g, drag, ahead.vy, kept(cy_), kept(cvy_), ahead.y},
+  const bool zero = shared_buffers_ && !keep_corrected;
+  gearCorrectThenPredict(
+      gx_, {f.x, inv_mass, 0.0, drag, pvx_.data(), kept(cx_), kept(cvx_), px_.data(), zero}, dt, k,
+      begin, end);
+  gearCorrectThenPredict(gy_,
+                         {f.y, inv_mass, g, drag, ahead.vy, kept(cy_), kept(cvy_), ahead.y, zero},
                          dt, k, begin, end);
   gearCorrectThenPredict(
-      ga_, {f.torque, inv_inertia_.data(), 0.0, drag, pw_.data(), kept(ca_), kept(cw_), nullptr},
+      ga_,
+      {f.torque, inv_inertia_.data(), 0.0, drag, pw_.data(), kept(ca_), kept(cw_), nullptr, zero},
       dt, k, begin, end);
 }
 
@@ -620,6 +624,7 @@ void Simulation::stepKeeping(bool keep_corrected) {
   } else {
     correctAndPredict(buffer, 0, dynamic, keep);
   }
+  grain_sums_zero_ = shared_buffers_ && !keep;
   accumulateAudit();
   ++step_;
   cur_ = next(cur_);

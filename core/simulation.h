@@ -263,7 +263,10 @@ class Simulation {
   void blockForces(int buffer, std::size_t b, std::size_t slot, WorstOverlap& worst,
                    std::size_t& zeroed);
   // Corrector of the step that read pred_[buffer] and predictor of the next
-  // (into pred_[next(buffer)]) for dynamic particles [begin, end).
+  // (into pred_[next(buffer)]) for dynamic particles [begin, end). A step
+  // that does not keep its corrected state does not keep its forces either:
+  // with shared buffers the pass zeroes the grains' sums as it reads them,
+  // for the next step (see grain_sums_zero_).
   void correctAndPredict(int buffer, std::size_t begin, std::size_t end, bool keep_corrected);
   void resizePairArrays();
   // The pair list built at pred_[buffer], and the pair arrays that follow it.
@@ -409,6 +412,14 @@ class Simulation {
   std::array<double, 4> power_{}, last_power_{};  // wall, normal, shear, drag (erg/s)
   bool have_last_power_ = false;
   bool check_after_step_ = false;
+  // Whether the grains' force sums (one array for all buffers where they are
+  // shared) are all +0.0, the last Gear pass having zeroed them as it read
+  // them: the next force evaluation then zeroes only the walls' (at 10^6
+  // grains the separate zeroing was 3-4 % of a step's samples, perf). False
+  // wherever the sums are a step's forces, kept for what reports them: so
+  // always outside advance(), whose last step keeps its state (restore()
+  // clears it all the same).
+  bool grain_sums_zero_ = false;
 };
 
 }  // namespace shakebox

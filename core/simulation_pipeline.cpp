@@ -188,7 +188,9 @@ double Simulation::runWindow(std::int64_t steps, bool keep_last_of_call, std::in
     Flight& f = flights_[static_cast<std::size_t>(k) % in_flight];
     f.buffer = static_cast<int>((first_buffer + k) % buffers);
     f.block.store(0, std::memory_order_relaxed);
-    f.zeroed = 0;
+    // The Gear pass of the step before zeroed the grains' sums unless it
+    // kept its state (mayTake orders it before this step's blocks).
+    f.zeroed = (k == 0 ? grain_sums_zero_ : !kept(k - 1)) ? dynamic_ : 0;
     const std::int64_t step = first_step + k;
     if (k > 0) {
       loadWalls(f.buffer, static_cast<double>(step + 1) * dt);
@@ -360,6 +362,7 @@ double Simulation::runWindow(std::int64_t steps, bool keep_last_of_call, std::in
     last_power_ = at_start.last_power;
     have_last_power_ = at_start.have_last_power;
     loadDynamic(cur_, 0, dynamic_);
+    grain_sums_zero_ = false;  // they hold this window's sums
     // The earlier windows' steps since the copy, again (the periodic check
     // as before: it reads the corrected state).
     window_stats_.replayed += first_step - step_;
@@ -380,6 +383,7 @@ double Simulation::runWindow(std::int64_t steps, bool keep_last_of_call, std::in
 
   step_ = first_step + steps;
   cur_ = static_cast<int>((first_buffer + steps) % buffers);
+  grain_sums_zero_ = !kept(steps - 1);
   const WorstOverlap& last = window_worst_.back();
   max_overlap_ratio_ = last.ratio;
   worst_pair_ = last.pair;

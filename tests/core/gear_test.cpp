@@ -87,8 +87,10 @@ TEST(Gear, SetsAgreeWithinFactorTwoOnDampedOscillator) {
 }
 
 // The engine's pass on random values (subnormals and signed zeros among
-// them) with every choice of outputs and drag, once per instruction set: the
-// bytes must not depend on which one the CPU has.
+// them) with every choice of outputs, drag and zeroing, once per instruction
+// set: the bytes must not depend on which one the CPU has, nor on whether
+// the forces are zeroed as they are read (which must leave +0.0 in each
+// force of the range and touch nothing outside it).
 TEST(Gear, EveryInstructionSetGivesTheSameBytes) {
   const std::size_t n = 1003;  // not a multiple of any vector width
   std::mt19937_64 rng(7);
@@ -108,28 +110,41 @@ TEST(Gear, EveryInstructionSetGivesTheSameBytes) {
   std::printf("instruction sets on this CPU:");
   for (GearIsa isa : isas) std::printf(" %s", gearIsaName(isa));
   std::printf("\n");
-  for (int combination = 0; combination < 8; ++combination) {
-    const bool value = combination & 1, corrected = combination & 2;
+  // By combination of outputs and drag, from the first pass that had it.
+  std::vector<std::vector<double>> reference[8];
+  for (int combination = 0; combination < 16; ++combination) {
+    const bool value = combination & 1, corrected = combination & 2, zero = combination & 8;
     const double drag = combination & 4 ? 0.3 : 0.0;
-    std::vector<std::vector<double>> reference;
     for (GearIsa isa : isas) {
       GearState s = start;
-      std::vector<double> r(n, 0.0), cv(n, 0.0), cr(n, 0.0), pv(n, 0.0);
-      gearCorrectThenPredict(
-          s,
-          {force.data(), inv_mass.data(), 981.0, drag, r.data(), corrected ? cv.data() : nullptr,
-           corrected ? cr.data() : nullptr, value ? pv.data() : nullptr},
-          5e-5, GearCoefficients::velocityDependent(), 1, n, isa);
+      std::vector<double> r(n, 0.0), cv(n, 0.0), cr(n, 0.0), pv(n, 0.0), f = force;
+      GearForcing forcing{f.data(),
+                          inv_mass.data(),
+                          981.0,
+                          drag,
+                          r.data(),
+                          corrected ? cv.data() : nullptr,
+                          corrected ? cr.data() : nullptr,
+                          value ? pv.data() : nullptr};
+      forcing.zero_force = zero;
+      gearCorrectThenPredict(s, forcing, 5e-5, GearCoefficients::velocityDependent(), 1, n, isa);
+      EXPECT_EQ(std::memcmp(&f[0], &force[0], sizeof(double)), 0) << "outside the range";
+      for (std::size_t i = 1; i < n; ++i) {
+        const double expected = zero ? 0.0 : force[i];
+        ASSERT_EQ(std::memcmp(&f[i], &expected, sizeof(double)), 0)
+            << gearIsaName(isa) << ", combination " << combination << ", force " << i;
+      }
       std::vector<std::vector<double>> out(s.r.begin(), s.r.end());
       for (const auto* v : {&r, &cv, &cr, &pv}) out.push_back(*v);
-      if (reference.empty()) {
-        reference = out;
+      std::vector<std::vector<double>>& ref = reference[combination & 7];
+      if (ref.empty()) {
+        ref = out;
         continue;
       }
       for (std::size_t a = 0; a < out.size(); ++a)
-        EXPECT_EQ(std::memcmp(out[a].data(), reference[a].data(), n * sizeof(double)), 0)
-            << gearIsaName(isa) << " differs from baseline in output " << a << ", combination "
-            << combination;
+        EXPECT_EQ(std::memcmp(out[a].data(), ref[a].data(), n * sizeof(double)), 0)
+            << gearIsaName(isa) << " differs from baseline (no zeroing) in output " << a
+            << ", combination " << combination;
     }
   }
 }
