@@ -3,6 +3,7 @@ add_executable(shakebox
   progress.cpp
   cmd_run.cpp
   cmd_bench.cpp
+  host_probe.cpp
   cmd_analyze.cpp
   cmd_inspect.cpp
   cmd_render.cpp

@@ -34,6 +34,7 @@
 
 #include "analysis/stats.h"
 #include "app/commands.h"
+#include "app/host_probe.h"
 #include "core/config.h"
 #include "core/packing.h"
 #include "core/run.h"
@@ -123,17 +124,6 @@ std::string shellQuoted(const std::string& text) {
   return q + "'";
 }
 
-// The CPUs this process may run on, ascending.
-std::vector<int> allowedCpus() {
-  cpu_set_t set;
-  CPU_ZERO(&set);
-  std::vector<int> cpus;
-  if (sched_getaffinity(0, sizeof set, &set) == 0)
-    for (int c = 0; c < CPU_SETSIZE; ++c)
-      if (CPU_ISSET(c, &set)) cpus.push_back(c);
-  return cpus;
-}
-
 // Runs this process on `cpu` only, or says why it cannot.
 void pinTo(int cpu) {
   const std::vector<int> allowed = allowedCpus();
@@ -200,30 +190,6 @@ std::string cpuModel() {
   for (std::string line; std::getline(info, line);)
     if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
   return "unknown CPU";
-}
-
-// One core's memory bandwidth now, GB/s: the best of three passes of the
-// triad c = a + 1.5 b over arrays far larger than any cache, counting the
-// three streams (not the write-allocate read of c). On a shared machine it
-// varies from minute to minute; the large sizes followed it on the Xeon VM
-// (10^6 grains 1.41-1.66e7 while it read 5.9-11.5 GB/s), not on the Zen 5
-// one (3.46-3.66e7 while it read 20-34 GB/s, 2026-12-14).
-double triadGBps() {
-  // 64 MiB per array: the same rate as 256 MiB on the Zen 5 VM (27.3–27.6
-  // against 27.4–32.1 GB/s) in a quarter of the time (0.7 against 2.6–3.2 s,
-  // most of it the first touch); 32 MiB already read faster (the L3).
-  const std::size_t n = std::size_t{1} << 23;
-  std::vector<double> a(n, 1.0), b(n, 2.0), c(n, 0.0);
-  double best = 0.0;
-  for (int pass = 0; pass < 3; ++pass) {
-    const auto start = std::chrono::steady_clock::now();
-    for (std::size_t i = 0; i < n; ++i) c[i] = a[i] + 1.5 * b[i];
-    const double s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    best = std::max(best, 3.0 * 8.0 * static_cast<double>(n) / s / 1e9);
-    a[pass] = c[n - 1 - static_cast<std::size_t>(pass)];  // keeps the loop
-  }
-  return best;
 }
 
 // A table cell: the median, and with several rounds the smallest and largest.
@@ -345,6 +311,20 @@ void scaling(const BenchArgs& args) {
       "\none core's memory bandwidth (triad, best of 3): %.1f GB/s before, %.1f GB/s after; on a "
       "shared host it varies, and the largest sizes may follow it\n",
       bandwidth_before, triadGBps());
+  if (const std::vector<int> cpus = allowedCpus(); two && cpus.size() >= 2) {
+    // The steps in flight hand each grain's data from one core to the other
+    // once per sweep: where the state is beyond the caches, the hand-over's
+    // cost bounds what threads gain.
+    const double ns = coreRoundTripNs(cpus[0], cpus[1]);
+    if (std::isnan(ns))
+      std::printf("a cache line between two cores: not measured (CPUs %d and %d not available)\n",
+                  cpus[0], cpus[1]);
+    else
+      std::printf(
+          "a cache line written in turn by CPU %d and CPU %d: %.0f ns per round trip (median of 5 "
+          "runs of 10^5)\n",
+          cpus[0], cpus[1], ns);
+  }
 }
 
 // Resident memory, a page mapped at several places counted once (the

@@ -1,5 +1,7 @@
 // `shakebox bench` through the real executable: its JSON and the scaling
 // table (tiny sizes and few steps: the format and the arithmetic, not speed).
+#include <sched.h>
+
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -78,6 +80,25 @@ TEST(BenchCommand, ScalingPrintsOneRowPerSizeWithBothThreadCounts) {
                           (1171.0 / 951.0);
   EXPECT_NEAR(per_grain, expected, 0.01) << rows[2];
   EXPECT_NE(r.output.find("memory bandwidth (triad, best of 3): "), std::string::npos) << r.output;
+  // Two threads on a machine that has two CPUs for them: the hand-over of a
+  // cache line between them, timed (a round trip takes some tens of ns on
+  // one chip, some hundreds between chips or on a busy VM, never ms).
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof set, &set) == 0 && CPU_COUNT(&set) >= 2) {
+    const std::string tag = "a cache line written in turn by CPU ";
+    const std::size_t at = r.output.find(tag);
+    ASSERT_NE(at, std::string::npos) << r.output;
+    int cpu_a = -1, cpu_b = -1;
+    double ns = 0.0;
+    ASSERT_EQ(std::sscanf(r.output.c_str() + at + tag.size(),
+                          "%d and CPU %d: %lf ns per round trip", &cpu_a, &cpu_b, &ns),
+              3)
+        << r.output.substr(at);
+    EXPECT_NE(cpu_a, cpu_b);
+    EXPECT_GT(ns, 1.0);
+    EXPECT_LT(ns, 1e6);
+  }
 }
 
 // Each later size's cost is against the first size timed again around its
