@@ -445,7 +445,8 @@ void Simulation::zeroForces(int buffer, std::size_t begin, std::size_t end) {
 void Simulation::blockForces(int buffer, std::size_t b, std::size_t slot, WorstOverlap& worst,
                              std::size_t& zeroed) {
   // Each particle's sums are zeroed just before the first block that adds to
-  // them, so that they are still in cache when it does.
+  // them, so that they are still in cache when it does (none of the grains'
+  // where the Gear pass before zeroed them: `zeroed` starts past them).
   const std::size_t reach = std::max(zeroed, block_reach_[b]);
   zeroForces(buffer, zeroed, reach);
   zeroed = reach;
