@@ -527,7 +527,7 @@ void Simulation::correctAndPredict(int buffer, std::size_t begin, std::size_t en
   const Forces& f = force_[buffer];
   Predicted& ahead = pred_[next(buffer)];
   auto kept = [&](std::vector<double>& v) { return keep_corrected ? v.data() : nullptr; };
-  const bool zero = shared_buffers_ && !keep_corrected;
+  const bool zero = gearZeroesSums(keep_corrected);
   gearCorrectThenPredict(
       gx_, {f.x, inv_mass, 0.0, drag, pvx_.data(), kept(cx_), kept(cvx_), px_.data(), zero}, dt, k,
       begin, end);
@@ -625,7 +625,7 @@ void Simulation::stepKeeping(bool keep_corrected) {
   } else {
     correctAndPredict(buffer, 0, dynamic, keep);
   }
-  grain_sums_zero_ = shared_buffers_ && !keep;
+  grain_sums_zero_ = gearZeroesSums(keep);
   accumulateAudit();
   ++step_;
   cur_ = next(cur_);

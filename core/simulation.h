@@ -268,6 +268,9 @@ class Simulation {
   // with shared buffers the pass zeroes the grains' sums as it reads them,
   // for the next step (see grain_sums_zero_).
   void correctAndPredict(int buffer, std::size_t begin, std::size_t end, bool keep_corrected);
+  // The rule for that: whether the Gear pass of a step that keeps (or not)
+  // its corrected state zeroes the grains' force sums for the next step.
+  bool gearZeroesSums(bool keep_corrected) const { return shared_buffers_ && !keep_corrected; }
   void resizePairArrays();
   // The pair list built at pred_[buffer], and the pair arrays that follow it.
   void buildPairList(int buffer);

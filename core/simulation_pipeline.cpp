@@ -190,7 +190,7 @@ double Simulation::runWindow(std::int64_t steps, bool keep_last_of_call, std::in
     f.block.store(0, std::memory_order_relaxed);
     // The Gear pass of the step before zeroed the grains' sums unless it
     // kept its state (mayTake orders it before this step's blocks).
-    f.zeroed = (k == 0 ? grain_sums_zero_ : !kept(k - 1)) ? dynamic_ : 0;
+    f.zeroed = (k == 0 ? grain_sums_zero_ : gearZeroesSums(kept(k - 1))) ? dynamic_ : 0;
     const std::int64_t step = first_step + k;
     if (k > 0) {
       loadWalls(f.buffer, static_cast<double>(step + 1) * dt);
@@ -383,7 +383,7 @@ double Simulation::runWindow(std::int64_t steps, bool keep_last_of_call, std::in
 
   step_ = first_step + steps;
   cur_ = static_cast<int>((first_buffer + steps) % buffers);
-  grain_sums_zero_ = !kept(steps - 1);
+  grain_sums_zero_ = gearZeroesSums(kept(steps - 1));
   const WorstOverlap& last = window_worst_.back();
   max_overlap_ratio_ = last.ratio;
   worst_pair_ = last.pair;
