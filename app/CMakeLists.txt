@@ -4,6 +4,7 @@ add_executable(shakebox
   cmd_run.cpp
   cmd_bench.cpp
   host_probe.cpp
+  block_times.cpp
   cmd_analyze.cpp
   cmd_inspect.cpp
   cmd_render.cpp

@@ -33,6 +33,7 @@
 #include <vector>
 
 #include "analysis/stats.h"
+#include "app/block_times.h"
 #include "app/commands.h"
 #include "app/host_probe.h"
 #include "core/config.h"
@@ -71,6 +72,7 @@ struct BenchArgs {
   int repeats = 1;  // rounds of --scaling
   std::string order = "settled";
   int cpu = -1;  // -1: wherever the kernel puts it (see scalingCpu)
+  bool block_times = false;
 };
 
 struct Measured {
@@ -372,10 +374,11 @@ struct TimedRun {
   long median_gap = 0;
   int steps_in_flight = 1;
   Simulation::WindowStats windows;
+  Simulation::BlockTimes block_times;  // of the timed steps, where asked
 };
 
 TimedRun timeRun(const System& system, const SimulationOptions& options, const Config& c,
-                 long warm_up, long steps, bool measure_memory) {
+                 long warm_up, long steps, bool measure_memory, bool time_blocks) {
   Simulation sim(system, options);
   sim.restartClock(driveSpec(c));
   sim.advance(warm_up);  // caches, pair list capacity
@@ -383,9 +386,11 @@ TimedRun timeRun(const System& system, const SimulationOptions& options, const C
   if (measure_memory) r.bytes_after_warm_up = residentBytes();
   const std::size_t builds_before = sim.neighbors().builds();
   const Simulation::WindowStats windows_before = sim.windowStats();
+  if (time_blocks) sim.timeBlocks(true);
   const auto start = std::chrono::steady_clock::now();
   sim.advance(steps);
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (time_blocks) r.block_times = sim.blockTimes();
   r.builds = sim.neighbors().builds() - builds_before;
   r.windows = sim.windowStats().since(windows_before);
   r.pairs = sim.neighbors().pairCount();
@@ -430,7 +435,8 @@ void execute(const BenchArgs& args) {
   // same steps of the same motion.
   TimedRun total, last;
   for (long run = 0; run < args.runs; ++run) {
-    last = timeRun(system, options, c, warm_up, steps, run == 0);
+    last = timeRun(system, options, c, warm_up, steps, run == 0, args.block_times);
+    addBlockTimes(total.block_times, last.block_times);
     if (run == 0) total.bytes_after_warm_up = last.bytes_after_warm_up;
     total.seconds += last.seconds;
     total.builds += last.builds;
@@ -455,12 +461,14 @@ void execute(const BenchArgs& args) {
         "\"hardware_threads\": %u, \"order\": \"%s\", \"median_partner_gap\": %ld, "
         "\"steps_in_flight\": %d, \"steps_in_flight_per_thread\": %d, \"windows\": %lld, "
         "\"steps_in_windows\": %lld, "
-        "\"windows_taken_again\": %lld, \"builds_ahead_of_need\": %lld, \"cpus_allowed\": %zu}\n",
+        "\"windows_taken_again\": %lld, \"builds_ahead_of_need\": %lld, \"cpus_allowed\": %zu%s}\n",
         particle_steps_per_s, steps_per_s, system.size(), system.dynamic, copies, args.threads,
         steps, warm_up, args.runs, total.seconds, total.builds, last.pairs, bytes_per_particle,
         std::thread::hardware_concurrency(), args.order.c_str(), last.median_gap,
         last.steps_in_flight, options.steps_in_flight_per_thread, windows, windowed, taken_again,
-        builds_ahead, allowedCpus().size());
+        builds_ahead, allowedCpus().size(),
+        args.block_times ? (", \"block_times\": " + blockTimesJson(total.block_times)).c_str()
+                         : "");
   } else {
     std::printf(
         "paper scenario%s: %zu particles (%zu dynamic, %zu wall), %ld steps on %d thread%s "
@@ -488,6 +496,7 @@ void execute(const BenchArgs& args) {
           "  %lld of the pair-list builds ahead of need, at a window's start)\n",
           windowed, timed_steps, windows, last.steps_in_flight, options.steps_in_flight_per_thread,
           taken_again, builds_ahead);
+    if (args.block_times) printBlockTimes(total.block_times);
   }
 }
 
@@ -540,9 +549,16 @@ void addBenchCommand(CLI::App& app) {
                   "the kernel puts it). --scaling runs its one-thread runs on this CPU, by "
                   "default on the first one this process may use")
       ->check(CLI::Range(0, CPU_SETSIZE - 1));
-  cmd->add_flag("--scaling", args->scaling,
-                "Run the scaling study: each of --sizes on 1 thread and on --threads threads, "
-                "each in a process of its own; prints a Markdown table");
+  auto* block_times = cmd->add_flag(
+      "--block-times", args->block_times,
+      "Also time every block of the timed steps taken in flight (two clock reads per block of 512 "
+      "particles) and print where they took their time, by the step's place in its sweep and by "
+      "thread (results do not depend on it)");
+  auto* scaling =
+      cmd->add_flag("--scaling", args->scaling,
+                    "Run the scaling study: each of --sizes on 1 thread and on --threads threads, "
+                    "each in a process of its own; prints a Markdown table");
+  block_times->excludes(scaling);
   cmd->add_option("--repeats", args->repeats,
                   "Rounds of --scaling over all sizes, one after another; the table gives "
                   "medians and ranges, the ratios paired within a round (default 1)")

@@ -189,6 +189,31 @@ class Simulation {
     }
   };
   const WindowStats& windowStats() const { return window_stats_; }
+  // Where the windows' steps took their time (bench --block-times): each
+  // block of a step in flight timed as it is taken, by the step's place in
+  // the window's sweep (its slot: step mod steps in flight; place 0 reads
+  // what the sweep before left in memory, the first place of a thread's
+  // run what another thread has just written), and by whether the thread
+  // whose run the place is in took it or another one (whose own steps had
+  // to wait). Only windows of all the steps in flight (a shorter one's
+  // places differ). Off by default: on, it reads the clock twice per block
+  // (of some 10^4 particle-steps). The results are the same either way.
+  struct BlockTimes {
+    struct Place {
+      int thread = 0;  // whose run it is in
+      std::int64_t own_blocks = 0, other_blocks = 0;
+      double own_s = 0.0, other_s = 0.0;
+    };
+    std::vector<Place> places;
+    // Per thread: seconds taking the windows' steps, of them in blocks (the
+    // rest waiting for a block that may go).
+    std::vector<double> window_s, block_s;
+    std::int64_t window_steps = 0;  // of the timed windows, those taken again included
+    std::size_t blocks_per_step = 0, particles_per_block = 0;
+  };
+  // Starts timing the blocks (from zero), or stops.
+  void timeBlocks(bool on);
+  BlockTimes blockTimes() const;
   // How many steps a window takes at a time here (1: none in flight): the
   // steps in flight per thread times the threads, at most this many.
   static constexpr int kMaxStepsInFlight = 64;
@@ -406,6 +431,11 @@ class Simulation {
   std::vector<NeighborList::Largest> window_wall_leaders_;
   std::vector<std::array<double, 3>> window_power_;
   WindowStats window_stats_;
+  // Of timeBlocks(): per thread, its places' times (each thread writes its
+  // own), and the counts.
+  bool timing_blocks_ = false;
+  std::vector<std::vector<BlockTimes::Place>> place_times_;
+  BlockTimes block_times_;
   double displacement_growth_cm_ = -1.0;  // < 0: not measured yet
   // The displacements of the dynamic particles at pred_[cur_], as the last
   // window's Gear pass found them (while fresh: nothing has changed since).

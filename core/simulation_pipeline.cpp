@@ -51,6 +51,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 namespace shakebox {
@@ -63,6 +64,28 @@ bool finite(const NeighborList::Largest& l) {
   return std::isfinite(l.first_cm2) && std::isfinite(l.second_cm2);
 }
 }  // namespace
+
+void Simulation::timeBlocks(bool on) {
+  timing_blocks_ = on;
+  place_times_.clear();
+  block_times_ = {};
+}
+
+Simulation::BlockTimes Simulation::blockTimes() const {
+  BlockTimes times = block_times_;
+  for (const auto& own : place_times_) {
+    if (times.places.size() < own.size()) times.places.resize(own.size());
+    for (std::size_t p = 0; p < own.size(); ++p) {
+      BlockTimes::Place& sum = times.places[p];
+      if (own[p].own_blocks > 0) sum.thread = own[p].thread;
+      sum.own_blocks += own[p].own_blocks;
+      sum.other_blocks += own[p].other_blocks;
+      sum.own_s += own[p].own_s;
+      sum.other_s += own[p].other_s;
+    }
+  }
+  return times;
+}
 
 int Simulation::stepsInFlight() const {
   return shared_buffers_ ? static_cast<int>(pred_.size()) : 1;
@@ -176,6 +199,9 @@ double Simulation::runWindow(std::int64_t steps, bool keep_last_of_call, std::in
 
   const std::size_t blocks = block_reach_.size();
   const auto in_flight = static_cast<std::size_t>(std::min(buffers, steps));
+  // Only windows of all the steps in flight are timed: a shorter one's
+  // places are not those of the others.
+  const bool timing = timing_blocks_ && static_cast<std::int64_t>(in_flight) == buffers;
   if (flight_slots_ < in_flight) {
     flights_ = std::make_unique<Flight[]>(in_flight);
     flight_slots_ = in_flight;
@@ -242,8 +268,20 @@ double Simulation::runWindow(std::int64_t steps, bool keep_last_of_call, std::in
   // takes a block only while it holds its step's `busy` flag, so the blocks
   // of a step go in order, and each does the same operations on the same
   // operands whichever thread does it.
+  using Clock = std::chrono::steady_clock;
   auto takeSteps = [&](std::size_t thread, std::size_t threads, bool& state_bad_here) {
     const std::size_t lo = thread * in_flight / threads, hi = (thread + 1) * in_flight / threads;
+    const Clock::time_point entered = timing ? Clock::now() : Clock::time_point{};
+    double in_blocks_s = 0.0;
+    if (timing)
+      for (std::size_t p = lo; p < hi; ++p)
+        place_times_[thread][p].thread = static_cast<int>(thread);
+    auto leave = [&] {
+      if (!timing) return;
+      block_times_.window_s[thread] +=
+          std::chrono::duration<double>(Clock::now() - entered).count();
+      block_times_.block_s[thread] += in_blocks_s;
+    };
     // Whether the step in f (k, read with it) has a block left and may take it.
     auto ready = [&](const Flight& f, std::int64_t k) {
       if (k < 0 || k >= steps) return false;
@@ -257,11 +295,13 @@ double Simulation::runWindow(std::int64_t steps, bool keep_last_of_call, std::in
         unfinished =
             k >= 0 && k < steps && flights_[slot].block.load(std::memory_order_relaxed) < blocks;
       }
-      if (!unfinished) return;
+      if (!unfinished) return leave();
       // The youngest own step that may go, else the oldest of the others'.
       Flight* pick = nullptr;
       std::int64_t pick_k = -1;
+      bool pick_own = false;
       for (const bool own : {true, false}) {
+        pick_own = own;
         for (std::size_t slot = 0; slot < in_flight; ++slot) {
           if ((slot >= lo && slot < hi) != own) continue;
           Flight& f = flights_[slot];
@@ -286,7 +326,18 @@ double Simulation::runWindow(std::int64_t steps, bool keep_last_of_call, std::in
         pick->busy.store(0, std::memory_order_release);
         continue;
       }
-      advanceBlock(*pick, pick_k, thread, state_bad_here);
+      if (timing) {
+        const Clock::time_point began = Clock::now();
+        advanceBlock(*pick, pick_k, thread, state_bad_here);
+        const double s = std::chrono::duration<double>(Clock::now() - began).count();
+        in_blocks_s += s;
+        BlockTimes::Place& place =
+            place_times_[thread][static_cast<std::size_t>(pick_k) % in_flight];
+        (pick_own ? place.own_blocks : place.other_blocks) += 1;
+        (pick_own ? place.own_s : place.other_s) += s;
+      } else {
+        advanceBlock(*pick, pick_k, thread, state_bad_here);
+      }
       if (pick->block.load(std::memory_order_relaxed) == blocks) {
         // Done: its powers, before its buffers are taken up again.
         window_power_[static_cast<std::size_t>(pick_k)] = powersOf(pick->buffer);
@@ -302,6 +353,17 @@ double Simulation::runWindow(std::int64_t steps, bool keep_last_of_call, std::in
   for (std::int64_t k = 0; k < static_cast<std::int64_t>(in_flight); ++k) start(k);
   const auto threads =
       static_cast<std::size_t>(std::clamp<std::int64_t>(options_.threads, 1, steps));
+  if (timing) {
+    if (place_times_.size() < threads) place_times_.resize(threads);
+    for (std::size_t t = 0; t < threads; ++t) {
+      if (place_times_[t].size() < in_flight) place_times_[t].resize(in_flight);
+    }
+    for (auto* v : {&block_times_.window_s, &block_times_.block_s})
+      if (v->size() < threads) v->resize(threads, 0.0);
+    block_times_.window_steps += steps;
+    block_times_.blocks_per_step = blocks;
+    block_times_.particles_per_block = kParticleBlock;
+  }
   bool state_bad = false;
   if (threads > 1) {
     std::vector<char> bad(threads, 0);

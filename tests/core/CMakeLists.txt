@@ -1,13 +1,14 @@
 shakebox_test(core_tests
   SOURCES contact_test.cpp collision_test.cpp gear_test.cpp neighbor_test.cpp packing_test.cpp
           config_test.cpp initial_csv_test.cpp pair_order_test.cpp memory_order_test.cpp
-          pair_kernel_test.cpp shared_prefix_test.cpp
+          pair_kernel_test.cpp shared_prefix_test.cpp block_times_test.cpp
           run_cli_test.cpp energy_audit_test.cpp resume_test.cpp bench_cli_test.cpp
   LIBS shakebox::core shakebox::traj
   THREADED PairOrder.* StepsInFlight.* Advance.* RunCommand.OneAndTwoThreadsGiveIdenticalBytes
            BenchCommand.ScalingPrintsOneRowPerSizeWithBothThreadCounts
            BenchCommand.ScalingTimesTheFirstSizeAroundEachLaterSize
-           BenchCommand.ScalingRepeatsGivesMediansAndRanges)
+           BenchCommand.ScalingRepeatsGivesMediansAndRanges
+           BenchCommand.BlockTimesGiveOneRowPerPlace)
 
 # Bad inputs of every kind through the executable; writes foreign HDF5 files.
 shakebox_test(bad_input_tests

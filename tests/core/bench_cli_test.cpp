@@ -184,6 +184,55 @@ TEST(BenchCommand, ScalingTimesTheSameStepsForEverySize) {
       << period.output;
 }
 
+// --block-times: one row per place of the steps in flight (8 per thread, two
+// threads), every block of the timed windows counted once, the places of
+// each thread's run in order; JSON the same; refused with --scaling; and the
+// box too small for steps in flight says so.
+TEST(BenchCommand, BlockTimesGiveOneRowPerPlace) {
+  const std::string wide =
+      shakebox() + " bench --grains 20000 --steps 60 --settle-s 0.05 --threads 2";
+  const auto r = runCommand(wide + " --block-times 2>/dev/null");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::vector<std::string> rows;  // the table's, indented under bench's lines
+  std::istringstream lines(r.output);
+  for (std::string line; std::getline(lines, line);)
+    if (line.rfind("  | ", 0) == 0 && line.find("place") == std::string::npos &&
+        line.find("---") == std::string::npos)
+      rows.push_back(line.substr(2));
+  ASSERT_EQ(rows.size(), 16u) << r.output;
+  for (std::size_t p = 0; p < rows.size(); ++p) {
+    const auto cells = cellsOf(rows[p]);
+    ASSERT_EQ(cells.size(), 6u) << rows[p];
+    EXPECT_EQ(std::stol(cells[0]), static_cast<long>(p));
+    EXPECT_EQ(std::stol(cells[1]), p < 8 ? 0L : 1L) << rows[p];
+    EXPECT_GT(std::stol(cells[2]), 0L) << rows[p];
+    EXPECT_GT(std::stod(cells[3]), 0.0) << rows[p];
+  }
+  EXPECT_NE(r.output.find("or choosing it): thread 0 "), std::string::npos) << r.output;
+
+  const auto json = runCommand(wide + " --block-times --json 2>/dev/null");
+  ASSERT_EQ(json.exit_code, 0) << json.output;
+  const long blocks = jsonLong(json.output, "blocks_per_step");
+  const long steps = jsonLong(json.output, "window_steps");
+  EXPECT_GT(steps, 0L);
+  long counted = 0;
+  for (const std::string key : {"\"own_blocks\": ", "\"other_blocks\": "})
+    for (auto at = json.output.find(key); at != std::string::npos;
+         at = json.output.find(key, at + 1))
+      counted += std::stol(json.output.substr(at + key.size()));
+  EXPECT_EQ(counted, blocks * steps) << json.output;
+  EXPECT_EQ(jsonLong(json.output, "place\": 15, \"thread"), 1L) << json.output;
+
+  const auto scaling = runCommand(shakebox() + " bench --scaling --block-times 2>&1");
+  EXPECT_NE(scaling.exit_code, 0);
+  EXPECT_NE(scaling.output.find("--block-times excludes --scaling"), std::string::npos)
+      << scaling.output;
+  const auto small =
+      runCommand(shakebox() + " bench --steps 30 --settle-s 0.05 --block-times 2>/dev/null");
+  ASSERT_EQ(small.exit_code, 0) << small.output;
+  EXPECT_NE(small.output.find("no step went in a window"), std::string::npos) << small.output;
+}
+
 TEST(BenchCommand, BadRepeatsAreRefused) {
   const auto r = runCommand(shakebox() + " bench --scaling --repeats 0");
   EXPECT_EQ(r.exit_code, 2) << r.output;
