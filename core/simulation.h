@@ -200,13 +200,13 @@ class Simulation {
   // (of some 10^4 particle-steps). The results are the same either way.
   struct BlockTimes {
     struct Place {
-      int thread = 0;  // whose run it is in
+      int thread = -1;  // whose run it is in (-1: not known)
       std::int64_t own_blocks = 0, other_blocks = 0;
       double own_s = 0.0, other_s = 0.0;
     };
     std::vector<Place> places;
     // Per thread: seconds taking the windows' steps, of them in blocks (the
-    // rest waiting for a block that may go).
+    // rest waiting for a block that may go, or choosing one).
     std::vector<double> window_s, block_s;
     std::int64_t window_steps = 0;  // of the timed windows, those taken again included
     std::size_t blocks_per_step = 0, particles_per_block = 0;

@@ -77,7 +77,7 @@ Simulation::BlockTimes Simulation::blockTimes() const {
     if (times.places.size() < own.size()) times.places.resize(own.size());
     for (std::size_t p = 0; p < own.size(); ++p) {
       BlockTimes::Place& sum = times.places[p];
-      if (own[p].own_blocks > 0) sum.thread = own[p].thread;
+      if (own[p].thread >= 0) sum.thread = own[p].thread;  // set by the run's own thread
       sum.own_blocks += own[p].own_blocks;
       sum.other_blocks += own[p].other_blocks;
       sum.own_s += own[p].own_s;
