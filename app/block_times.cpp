@@ -20,26 +20,6 @@ double outsideBlocks(const Simulation::BlockTimes& times, std::size_t thread) {
 }
 }  // namespace
 
-void addBlockTimes(Simulation::BlockTimes& sum, const Simulation::BlockTimes& run) {
-  if (sum.places.size() < run.places.size()) sum.places.resize(run.places.size());
-  for (std::size_t p = 0; p < run.places.size(); ++p) {
-    Simulation::BlockTimes::Place& s = sum.places[p];
-    const Simulation::BlockTimes::Place& r = run.places[p];
-    s.thread = r.thread;
-    s.own_blocks += r.own_blocks;
-    s.other_blocks += r.other_blocks;
-    s.own_s += r.own_s;
-    s.other_s += r.other_s;
-  }
-  for (auto [to, from] : {std::pair{&sum.window_s, &run.window_s}, {&sum.block_s, &run.block_s}}) {
-    if (to->size() < from->size()) to->resize(from->size(), 0.0);
-    for (std::size_t t = 0; t < from->size(); ++t) (*to)[t] += (*from)[t];
-  }
-  sum.window_steps += run.window_steps;
-  sum.blocks_per_step = run.blocks_per_step;
-  sum.particles_per_block = run.particles_per_block;
-}
-
 void printBlockTimes(const Simulation::BlockTimes& times) {
   if (times.window_steps == 0) {
     std::printf(
@@ -48,9 +28,8 @@ void printBlockTimes(const Simulation::BlockTimes& times) {
     return;
   }
   std::printf(
-      "  where the timed windows' %lld steps took their time, per block (%zu particles; %zu blocks "
-      "a "
-      "step), by the step's place in the sweep:\n"
+      "  where the timed windows' %lld steps took their time, per block (%zu particles; "
+      "%zu blocks a step), by the step's place in the sweep:\n"
       "  place 0 reads what the sweep before left in memory, a thread's first place what another "
       "thread has just written;\n"
       "  \"by another\": taken by a thread whose own steps had to wait (the oldest step of "

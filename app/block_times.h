@@ -1,14 +1,13 @@
 #pragma once
 // bench --block-times: where the windows' steps took their time, by the
-// step's place in its sweep (core's Simulation::BlockTimes), summed over
-// runs and printed as a table or as JSON.
+// step's place in its sweep (core's Simulation::BlockTimes, summed over runs
+// with its +=), printed as a table or as JSON.
 #include <string>
 
 #include "core/simulation.h"
 
 namespace shakebox::app {
 
-void addBlockTimes(Simulation::BlockTimes& sum, const Simulation::BlockTimes& run);
 // The table (Markdown, indented under bench's lines), or a line saying that
 // no step went in a window.
 void printBlockTimes(const Simulation::BlockTimes& times);

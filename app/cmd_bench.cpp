@@ -436,7 +436,7 @@ void execute(const BenchArgs& args) {
   TimedRun total, last;
   for (long run = 0; run < args.runs; ++run) {
     last = timeRun(system, options, c, warm_up, steps, run == 0, args.block_times);
-    addBlockTimes(total.block_times, last.block_times);
+    total.block_times += last.block_times;
     if (run == 0) total.bytes_after_warm_up = last.bytes_after_warm_up;
     total.seconds += last.seconds;
     total.builds += last.builds;

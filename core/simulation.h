@@ -203,6 +203,14 @@ class Simulation {
       int thread = -1;  // whose run it is in (-1: not known)
       std::int64_t own_blocks = 0, other_blocks = 0;
       double own_s = 0.0, other_s = 0.0;
+      Place& operator+=(const Place& o) {
+        if (o.thread >= 0) thread = o.thread;
+        own_blocks += o.own_blocks;
+        other_blocks += o.other_blocks;
+        own_s += o.own_s;
+        other_s += o.other_s;
+        return *this;
+      }
     };
     std::vector<Place> places;
     // Per thread: seconds taking the windows' steps, of them in blocks (the
@@ -210,6 +218,8 @@ class Simulation {
     std::vector<double> window_s, block_s;
     std::int64_t window_steps = 0;  // of the timed windows, those taken again included
     std::size_t blocks_per_step = 0, particles_per_block = 0;
+    // Sums (of runs one after another: bench --runs).
+    BlockTimes& operator+=(const BlockTimes& o);
   };
   // Starts timing the blocks (from zero), or stops.
   void timeBlocks(bool on);

@@ -53,6 +53,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <utility>
 
 namespace shakebox {
 
@@ -71,18 +72,25 @@ void Simulation::timeBlocks(bool on) {
   block_times_ = {};
 }
 
+Simulation::BlockTimes& Simulation::BlockTimes::operator+=(const BlockTimes& o) {
+  if (places.size() < o.places.size()) places.resize(o.places.size());
+  for (std::size_t p = 0; p < o.places.size(); ++p) places[p] += o.places[p];
+  for (auto [to, from] : {std::pair{&window_s, &o.window_s}, {&block_s, &o.block_s}}) {
+    if (to->size() < from->size()) to->resize(from->size(), 0.0);
+    for (std::size_t t = 0; t < from->size(); ++t) (*to)[t] += (*from)[t];
+  }
+  window_steps += o.window_steps;
+  if (o.blocks_per_step > 0) blocks_per_step = o.blocks_per_step;
+  if (o.particles_per_block > 0) particles_per_block = o.particles_per_block;
+  return *this;
+}
+
 Simulation::BlockTimes Simulation::blockTimes() const {
   BlockTimes times = block_times_;
+  // Each thread's places, its own marked with its number (Place::+=).
   for (const auto& own : place_times_) {
     if (times.places.size() < own.size()) times.places.resize(own.size());
-    for (std::size_t p = 0; p < own.size(); ++p) {
-      BlockTimes::Place& sum = times.places[p];
-      if (own[p].thread >= 0) sum.thread = own[p].thread;  // set by the run's own thread
-      sum.own_blocks += own[p].own_blocks;
-      sum.other_blocks += own[p].other_blocks;
-      sum.own_s += own[p].own_s;
-      sum.other_s += own[p].other_s;
-    }
+    for (std::size_t p = 0; p < own.size(); ++p) times.places[p] += own[p];
   }
   return times;
 }
@@ -326,17 +334,15 @@ double Simulation::runWindow(std::int64_t steps, bool keep_last_of_call, std::in
         pick->busy.store(0, std::memory_order_release);
         continue;
       }
+      const Clock::time_point began = timing ? Clock::now() : Clock::time_point{};
+      advanceBlock(*pick, pick_k, thread, state_bad_here);
       if (timing) {
-        const Clock::time_point began = Clock::now();
-        advanceBlock(*pick, pick_k, thread, state_bad_here);
         const double s = std::chrono::duration<double>(Clock::now() - began).count();
         in_blocks_s += s;
         BlockTimes::Place& place =
             place_times_[thread][static_cast<std::size_t>(pick_k) % in_flight];
         (pick_own ? place.own_blocks : place.other_blocks) += 1;
         (pick_own ? place.own_s : place.other_s) += s;
-      } else {
-        advanceBlock(*pick, pick_k, thread, state_bad_here);
       }
       if (pick->block.load(std::memory_order_relaxed) == blocks) {
         // Done: its powers, before its buffers are taken up again.
@@ -355,9 +361,8 @@ double Simulation::runWindow(std::int64_t steps, bool keep_last_of_call, std::in
       static_cast<std::size_t>(std::clamp<std::int64_t>(options_.threads, 1, steps));
   if (timing) {
     if (place_times_.size() < threads) place_times_.resize(threads);
-    for (std::size_t t = 0; t < threads; ++t) {
+    for (std::size_t t = 0; t < threads; ++t)
       if (place_times_[t].size() < in_flight) place_times_[t].resize(in_flight);
-    }
     for (auto* v : {&block_times_.window_s, &block_times_.block_s})
       if (v->size() < threads) v->resize(threads, 0.0);
     block_times_.window_steps += steps;
