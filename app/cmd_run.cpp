@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "app/commands.h"
+#include "app/host_probe.h"
 #include "app/progress.h"
 #include "core/config.h"
 #include "core/run.h"
@@ -56,6 +57,24 @@ struct StopOnSignals {
 // says so, and leaves the choice to the user.
 constexpr std::size_t kThreadsPayFromGrains = 5000;
 
+// More threads than the CPUs this process may use wait for each other at
+// every step, for whole time slices (bench on the 2-core Zen 5 VM,
+// 2026-12-15: the paper box on three threads at 0.17-0.22x of its speed on
+// one, on four 0.13-0.14x; 10^5 grains on four 0.8x of two, 10^6 0.9x). The
+// results are the same on any thread count, so the run takes one thread per
+// CPU and says so.
+int threadsForTheCpus(int asked) {
+  const std::size_t cpus = allowedCpus().size();
+  if (cpus == 0 || static_cast<std::size_t>(asked) <= cpus) return asked;
+  std::fprintf(stderr,
+               "shakebox run: note: --threads %d, but this process may use %zu CPU%s: running on "
+               "%zu thread%s (more threads than CPUs wait for each other at every step: the "
+               "paper box ran at a fifth of one thread's speed, README \"Running a "
+               "simulation\"); the results are the same\n",
+               asked, cpus, cpus == 1 ? "" : "s", cpus, cpus == 1 ? "" : "s");
+  return static_cast<int>(cpus);
+}
+
 void execute(const RunArgs& args) {
   RunRequest request;
   try {
@@ -66,7 +85,8 @@ void execute(const RunArgs& args) {
   }
   request.output_path = args.output_path;
   request.from_path = args.from_path;
-  request.threads = args.threads;
+  const int threads = threadsForTheCpus(args.threads);
+  request.threads = threads;
   request.resume = args.resume;
   request.stop = &g_stop;
   const StopOnSignals signals;
@@ -125,14 +145,14 @@ void execute(const RunArgs& args) {
       s.particles, s.grains, s.intruder ? "1 intruder" : "no intruder", s.walls, settle.c_str(),
       static_cast<double>(s.shake_steps) * request.config.run.dt_s,
       static_cast<long long>(s.shake_steps), s.max_overlap_ratio, s.frames,
-      args.output_path.c_str(), s.wall_seconds, rate, args.threads, args.threads == 1 ? "" : "s");
-  if (args.threads > 1 && s.grains < kThreadsPayFromGrains)
+      args.output_path.c_str(), s.wall_seconds, rate, threads, threads == 1 ? "" : "s");
+  if (threads > 1 && s.grains < kThreadsPayFromGrains)
     std::fprintf(stderr,
                  "shakebox run: note: %zu grains on %d threads; below about %zu grains the "
                  "threads' hand-overs cost more than they share out (the paper box ran at about "
                  "half the speed of one thread on two, README \"Running a simulation\"): "
                  "--threads 1 is likely faster; the results are the same\n",
-                 s.grains, args.threads, kThreadsPayFromGrains);
+                 s.grains, threads, kThreadsPayFromGrains);
   if (s.shake_steps > 0 || s.resumed_at_step >= 0)
     std::fprintf(stderr,
                  "shakebox run: energy audit while shaking: walls did %.6g erg of work, %.6g erg "

@@ -1,6 +1,7 @@
 // `shakebox run` end to end: determinism, a killed run, bad input and runs
 // that go bad, through the real executable.
 #include <gtest/gtest.h>
+#include <sched.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -68,6 +69,33 @@ TEST(RunCommand, OneAndTwoThreadsGiveIdenticalBytes) {
   EXPECT_NE(two.output.find("shakebox run: note: 60 grains on 2 threads; below about 5000 grains"),
             std::string::npos)
       << two.output;
+  EXPECT_EQ(one.output.find("note:"), std::string::npos) << one.output;
+}
+
+// Threads beyond the CPUs this process may use only wait for each other: the
+// run takes one per CPU, says so before it starts, and writes the same bytes.
+TEST(RunCommand, MoreThreadsThanCpusRunOnOnePerCpu) {
+  cpu_set_t set;
+  ASSERT_EQ(sched_getaffinity(0, sizeof set, &set), 0);
+  const int cpus = CPU_COUNT(&set);
+  ASSERT_LT(cpus, 1024);
+  const std::string config = writeFile("small_cpus.toml", kSmall);
+  const std::string a = outputDir() + "/cpus_1.h5", b = outputDir() + "/cpus_many.h5";
+  const auto one = runCommand(shakebox() + " run " + config + " -o " + a + " -q --threads 1");
+  ASSERT_EQ(one.exit_code, 0) << one.output;
+  const auto many = runCommand(shakebox() + " run " + config + " -o " + b + " -q --threads 1024");
+  ASSERT_EQ(many.exit_code, 0) << many.output;
+  EXPECT_TRUE(sameBytes(a, b));
+  const std::string plural = cpus == 1 ? "" : "s";
+  const std::string said = "shakebox run: note: --threads 1024, but this process may use " +
+                           std::to_string(cpus) + " CPU" + plural + ": running on " +
+                           std::to_string(cpus) + " thread" + plural;
+  EXPECT_NE(many.output.find(said), std::string::npos) << many.output;
+  EXPECT_NE(many.output.find("particle-steps/s on " + std::to_string(cpus) + " thread"),
+            std::string::npos)
+      << many.output;
+  // Said before the run, not after it.
+  EXPECT_LT(many.output.find(said), many.output.find("particle-steps/s on")) << many.output;
   EXPECT_EQ(one.output.find("note:"), std::string::npos) << one.output;
 }
 
