@@ -188,7 +188,8 @@ void addRunCommand(CLI::App& app) {
                   "Start from the last frame of this trajectory (e.g. a settled packing); "
                   "skips placement and settling");
   cmd->add_option("--threads", args->threads,
-                  "Threads for the force loop (results do not depend on it)")
+                  "Threads for the force loop, at most one per CPU this process may use "
+                  "(results do not depend on it)")
       ->check(CLI::Range(1, 1024));
   cmd->add_flag("--resume", args->resume,
                 "Continue from OUTPUT.checkpoint (written every output.checkpoint_interval_s "

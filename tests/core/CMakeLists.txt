@@ -5,6 +5,7 @@ shakebox_test(core_tests
           run_cli_test.cpp energy_audit_test.cpp resume_test.cpp bench_cli_test.cpp
   LIBS shakebox::core shakebox::traj
   THREADED PairOrder.* StepsInFlight.* Advance.* RunCommand.OneAndTwoThreadsGiveIdenticalBytes
+           RunCommand.MoreThreadsThanCpusRunOnOnePerCpu
            BenchCommand.ScalingPrintsOneRowPerSizeWithBothThreadCounts
            BenchCommand.ScalingTimesTheFirstSizeAroundEachLaterSize
            BenchCommand.ScalingRepeatsGivesMediansAndRanges

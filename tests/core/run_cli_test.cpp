@@ -56,14 +56,20 @@ TEST(RunCommand, SameConfigAndSeedGiveIdenticalBytes) {
   EXPECT_GE(r.frameCount(), 8u);  // 0.7 s at 3 Hz, 4 frames a period
 }
 
+// The small box (its config in `config`.toml: the trajectory records the
+// config's path) run on `threads` threads into `name`.h5.
+testing::CommandResult runOnThreads(const std::string& config, const std::string& name,
+                                    int threads) {
+  return runCommand(shakebox() + " run " + writeFile(config + ".toml", kSmall) + " -o " +
+                    outputDir() + "/" + name + ".h5 -q --threads " + std::to_string(threads));
+}
+
 TEST(RunCommand, OneAndTwoThreadsGiveIdenticalBytes) {
-  const std::string config = writeFile("small_threads.toml", kSmall);
-  const std::string a = outputDir() + "/thr_1.h5", b = outputDir() + "/thr_2.h5";
-  const auto one = runCommand(shakebox() + " run " + config + " -o " + a + " -q --threads 1");
+  const auto one = runOnThreads("small_threads", "thr_1", 1);
   ASSERT_EQ(one.exit_code, 0) << one.output;
-  const auto two = runCommand(shakebox() + " run " + config + " -o " + b + " -q --threads 2");
+  const auto two = runOnThreads("small_threads", "thr_2", 2);
   ASSERT_EQ(two.exit_code, 0) << two.output;
-  EXPECT_TRUE(sameBytes(a, b));
+  EXPECT_TRUE(sameBytes(outputDir() + "/thr_1.h5", outputDir() + "/thr_2.h5"));
   // So small a box runs slower on two threads than on one: the run says so
   // (and only where threads were asked for).
   EXPECT_NE(two.output.find("shakebox run: note: 60 grains on 2 threads; below about 5000 grains"),
@@ -79,17 +85,17 @@ TEST(RunCommand, MoreThreadsThanCpusRunOnOnePerCpu) {
   ASSERT_EQ(sched_getaffinity(0, sizeof set, &set), 0);
   const int cpus = CPU_COUNT(&set);
   ASSERT_LT(cpus, 1024);
-  const std::string config = writeFile("small_cpus.toml", kSmall);
-  const std::string a = outputDir() + "/cpus_1.h5", b = outputDir() + "/cpus_many.h5";
-  const auto one = runCommand(shakebox() + " run " + config + " -o " + a + " -q --threads 1");
+  // One more than the CPUs: run as asked, it would still finish (slowly).
+  const int asked = cpus + 1;
+  const auto one = runOnThreads("small_cpus", "cpus_1", 1);
   ASSERT_EQ(one.exit_code, 0) << one.output;
-  const auto many = runCommand(shakebox() + " run " + config + " -o " + b + " -q --threads 1024");
+  const auto many = runOnThreads("small_cpus", "cpus_many", asked);
   ASSERT_EQ(many.exit_code, 0) << many.output;
-  EXPECT_TRUE(sameBytes(a, b));
+  EXPECT_TRUE(sameBytes(outputDir() + "/cpus_1.h5", outputDir() + "/cpus_many.h5"));
   const std::string plural = cpus == 1 ? "" : "s";
-  const std::string said = "shakebox run: note: --threads 1024, but this process may use " +
-                           std::to_string(cpus) + " CPU" + plural + ": running on " +
-                           std::to_string(cpus) + " thread" + plural;
+  const std::string said = "shakebox run: note: --threads " + std::to_string(asked) +
+                           ", but this process may use " + std::to_string(cpus) + " CPU" + plural +
+                           ": running on " + std::to_string(cpus) + " thread" + plural;
   EXPECT_NE(many.output.find(said), std::string::npos) << many.output;
   EXPECT_NE(many.output.find("particle-steps/s on " + std::to_string(cpus) + " thread"),
             std::string::npos)
