@@ -53,7 +53,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <utility>
+#include <vector>
 
 namespace shakebox {
 
@@ -64,6 +64,12 @@ double displacementSum_cm(const NeighborList::Largest& l) {
 bool finite(const NeighborList::Largest& l) {
   return std::isfinite(l.first_cm2) && std::isfinite(l.second_cm2);
 }
+// Adds from[i] to to[i], to grown (with zeros) to from's length first.
+template <typename T>
+void addEach(std::vector<T>& to, const std::vector<T>& from) {
+  if (to.size() < from.size()) to.resize(from.size());
+  for (std::size_t i = 0; i < from.size(); ++i) to[i] += from[i];
+}
 }  // namespace
 
 void Simulation::timeBlocks(bool on) {
@@ -73,12 +79,9 @@ void Simulation::timeBlocks(bool on) {
 }
 
 Simulation::BlockTimes& Simulation::BlockTimes::operator+=(const BlockTimes& o) {
-  if (places.size() < o.places.size()) places.resize(o.places.size());
-  for (std::size_t p = 0; p < o.places.size(); ++p) places[p] += o.places[p];
-  for (auto [to, from] : {std::pair{&window_s, &o.window_s}, {&block_s, &o.block_s}}) {
-    if (to->size() < from->size()) to->resize(from->size(), 0.0);
-    for (std::size_t t = 0; t < from->size(); ++t) (*to)[t] += (*from)[t];
-  }
+  addEach(places, o.places);
+  addEach(window_s, o.window_s);
+  addEach(block_s, o.block_s);
   window_steps += o.window_steps;
   if (o.blocks_per_step > 0) blocks_per_step = o.blocks_per_step;
   if (o.particles_per_block > 0) particles_per_block = o.particles_per_block;
@@ -88,10 +91,7 @@ Simulation::BlockTimes& Simulation::BlockTimes::operator+=(const BlockTimes& o) 
 Simulation::BlockTimes Simulation::blockTimes() const {
   BlockTimes times = block_times_;
   // Each thread's places, its own marked with its number (Place::+=).
-  for (const auto& own : place_times_) {
-    if (times.places.size() < own.size()) times.places.resize(own.size());
-    for (std::size_t p = 0; p < own.size(); ++p) times.places[p] += own[p];
-  }
+  for (const auto& own : place_times_) addEach(times.places, own);
   return times;
 }
 
