@@ -370,6 +370,7 @@ void renumber(System& system, const std::string& order) {
 // `steps` timed ones; the resident memory after the warm-up where asked.
 struct TimedRun {
   double seconds = 0, bytes_after_warm_up = 0;
+  double build_s = 0;  // of `seconds`, in pair-list builds
   std::size_t builds = 0, pairs = 0;
   long median_gap = 0;
   int steps_in_flight = 1;
@@ -386,12 +387,14 @@ TimedRun timeRun(const System& system, const SimulationOptions& options, const C
   if (measure_memory) r.bytes_after_warm_up = residentBytes();
   const std::size_t builds_before = sim.neighbors().builds();
   const Simulation::WindowStats windows_before = sim.windowStats();
+  const double build_s_before = sim.pairListBuildSeconds();
   if (time_blocks) sim.timeBlocks(true);
   const auto start = std::chrono::steady_clock::now();
   sim.advance(steps);
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (time_blocks) r.block_times = sim.blockTimes();
   r.builds = sim.neighbors().builds() - builds_before;
+  r.build_s = sim.pairListBuildSeconds() - build_s_before;
   r.windows = sim.windowStats().since(windows_before);
   r.pairs = sim.neighbors().pairCount();
   r.median_gap = sim.neighbors().medianGap(system.dynamic);
@@ -440,6 +443,7 @@ void execute(const BenchArgs& args) {
     if (run == 0) total.bytes_after_warm_up = last.bytes_after_warm_up;
     total.seconds += last.seconds;
     total.builds += last.builds;
+    total.build_s += last.build_s;
     total.windows += last.windows;
   }
   const double timed_steps = static_cast<double>(steps) * static_cast<double>(args.runs);
@@ -457,16 +461,17 @@ void execute(const BenchArgs& args) {
         "{\"particle_steps_per_s\": %.6g, \"steps_per_s\": %.6g, \"particles\": %zu, "
         "\"dynamic\": %zu, \"copies\": %d, \"threads\": %d, \"steps\": %ld, \"warm_up\": %ld, "
         "\"runs\": %ld, \"seconds\": %.6g, "
-        "\"neighbor_builds\": %zu, \"pairs\": %zu, \"bytes_per_particle\": %.0f, "
+        "\"neighbor_builds\": %zu, \"neighbor_build_s\": %.6g, \"pairs\": %zu, "
+        "\"bytes_per_particle\": %.0f, "
         "\"hardware_threads\": %u, \"order\": \"%s\", \"median_partner_gap\": %ld, "
         "\"steps_in_flight\": %d, \"steps_in_flight_per_thread\": %d, \"windows\": %lld, "
         "\"steps_in_windows\": %lld, "
         "\"windows_taken_again\": %lld, \"builds_ahead_of_need\": %lld, \"cpus_allowed\": %zu%s}\n",
         particle_steps_per_s, steps_per_s, system.size(), system.dynamic, copies, args.threads,
-        steps, warm_up, args.runs, total.seconds, total.builds, last.pairs, bytes_per_particle,
-        std::thread::hardware_concurrency(), args.order.c_str(), last.median_gap,
-        last.steps_in_flight, options.steps_in_flight_per_thread, windows, windowed, taken_again,
-        builds_ahead, allowedCpus().size(),
+        steps, warm_up, args.runs, total.seconds, total.builds, total.build_s, last.pairs,
+        bytes_per_particle, std::thread::hardware_concurrency(), args.order.c_str(),
+        last.median_gap, last.steps_in_flight, options.steps_in_flight_per_thread, windows,
+        windowed, taken_again, builds_ahead, allowedCpus().size(),
         args.block_times ? (", \"block_times\": " + blockTimesJson(total.block_times)).c_str()
                          : "");
   } else {
@@ -479,10 +484,12 @@ void execute(const BenchArgs& args) {
         args.runs > 1 ? (", " + std::to_string(args.runs) + " runs from the same packing").c_str()
                       : "");
     std::printf(
-        "  %.3g particle-steps/s   %.0f steps/s   (%.2f s; %zu pair-list builds; %.0f bytes "
-        "per particle; numbered %s, partners %ld places apart in memory at the median)\n",
-        particle_steps_per_s, steps_per_s, total.seconds, total.builds, bytes_per_particle,
-        args.order.c_str(), last.median_gap);
+        "  %.3g particle-steps/s   %.0f steps/s   (%.2f s; %zu pair-list builds, %.1f %% of it; "
+        "%.0f bytes per particle; numbered %s, partners %ld places apart in memory at the "
+        "median)\n",
+        particle_steps_per_s, steps_per_s, total.seconds, total.builds,
+        100.0 * total.build_s / total.seconds, bytes_per_particle, args.order.c_str(),
+        last.median_gap);
     const double periods = static_cast<double>(steps) / stepsPerPeriod(c);
     if (periods < 1.0)
       std::printf(

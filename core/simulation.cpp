@@ -325,6 +325,7 @@ void Simulation::computeForces(int buffer) {
     std::size_t zeroed = grain_sums_zero_ ? dynamic_ : 0;
     for (std::size_t b = 0; b < blocks; ++b) blockForces(buffer, b, 0, worst, zeroed);
   } else {
+    if (!parts_fresh_) assignParts();
     const std::uint32_t* first = neighbors_.first().data();
     const std::uint32_t* second = neighbors_.second().data();
     const PairKernelInput in{px_.data(), at.y,           pvx_.data(),       at.vy,

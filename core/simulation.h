@@ -189,6 +189,9 @@ class Simulation {
     }
   };
   const WindowStats& windowStats() const { return window_stats_; }
+  // Wall-clock seconds spent building the pair list and its per-pair arrays
+  // (bench: at 10^6 grains some 6-10 % of a run). Results do not depend on it.
+  double pairListBuildSeconds() const { return pair_list_build_s_; }
   // Where the windows' steps took their time (bench --block-times): each
   // block of a step in flight timed as it is taken, by the step's place in
   // the window's sweep (its slot: step mod steps in flight; place 0 reads
@@ -307,6 +310,9 @@ class Simulation {
   // its corrected state zeroes the grains' force sums for the next step.
   bool gearZeroesSums(bool keep_corrected) const { return shared_buffers_ && !keep_corrected; }
   void resizePairArrays();
+  // The parts of the pair list and the particles' owners for computeForces
+  // on threads (part_block_ … shared_force_), once per pair list.
+  void assignParts();
   // The pair list built at pred_[buffer], and the pair arrays that follow it.
   void buildPairList(int buffer);
   void accumulateAudit();
@@ -377,6 +383,7 @@ class Simulation {
     double fx = 0.0, fy = 0.0, torque_i = 0.0, torque_j = 0.0;
   };
   std::vector<std::size_t> part_block_;
+  bool parts_fresh_ = false;  // the arrays below made for the current pair list
   // Owner of a particle with threads: a part's number, or one of these.
   static constexpr std::uint16_t kShared = 0xFFFF, kNobody = 0xFFFE;
   std::vector<std::uint16_t> owner_;
@@ -441,6 +448,7 @@ class Simulation {
   std::vector<NeighborList::Largest> window_wall_leaders_;
   std::vector<std::array<double, 3>> window_power_;
   WindowStats window_stats_;
+  double pair_list_build_s_ = 0.0;
   // Of timeBlocks(): per thread, its places' times (each thread writes its
   // own), and the counts.
   bool timing_blocks_ = false;

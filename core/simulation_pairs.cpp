@@ -1,6 +1,9 @@
 // The arrays that follow the pair list (Simulation::resizePairArrays), made
 // once per build: where each block's pairs start and how far they reach,
-// each pair's effective mass and, with threads, who owns each particle.
+// each pair's effective mass; and, for a step alone on threads, the parts of
+// the list and who owns each particle (Simulation::assignParts), made by the
+// first such step after a build: steps in flight do not use them, and at
+// 10^6 grains on two threads they took 7 of the build's 56 ms.
 //
 // With threads every pass runs on them: at 10^6 grains the passes over all
 // pairs took ~2.5 % of a two-thread run's time on one thread while the
@@ -12,6 +15,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <chrono>
 
 namespace shakebox {
 
@@ -22,9 +26,12 @@ constexpr std::size_t kThreadedPairsFrom = 1 << 15;
 }  // namespace
 
 void Simulation::buildPairList(int buffer) {
+  const auto started = std::chrono::steady_clock::now();
   const Predicted& at = pred_[buffer];
   neighbors_.build(px_.data(), at.y, at.offset_cm, options_.threads);
   resizePairArrays();
+  pair_list_build_s_ +=
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
 }
 
 void Simulation::resizePairArrays() {
@@ -65,8 +72,16 @@ void Simulation::resizePairArrays() {
   for (auto* sums : {&block_normal_, &block_shear_})
     for (auto& v : *sums)
       if (v.size() < blocks) v.resize(blocks);
-  if (options_.threads <= 1) return;
+  parts_fresh_ = false;
+}
 
+void Simulation::assignParts() {
+  parts_fresh_ = true;
+  const std::size_t pairs = neighbors_.pairCount();
+  const std::uint32_t* first = neighbors_.first().data();
+  const std::uint32_t* second = neighbors_.second().data();
+  const std::size_t blocks = block_start_.size() - 1;
+  const int team = pairs >= kThreadedPairsFrom ? std::max(1, options_.threads) : 1;
   // Parts of whole blocks with about equal numbers of pairs, and who owns
   // each particle (see computeForces): the one part whose pairs name it,
   // else shared (or nobody).

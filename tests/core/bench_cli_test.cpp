@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <sstream>
 #include <string>
@@ -26,14 +27,27 @@ std::vector<std::string> cellsOf(const std::string& row) {
   return cells;
 }
 
-// An integer of bench's JSON, or -1 (with a failure) where the key is missing.
-long jsonLong(const std::string& json, const std::string& key) {
+// Where the value of a key of bench's JSON starts, or npos (with a failure)
+// where the key is missing.
+std::size_t jsonValueAt(const std::string& json, const std::string& key) {
   const auto at = json.find("\"" + key + "\": ");
   if (at == std::string::npos) {
     ADD_FAILURE() << "no " << key << " in " << json;
-    return -1L;
+    return std::string::npos;
   }
-  return std::stol(json.substr(at + key.size() + 4));
+  return at + key.size() + 4;
+}
+
+// An integer of bench's JSON, or -1 where the key is missing.
+long jsonLong(const std::string& json, const std::string& key) {
+  const auto at = jsonValueAt(json, key);
+  return at == std::string::npos ? -1L : std::stol(json.substr(at));
+}
+
+// A number of bench's JSON, or NaN where the key is missing.
+double jsonDouble(const std::string& json, const std::string& key) {
+  const auto at = jsonValueAt(json, key);
+  return at == std::string::npos ? std::nan("") : std::stod(json.substr(at));
 }
 
 std::vector<std::string> tableRows(const std::string& output) {
@@ -161,6 +175,12 @@ TEST(BenchCommand, RunsTimeTheSameStepsFromTheSamePacking) {
   const long builds = jsonLong(one.output, "neighbor_builds");
   EXPECT_GT(builds, 0) << one.output;
   EXPECT_EQ(jsonLong(three.output, "neighbor_builds"), 3 * builds) << three.output;
+  // The builds' time is part of the timed time, and not nothing.
+  for (const auto* r : {&one, &three}) {
+    const double build_s = jsonDouble(r->output, "neighbor_build_s");
+    EXPECT_GT(build_s, 0.0) << r->output;
+    EXPECT_LT(build_s, jsonDouble(r->output, "seconds")) << r->output;
+  }
 }
 
 // Every size the same steps (by default one drive period, 7143 steps at
