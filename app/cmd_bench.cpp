@@ -152,10 +152,11 @@ int scalingCpu(const BenchArgs& args) {
   return allowed.empty() ? -1 : allowed.front();
 }
 
-// One size on `threads` threads, in a child process: this executable's
-// `bench --json` (one thread: on scalingCpu(), so that every round and size
-// runs on the same CPU; the CPUs of a VM can differ in speed).
-Measured measureInChild(const BenchArgs& args, long grains, int threads) {
+// This executable's `bench --json` for `grains` on `threads` threads with
+// --scaling's other settings, `steps` timed steps in `runs` runs, on `cpu`
+// where it is one.
+std::string childCommand(const BenchArgs& args, long grains, int threads, long steps, long runs,
+                         int cpu) {
   char exe[4096];
   const ssize_t length = readlink("/proc/self/exe", exe, sizeof exe - 1);
   if (length <= 0) throw std::runtime_error("bench --scaling: cannot find this executable");
@@ -163,18 +164,24 @@ Measured measureInChild(const BenchArgs& args, long grains, int threads) {
   std::string command = shellQuoted(exe) + " bench --json --threads " + std::to_string(threads) +
                         " --settle-s " + std::to_string(args.settle_s);
   if (grains != 950) command += " --grains " + std::to_string(grains);
-  command += " --steps " + std::to_string(scalingSteps(args)) + " --warm-up " +
-             std::to_string(scalingWarmUp(args)) + " --runs " +
-             std::to_string(scalingRuns(args, grains));
+  command += " --steps " + std::to_string(steps) + " --warm-up " +
+             std::to_string(scalingWarmUp(args)) + " --runs " + std::to_string(runs);
   if (args.skin_cm > 0.0) command += " --skin-cm " + formatSkin(args.skin_cm);
   if (args.steps_in_flight > 0)
     command += " --steps-in-flight " + std::to_string(args.steps_in_flight);
   if (!args.from_path.empty()) command += " --from " + shellQuoted(args.from_path);
   command += " --order " + args.order;
-  const int cpu = threads == 1 ? scalingCpu(args) : -1;
   if (cpu >= 0) command += " --cpu " + std::to_string(cpu);
+  return command;
+}
+
+// A child started (it runs while the caller goes on), and its result.
+FILE* startChild(const std::string& command) {
   FILE* child = popen(command.c_str(), "r");
   if (child == nullptr) throw std::runtime_error("bench --scaling: cannot run " + command);
+  return child;
+}
+Measured resultOf(FILE* child, const std::string& command) {
   std::string out;
   char buffer[512];
   while (std::fgets(buffer, sizeof buffer, child) != nullptr) out += buffer;
@@ -185,6 +192,42 @@ Measured measureInChild(const BenchArgs& args, long grains, int threads) {
   m.particles = std::lround(jsonNumber(out, "particles"));
   m.dynamic = std::lround(jsonNumber(out, "dynamic"));
   return m;
+}
+
+// cpuBalance's run: the largest size up to 10^5 grains, up to 1000 steps
+// (some seconds).
+constexpr long kBalanceGrainsMax = 100000, kBalanceStepsMax = 1000;
+
+// One size on `threads` threads, in a child process (one thread: on
+// scalingCpu(), so that every round and size runs on the same CPU; the CPUs
+// of a VM can differ in speed).
+Measured measureInChild(const BenchArgs& args, long grains, int threads) {
+  const std::string command =
+      childCommand(args, grains, threads, scalingSteps(args), scalingRuns(args, grains),
+                   threads == 1 ? scalingCpu(args) : -1);
+  return resultOf(startChild(command), command);
+}
+
+// How fast two CPUs are when both work: the same one-thread run on each at
+// once, the second's rate over the first's. Two threads go at the pace of
+// the slower; on the Zen 5 VM the second CPU ran 0.85-1.00x the first from
+// one minute to the next (10^5 grains, 2026-12-15), and a thread's own
+// blocks took 20-30 % longer than the other's on whichever was slow.
+long balanceGrains(const BenchArgs& args) {
+  return std::min(*std::max_element(args.sizes.begin(), args.sizes.end()), kBalanceGrainsMax);
+}
+long balanceSteps(const BenchArgs& args) {
+  return std::min(scalingSteps(args), kBalanceStepsMax);
+}
+double cpuBalance(const BenchArgs& args, int cpu_a, int cpu_b) {
+  const long grains = balanceGrains(args), steps = balanceSteps(args);
+  const std::string a = childCommand(args, grains, 1, steps, 1, cpu_a),
+                    b = childCommand(args, grains, 1, steps, 1, cpu_b);
+  FILE* child_a = startChild(a);
+  FILE* child_b = startChild(b);
+  const Measured on_b = resultOf(child_b, b);
+  const Measured on_a = resultOf(child_a, a);
+  return on_b.particle_steps_per_s / on_a.particle_steps_per_s;
 }
 
 std::string cpuModel() {
@@ -241,6 +284,9 @@ void scaling(const BenchArgs& args) {
                 scalingRuns(args, args.sizes[s]));
   std::printf(")\n\n");
   const double bandwidth_before = triadGBps();
+  const std::vector<int> cpus = allowedCpus();
+  const bool two_cpus = two && cpus.size() >= 2;
+  const double balance_before = two_cpus ? cpuBalance(args, cpus[0], cpus[1]) : 0.0;
   const std::size_t sizes = args.sizes.size();
   std::vector<std::vector<Measured>> one(sizes), many(sizes);
   // reference[s][round]: the first size's one-thread rate around size s's.
@@ -313,7 +359,13 @@ void scaling(const BenchArgs& args) {
       "\none core's memory bandwidth (triad, best of 3): %.1f GB/s before, %.1f GB/s after; on a "
       "shared host it varies, and the largest sizes may follow it\n",
       bandwidth_before, triadGBps());
-  if (const std::vector<int> cpus = allowedCpus(); two && cpus.size() >= 2) {
+  if (two_cpus) {
+    std::printf(
+        "the same one-thread run (%ld grains, %ld steps) on CPU %d and CPU %d at once: CPU %d at "
+        "%.2f× CPU %d's rate before the table, %.2f× after (threads go at the slower one's "
+        "pace)\n",
+        balanceGrains(args), balanceSteps(args), cpus[0], cpus[1], cpus[1], balance_before, cpus[0],
+        cpuBalance(args, cpus[0], cpus[1]));
     // The steps in flight hand each grain's data from one core to the other
     // once per sweep: where the state is beyond the caches, the hand-over's
     // cost bounds what threads gain.

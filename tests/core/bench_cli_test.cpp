@@ -112,6 +112,27 @@ TEST(BenchCommand, ScalingPrintsOneRowPerSizeWithBothThreadCounts) {
     EXPECT_NE(cpu_a, cpu_b);
     EXPECT_GT(ns, 1.0);
     EXPECT_LT(ns, 1e6);
+    // And how fast the two CPUs are when both work: the same one-thread run
+    // on each at once (the largest size, these steps), before and after.
+    const std::string balance = "the same one-thread run (1900 grains, 30 steps) on CPU ";
+    const std::size_t from = r.output.find(balance);
+    ASSERT_NE(from, std::string::npos) << r.output;
+    int first = -1, second = -1, against = -1, rated = -1;
+    double before = 0.0, after = 0.0;
+    ASSERT_EQ(std::sscanf(r.output.c_str() + from + balance.size(),
+                          "%d and CPU %d at once: CPU %d at %lf× CPU %d's rate before the table, "
+                          "%lf× after",
+                          &first, &second, &rated, &before, &against, &after),
+              6)
+        << r.output.substr(from);
+    EXPECT_EQ(first, cpu_a);
+    EXPECT_EQ(second, cpu_b);
+    EXPECT_EQ(rated, cpu_b);
+    EXPECT_EQ(against, cpu_a);
+    for (const double ratio : {before, after}) {
+      EXPECT_GT(ratio, 0.05);
+      EXPECT_LT(ratio, 20.0);
+    }
   }
 }
 
@@ -125,6 +146,7 @@ TEST(BenchCommand, ScalingTimesTheFirstSizeAroundEachLaterSize) {
   // One thread: 950 serves before 1900, 950 after 1900 serves before 2850.
   const auto one = runCommand(scaling + "950,1900,2850 --threads 1");
   ASSERT_EQ(one.exit_code, 0) << one.output;
+  EXPECT_EQ(one.output.find("at once"), std::string::npos) << one.output;  // no CPU balance
   EXPECT_NE(one.output.find("cost: against 950 grains timed on one thread just before and just "
                             "after each other size's one-thread run (the geometric mean of the "
                             "two); 950 grains timed so 2 times: "),
