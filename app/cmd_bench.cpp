@@ -208,17 +208,18 @@ Measured measureInChild(const BenchArgs& args, long grains, int threads) {
   return resultOf(startChild(command), command);
 }
 
-// How fast two CPUs are when both work: the same one-thread run on each at
-// once, the second's rate over the first's. Two threads go at the pace of
-// the slower; on the Zen 5 VM the second CPU ran 0.85-1.00x the first from
-// one minute to the next (10^5 grains, 2026-12-15), and a thread's own
-// blocks took 20-30 % longer than the other's on whichever was slow.
+// cpuBalance's size and steps for these --scaling arguments.
 long balanceGrains(const BenchArgs& args) {
   return std::min(*std::max_element(args.sizes.begin(), args.sizes.end()), kBalanceGrainsMax);
 }
 long balanceSteps(const BenchArgs& args) {
   return std::min(scalingSteps(args), kBalanceStepsMax);
 }
+// How fast two CPUs are when both work: the same one-thread run on each at
+// once, the second's rate over the first's. Two threads go at the pace of
+// the slower; on the Zen 5 VM the second CPU ran 0.85-1.17x the first from
+// one minute to the next (10^5 grains, 2026-12-15), and a thread's own
+// blocks took 20-30 % longer than the other's on whichever was slow.
 double cpuBalance(const BenchArgs& args, int cpu_a, int cpu_b) {
   const long grains = balanceGrains(args), steps = balanceSteps(args);
   const std::string a = childCommand(args, grains, 1, steps, 1, cpu_a),
