@@ -194,10 +194,6 @@ Measured resultOf(FILE* child, const std::string& command) {
   return m;
 }
 
-// cpuBalance's run: the largest size up to 10^5 grains, up to 1000 steps
-// (some seconds).
-constexpr long kBalanceGrainsMax = 100000, kBalanceStepsMax = 1000;
-
 // One size on `threads` threads, in a child process (one thread: on
 // scalingCpu(), so that every round and size runs on the same CPU; the CPUs
 // of a VM can differ in speed).
@@ -208,27 +204,28 @@ Measured measureInChild(const BenchArgs& args, long grains, int threads) {
   return resultOf(startChild(command), command);
 }
 
-// cpuBalance's size and steps for these --scaling arguments.
-long balanceGrains(const BenchArgs& args) {
-  return std::min(*std::max_element(args.sizes.begin(), args.sizes.end()), kBalanceGrainsMax);
-}
-long balanceSteps(const BenchArgs& args) {
-  return std::min(scalingSteps(args), kBalanceStepsMax);
-}
 // How fast two CPUs are when both work: the same one-thread run on each at
-// once, the second's rate over the first's. Two threads go at the pace of
-// the slower; on the Zen 5 VM the second CPU ran 0.85-1.17x the first from
-// one minute to the next (10^5 grains, 2026-12-15), and a thread's own
+// once (the largest size up to 10^5 grains, up to 1000 steps: some
+// seconds), the second's rate over the first's. Two threads go at the pace
+// of the slower; on the Zen 5 VM the second CPU ran 0.85-1.17x the first
+// from one minute to the next (10^5 grains, 2026-12-15), and a thread's own
 // blocks took 20-30 % longer than the other's on whichever was slow.
-double cpuBalance(const BenchArgs& args, int cpu_a, int cpu_b) {
-  const long grains = balanceGrains(args), steps = balanceSteps(args);
-  const std::string a = childCommand(args, grains, 1, steps, 1, cpu_a),
-                    b = childCommand(args, grains, 1, steps, 1, cpu_b);
+struct CpuBalance {
+  long grains = 0, steps = 0;
+  double ratio = 0.0;
+};
+CpuBalance cpuBalance(const BenchArgs& args, int cpu_a, int cpu_b) {
+  CpuBalance balance;
+  balance.grains = std::min(*std::max_element(args.sizes.begin(), args.sizes.end()), 100000L);
+  balance.steps = std::min(scalingSteps(args), 1000L);
+  const std::string a = childCommand(args, balance.grains, 1, balance.steps, 1, cpu_a),
+                    b = childCommand(args, balance.grains, 1, balance.steps, 1, cpu_b);
   FILE* child_a = startChild(a);
   FILE* child_b = startChild(b);
   const Measured on_b = resultOf(child_b, b);
   const Measured on_a = resultOf(child_a, a);
-  return on_b.particle_steps_per_s / on_a.particle_steps_per_s;
+  balance.ratio = on_b.particle_steps_per_s / on_a.particle_steps_per_s;
+  return balance;
 }
 
 std::string cpuModel() {
@@ -287,7 +284,7 @@ void scaling(const BenchArgs& args) {
   const double bandwidth_before = triadGBps();
   const std::vector<int> cpus = allowedCpus();
   const bool two_cpus = two && cpus.size() >= 2;
-  const double balance_before = two_cpus ? cpuBalance(args, cpus[0], cpus[1]) : 0.0;
+  const CpuBalance balance_before = two_cpus ? cpuBalance(args, cpus[0], cpus[1]) : CpuBalance{};
   const std::size_t sizes = args.sizes.size();
   std::vector<std::vector<Measured>> one(sizes), many(sizes);
   // reference[s][round]: the first size's one-thread rate around size s's.
@@ -365,8 +362,8 @@ void scaling(const BenchArgs& args) {
         "the same one-thread run (%ld grains, %ld steps) on CPU %d and CPU %d at once: CPU %d at "
         "%.2f× CPU %d's rate before the table, %.2f× after (threads go at the slower one's "
         "pace)\n",
-        balanceGrains(args), balanceSteps(args), cpus[0], cpus[1], cpus[1], balance_before, cpus[0],
-        cpuBalance(args, cpus[0], cpus[1]));
+        balance_before.grains, balance_before.steps, cpus[0], cpus[1], cpus[1],
+        balance_before.ratio, cpus[0], cpuBalance(args, cpus[0], cpus[1]).ratio);
     // The steps in flight hand each grain's data from one core to the other
     // once per sweep: where the state is beyond the caches, the hand-over's
     // cost bounds what threads gain.

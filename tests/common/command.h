@@ -1,5 +1,6 @@
 #pragma once
 // Runs a shell command for the CLI tests: exit code and everything it printed.
+#include <sched.h>
 #include <sys/wait.h>
 
 #include <array>
@@ -24,6 +25,13 @@ inline CommandResult runCommand(const std::string& command) {
   const int status = pclose(pipe);
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return result;
+}
+
+// How many CPUs this process may run on (its affinity mask), 0 if unknown.
+inline int cpusAllowed() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  return sched_getaffinity(0, sizeof set, &set) == 0 ? CPU_COUNT(&set) : 0;
 }
 
 inline std::string shakebox() {

@@ -1,6 +1,5 @@
 // `shakebox bench` through the real executable: its JSON and the scaling
 // table (tiny sizes and few steps: the format and the arithmetic, not speed).
-#include <sched.h>
 
 #include <gtest/gtest.h>
 
@@ -15,6 +14,7 @@
 namespace shakebox {
 namespace {
 
+using testing::cpusAllowed;
 using testing::runCommand;
 using testing::shakebox;
 
@@ -97,9 +97,7 @@ TEST(BenchCommand, ScalingPrintsOneRowPerSizeWithBothThreadCounts) {
   // Two threads on a machine that has two CPUs for them: the hand-over of a
   // cache line between them, timed (a round trip takes some tens of ns on
   // one chip, some hundreds between chips or on a busy VM, never ms).
-  cpu_set_t set;
-  CPU_ZERO(&set);
-  if (sched_getaffinity(0, sizeof set, &set) == 0 && CPU_COUNT(&set) >= 2) {
+  if (cpusAllowed() >= 2) {
     const std::string tag = "a cache line written in turn by CPU ";
     const std::size_t at = r.output.find(tag);
     ASSERT_NE(at, std::string::npos) << r.output;

@@ -1,7 +1,6 @@
 // `shakebox run` end to end: determinism, a killed run, bad input and runs
 // that go bad, through the real executable.
 #include <gtest/gtest.h>
-#include <sched.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -21,6 +20,7 @@ extern char** environ;
 namespace shakebox {
 namespace {
 
+using testing::cpusAllowed;
 using testing::outputDir;
 using testing::runCommand;
 using testing::shakebox;
@@ -81,9 +81,8 @@ TEST(RunCommand, OneAndTwoThreadsGiveIdenticalBytes) {
 // Threads beyond the CPUs this process may use only wait for each other: the
 // run takes one per CPU, says so before it starts, and writes the same bytes.
 TEST(RunCommand, MoreThreadsThanCpusRunOnOnePerCpu) {
-  cpu_set_t set;
-  ASSERT_EQ(sched_getaffinity(0, sizeof set, &set), 0);
-  const int cpus = CPU_COUNT(&set);
+  const int cpus = cpusAllowed();
+  ASSERT_GT(cpus, 0);
   ASSERT_LT(cpus, 1024);
   // One more than the CPUs: run as asked, it would still finish (slowly).
   const int asked = cpus + 1;
