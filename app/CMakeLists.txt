@@ -3,6 +3,7 @@ add_executable(shakebox
   progress.cpp
   cmd_run.cpp
   cmd_bench.cpp
+  threads_in_turn.cpp
   host_probe.cpp
   block_times.cpp
   cmd_analyze.cpp

@@ -36,6 +36,7 @@
 #include "app/block_times.h"
 #include "app/commands.h"
 #include "app/host_probe.h"
+#include "app/threads_in_turn.h"
 #include "core/config.h"
 #include "core/packing.h"
 #include "core/run.h"
@@ -73,11 +74,14 @@ struct BenchArgs {
   std::string order = "settled";
   int cpu = -1;  // -1: wherever the kernel puts it (see scalingCpu)
   bool block_times = false;
+  bool in_turn = false;  // one thread and --threads threads timed in turn
+  long chunk_steps = 0;  // --in-turn: steps per chunk; 0: a sixth of the timed steps
 };
 
 struct Measured {
   double particle_steps_per_s = 0, bytes_per_particle = 0;
   long particles = 0, dynamic = 0;
+  double ratio_in_turn = 0;  // --in-turn: one thread's time over the other count's
 };
 
 // The scenario every bench times (the paper's defaults otherwise).
@@ -154,9 +158,9 @@ int scalingCpu(const BenchArgs& args) {
 
 // This executable's `bench --json` for `grains` on `threads` threads with
 // --scaling's other settings, `steps` timed steps in `runs` runs, on `cpu`
-// where it is one.
+// where it is one; in_turn: `bench --in-turn` instead (one run).
 std::string childCommand(const BenchArgs& args, long grains, int threads, long steps, long runs,
-                         int cpu) {
+                         int cpu, bool in_turn = false) {
   char exe[4096];
   const ssize_t length = readlink("/proc/self/exe", exe, sizeof exe - 1);
   if (length <= 0) throw std::runtime_error("bench --scaling: cannot find this executable");
@@ -164,8 +168,14 @@ std::string childCommand(const BenchArgs& args, long grains, int threads, long s
   std::string command = shellQuoted(exe) + " bench --json --threads " + std::to_string(threads) +
                         " --settle-s " + std::to_string(args.settle_s);
   if (grains != 950) command += " --grains " + std::to_string(grains);
-  command += " --steps " + std::to_string(steps) + " --warm-up " +
-             std::to_string(scalingWarmUp(args)) + " --runs " + std::to_string(runs);
+  command +=
+      " --steps " + std::to_string(steps) + " --warm-up " + std::to_string(scalingWarmUp(args));
+  if (in_turn) {
+    command += " --in-turn";
+    if (args.chunk_steps > 0) command += " --chunk-steps " + std::to_string(args.chunk_steps);
+  } else {
+    command += " --runs " + std::to_string(runs);
+  }
   if (args.skin_cm > 0.0) command += " --skin-cm " + formatSkin(args.skin_cm);
   if (args.steps_in_flight > 0)
     command += " --steps-in-flight " + std::to_string(args.steps_in_flight);
@@ -188,7 +198,10 @@ Measured resultOf(FILE* child, const std::string& command) {
   if (pclose(child) != 0) throw std::runtime_error("bench --scaling: failed: " + command);
   Measured m;
   m.particle_steps_per_s = jsonNumber(out, "particle_steps_per_s");
-  m.bytes_per_particle = jsonNumber(out, "bytes_per_particle");
+  if (out.find("\"in_turn\": true") != std::string::npos)
+    m.ratio_in_turn = jsonNumber(out, "ratio");
+  else
+    m.bytes_per_particle = jsonNumber(out, "bytes_per_particle");
   m.particles = std::lround(jsonNumber(out, "particles"));
   m.dynamic = std::lround(jsonNumber(out, "dynamic"));
   return m;
@@ -201,6 +214,13 @@ Measured measureInChild(const BenchArgs& args, long grains, int threads) {
   const std::string command =
       childCommand(args, grains, threads, scalingSteps(args), scalingRuns(args, grains),
                    threads == 1 ? scalingCpu(args) : -1);
+  return resultOf(startChild(command), command);
+}
+// --scaling --in-turn: one size on one thread and on `threads` in turn, in
+// one child (its rate is the other count's, with the ratio of the two).
+Measured measureInTurnInChild(const BenchArgs& args, long grains, int threads) {
+  const std::string command =
+      childCommand(args, grains, threads, scalingSteps(args), 1, -1, /*in_turn=*/true);
   return resultOf(startChild(command), command);
 }
 
@@ -314,7 +334,9 @@ void scaling(const BenchArgs& args) {
         reference[s].push_back(std::sqrt(before * latest_reference));
       }
       reference_fresh = !two;
-      if (two) many[s].push_back(measureInChild(args, args.sizes[s], args.threads));
+      if (two)
+        many[s].push_back(args.in_turn ? measureInTurnInChild(args, args.sizes[s], args.threads)
+                                       : measureInChild(args, args.sizes[s], args.threads));
     }
   }
   std::printf(
@@ -336,7 +358,9 @@ void scaling(const BenchArgs& args) {
       bytes.push_back(one[s][r].bytes_per_particle);
       if (two) {
         rate_many.push_back(many[s][r].particle_steps_per_s);
-        ratio.push_back(many[s][r].particle_steps_per_s / one[s][r].particle_steps_per_s);
+        ratio.push_back(args.in_turn
+                            ? many[s][r].ratio_in_turn
+                            : many[s][r].particle_steps_per_s / one[s][r].particle_steps_per_s);
       }
     }
     std::printf("| %ld (%ld; %ld) | %s |", args.sizes[s], one[s].front().particles,
@@ -346,6 +370,14 @@ void scaling(const BenchArgs& args) {
     std::printf(" %s | %s | %.0f |\n", cell(cost, "%.2f").c_str(), cell(grain_cost, "%.2f").c_str(),
                 analysis::percentile(bytes, 0.5));
   }
+  if (two && args.in_turn)
+    std::printf(
+        "\n%d threads and ratio: one thread and %d threads timed in turn in one process (bench "
+        "--in-turn: the same steps, %s at a time, the order alternating), the ratio of their "
+        "whole times\n",
+        args.threads, args.threads,
+        args.chunk_steps > 0 ? (std::to_string(args.chunk_steps) + " steps").c_str()
+                             : "a sixth of them");
   if (!bracket_rates.empty())
     std::printf(
         "\ncost: against %ld grains timed on one thread just before and just after each other "
@@ -452,7 +484,74 @@ TimedRun timeRun(const System& system, const SimulationOptions& options, const C
   return r;
 }
 
+// --in-turn: both engines' rates, the pairs' ratios and whether both ended
+// in the same state (a different state is an error: the engine promises the
+// same bytes on any thread count).
+void reportInTurn(const BenchArgs& args, const System& system, const SimulationOptions& options,
+                  const Config& c, int copies, long steps, long warm_up) {
+  SimulationOptions one = options;
+  one.threads = 1;
+  const long chunk = args.chunk_steps > 0 ? args.chunk_steps : std::max(1L, (steps + 5) / 6);
+  const InTurnTimes t = timeInTurn(system, one, options, driveSpec(c), warm_up, steps, chunk);
+  const std::vector<double> ratios = pairRatios(t);
+  const double particles = static_cast<double>(system.size());
+  const double one_s = std::accumulate(t.one_s.begin(), t.one_s.end(), 0.0),
+               many_s = std::accumulate(t.many_s.begin(), t.many_s.end(), 0.0);
+  const double one_rate = static_cast<double>(steps) * particles / one_s,
+               many_rate = static_cast<double>(steps) * particles / many_s;
+  const double median = analysis::percentile(ratios, 0.5);
+  const double smallest = *std::min_element(ratios.begin(), ratios.end()),
+               largest = *std::max_element(ratios.begin(), ratios.end());
+  if (args.json) {
+    std::string list;
+    for (const double r : ratios) {
+      char text[32];
+      std::snprintf(text, sizeof text, "%s%.6g", list.empty() ? "" : ", ", r);
+      list += text;
+    }
+    std::printf(
+        "{\"in_turn\": true, \"particles\": %zu, \"dynamic\": %zu, \"copies\": %d, "
+        "\"threads\": %d, \"steps\": %ld, \"warm_up\": %ld, \"chunk_steps\": %ld, "
+        "\"pairs\": %zu, \"one_thread_particle_steps_per_s\": %.6g, "
+        "\"particle_steps_per_s\": %.6g, \"ratio\": %.6g, \"ratio_median\": %.6g, "
+        "\"ratio_min\": %.6g, \"ratio_max\": %.6g, \"ratios\": [%s], \"same_state\": %s}\n",
+        system.size(), system.dynamic, copies, options.threads, steps, warm_up, chunk,
+        ratios.size(), one_rate, many_rate, one_s / many_s, median, smallest, largest, list.c_str(),
+        t.same_state ? "true" : "false");
+  } else {
+    std::printf(
+        "paper scenario%s: %zu particles (%zu dynamic, %zu wall), %ld steps after %ld untimed, "
+        "on 1 thread and on %d threads in turn, %ld steps at a time (%zu pairs, the order "
+        "alternating)\n",
+        copies > 1 ? (", " + std::to_string(copies) + " boxes side by side").c_str() : "",
+        system.size(), system.dynamic, system.walls(), steps, warm_up, options.threads, chunk,
+        ratios.size());
+    std::printf("  1 thread:  %.3g particle-steps/s (%.2f s)\n", one_rate, one_s);
+    std::printf("  %d threads: %.3g particle-steps/s (%.2f s)\n", options.threads, many_rate,
+                many_s);
+    std::printf(
+        "  %d threads against 1, pair by pair: %.2fx [%.2f-%.2f] (median [smallest-largest] "
+        "of %zu pairs); in all %.2fx\n",
+        options.threads, median, smallest, largest, ratios.size(), one_s / many_s);
+    if (t.same_state) std::printf("  both engines ended in the same state, to the bit\n");
+  }
+  if (!t.same_state)
+    throw std::runtime_error("bench --in-turn: the engines on 1 and " +
+                             std::to_string(options.threads) +
+                             " threads ended in different states (positions, velocities, angles "
+                             "or spins): the engine's results depend on the thread count");
+}
+
 void execute(const BenchArgs& args) {
+  if (args.in_turn && args.threads < 2)
+    throw std::invalid_argument(
+        "bench --in-turn compares one thread with --threads threads: "
+        "give --threads 2 or more (got " +
+        std::to_string(args.threads) + ")");
+  if (args.in_turn && args.steps > 0 && args.chunk_steps > args.steps)
+    throw std::invalid_argument("bench --chunk-steps " + std::to_string(args.chunk_steps) +
+                                " exceeds --steps " + std::to_string(args.steps) +
+                                ": a chunk is part of the timed steps");
   if (args.cpu >= 0) pinTo(args.cpu);  // --scaling: checked before the first child
   if (args.scaling) return scaling(args);
   Config c = benchConfig();
@@ -484,6 +583,7 @@ void execute(const BenchArgs& args) {
   const long steps =
       args.steps > 0 ? args.steps : std::max(100L, std::lround(kParticleStepBudget / particles));
   const long warm_up = args.warm_up >= 0 ? args.warm_up : std::min(1000L, std::max(20L, steps / 5));
+  if (args.in_turn) return reportInTurn(args, system, options, c, copies, steps, warm_up);
   // The runs one after another, each from the same packing: they time the
   // same steps of the same motion.
   TimedRun total, last;
@@ -573,10 +673,12 @@ void addBenchCommand(CLI::App& app) {
                   "1000; --scaling: " +
                       std::to_string(kScalingWarmUp) + ")")
       ->check(CLI::Range(0L, 100000000L));
-  cmd->add_option("--runs", args->runs,
-                  "Timed runs, each a fresh engine from the same packing through the same steps "
-                  "(default 1; --scaling chooses them per size from --particle-steps)")
-      ->check(CLI::Range(1L, 1000000L));
+  auto* runs =
+      cmd->add_option(
+             "--runs", args->runs,
+             "Timed runs, each a fresh engine from the same packing through the same steps "
+             "(default 1; --scaling chooses them per size from --particle-steps)")
+          ->check(CLI::Range(1L, 1000000L));
   cmd->add_option("--from", args->from_path, "Settled packing to start from (skips settling)");
   cmd->add_option("--settle-s", args->settle_s, "Untimed settling before the timed steps, s")
       ->check(CLI::Range(0.0, 100.0));
@@ -616,6 +718,18 @@ void addBenchCommand(CLI::App& app) {
                     "Run the scaling study: each of --sizes on 1 thread and on --threads threads, "
                     "each in a process of its own; prints a Markdown table");
   block_times->excludes(scaling);
+  auto* in_turn = cmd->add_flag(
+      "--in-turn", args->in_turn,
+      "Time one thread and --threads threads in turn: two engines from the same packing take "
+      "the same steps, a chunk at a time each, the order alternating, and each pair of chunks "
+      "gives a ratio (the host's minute-to-minute changes of speed fall on both alike); checks "
+      "that both end in the same state. With --scaling: each size's --threads column and "
+      "ratio come from such a run");
+  in_turn->excludes(block_times)->excludes(runs);
+  cmd->add_option("--chunk-steps", args->chunk_steps,
+                  "--in-turn: steps per chunk (default: a sixth of the timed steps)")
+      ->check(CLI::Range(1L, 100000000L))
+      ->needs(in_turn);
   cmd->add_option("--repeats", args->repeats,
                   "Rounds of --scaling over all sizes, one after another; the table gives "
                   "medians and ranges, the ratios paired within a round (default 1)")

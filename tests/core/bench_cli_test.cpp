@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -271,6 +272,75 @@ TEST(BenchCommand, BlockTimesGiveOneRowPerPlace) {
       runCommand(shakebox() + " bench --steps 30 --settle-s 0.05 --block-times 2>/dev/null");
   ASSERT_EQ(small.exit_code, 0) << small.output;
   EXPECT_NE(small.output.find("no step went in a window"), std::string::npos) << small.output;
+}
+
+// --in-turn: a wide box (steps in flight on both engines) timed in chunks,
+// one ratio per pair of chunks, the chunks adding up to the timed steps;
+// both engines end in the same state (the check can fail: it compares every
+// grain's position, velocity, angle and spin bit for bit). The same in
+// text; and the inputs it cannot take are refused, each naming the option.
+TEST(BenchCommand, InTurnTimesBothThreadCountsChunkByChunk) {
+  const std::string wide = shakebox() +
+                           " bench --in-turn --grains 20000 --steps 50 --chunk-steps 20 "
+                           "--settle-s 0.05 --threads 2";
+  const auto json = runCommand(wide + " --json 2>/dev/null");
+  ASSERT_EQ(json.exit_code, 0) << json.output;
+  EXPECT_EQ(jsonLong(json.output, "pairs"), 3L) << json.output;  // 20 + 20 + 10 steps
+  EXPECT_EQ(jsonLong(json.output, "chunk_steps"), 20L);
+  EXPECT_EQ(jsonLong(json.output, "threads"), 2L);
+  EXPECT_NE(json.output.find("\"same_state\": true"), std::string::npos) << json.output;
+  const double smallest = jsonDouble(json.output, "ratio_min"),
+               median = jsonDouble(json.output, "ratio_median"),
+               largest = jsonDouble(json.output, "ratio_max");
+  EXPECT_GT(smallest, 0.0);
+  EXPECT_LE(smallest, median);
+  EXPECT_LE(median, largest);
+  EXPECT_GT(jsonDouble(json.output, "one_thread_particle_steps_per_s"), 0.0);
+  EXPECT_GT(jsonDouble(json.output, "particle_steps_per_s"), 0.0);
+  const auto list_at = jsonValueAt(json.output, "ratios");
+  ASSERT_NE(list_at, std::string::npos);
+  const std::string list = json.output.substr(list_at, json.output.find(']', list_at) - list_at);
+  EXPECT_EQ(std::count(list.begin(), list.end(), ','), 2) << list;
+
+  const auto text = runCommand(wide + " 2>/dev/null");
+  ASSERT_EQ(text.exit_code, 0) << text.output;
+  EXPECT_NE(text.output.find("on 1 thread and on 2 threads in turn, 20 steps at a time (3 pairs"),
+            std::string::npos)
+      << text.output;
+  EXPECT_NE(text.output.find("2 threads against 1, pair by pair: "), std::string::npos);
+  EXPECT_NE(text.output.find("both engines ended in the same state, to the bit"),
+            std::string::npos);
+
+  // --scaling --in-turn: the two-thread column and the ratio from such runs.
+  const auto table = runCommand(shakebox() +
+                                " bench --scaling --in-turn --sizes 950,1900 --threads 2 --steps "
+                                "30 --settle-s 0.05 --particle-steps 1 2>/dev/null");
+  ASSERT_EQ(table.exit_code, 0) << table.output;
+  const auto rows = tableRows(table.output);
+  ASSERT_EQ(rows.size(), 3u) << table.output;
+  for (std::size_t r = 1; r < rows.size(); ++r) {
+    const auto cells = cellsOf(rows[r]);
+    ASSERT_GE(cells.size(), 4u) << rows[r];
+    EXPECT_GT(std::stod(cells[2]), 0.0) << rows[r];
+    EXPECT_GT(std::stod(cells[3]), 0.0) << rows[r];
+  }
+  EXPECT_NE(table.output.find("2 threads and ratio: one thread and 2 threads timed in turn in "
+                              "one process (bench --in-turn"),
+            std::string::npos)
+      << table.output;
+
+  const auto one = runCommand(shakebox() + " bench --in-turn --steps 10 2>&1");
+  EXPECT_NE(one.exit_code, 0);
+  EXPECT_NE(one.output.find("give --threads 2 or more (got 1)"), std::string::npos) << one.output;
+  const auto long_chunk =
+      runCommand(shakebox() + " bench --in-turn --threads 2 --steps 10 --chunk-steps 11 2>&1");
+  EXPECT_NE(long_chunk.exit_code, 0);
+  EXPECT_NE(long_chunk.output.find("--chunk-steps 11 exceeds --steps 10"), std::string::npos)
+      << long_chunk.output;
+  const auto alone = runCommand(shakebox() + " bench --chunk-steps 5 2>&1");
+  EXPECT_NE(alone.exit_code, 0);
+  EXPECT_NE(alone.output.find("--chunk-steps requires --in-turn"), std::string::npos)
+      << alone.output;
 }
 
 TEST(BenchCommand, BadRepeatsAreRefused) {
