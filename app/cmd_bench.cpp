@@ -130,8 +130,8 @@ std::string shellQuoted(const std::string& text) {
   return q + "'";
 }
 
-// Runs this process on `cpu` only, or says why it cannot.
-void pinTo(int cpu) {
+// Says why this process may not run on `cpu`, where it may not.
+void checkCpuAllowed(int cpu) {
   const std::vector<int> allowed = allowedCpus();
   if (std::find(allowed.begin(), allowed.end(), cpu) == allowed.end()) {
     std::string list;
@@ -142,6 +142,11 @@ void pinTo(int cpu) {
     throw std::invalid_argument("bench --cpu " + std::to_string(cpu) +
                                 ": not a CPU this process may run on (allowed: " + list + ")");
   }
+}
+
+// Runs this process on `cpu` only, or says why it cannot.
+void pinTo(int cpu) {
+  checkCpuAllowed(cpu);
   cpu_set_t set;
   CPU_ZERO(&set);
   CPU_SET(cpu, &set);
@@ -530,8 +535,8 @@ void reportInTurn(const BenchArgs& args, const System& system, const SimulationO
     std::printf("  %d threads: %.3g particle-steps/s (%.2f s)\n", options.threads, many_rate,
                 many_s);
     std::printf(
-        "  %d threads against 1, pair by pair: %.2fx [%.2f-%.2f] (median [smallest-largest] "
-        "of %zu pairs); in all %.2fx\n",
+        "  %d threads against 1, pair by pair: %.2f× [%.2f–%.2f] (median [smallest–largest] "
+        "of %zu pairs); in all %.2f×\n",
         options.threads, median, smallest, largest, ratios.size(), one_s / many_s);
     if (t.same_state) std::printf("  both engines ended in the same state, to the bit\n");
   }
@@ -552,7 +557,20 @@ void execute(const BenchArgs& args) {
     throw std::invalid_argument("bench --chunk-steps " + std::to_string(args.chunk_steps) +
                                 " exceeds --steps " + std::to_string(args.steps) +
                                 ": a chunk is part of the timed steps");
-  if (args.cpu >= 0) pinTo(args.cpu);  // --scaling: checked before the first child
+  if (args.in_turn && !args.scaling && args.cpu >= 0)
+    throw std::invalid_argument(
+        "bench --in-turn --cpu " + std::to_string(args.cpu) +
+        ": --cpu would put both engines, and every thread of the second, on one CPU (with "
+        "--scaling, --cpu pins its one-thread runs only)");
+  // --scaling pins only its one-thread children (its others must have all
+  // CPUs, which they would inherit from a pinned parent); the CPU is checked
+  // before the first child.
+  if (args.cpu >= 0) {
+    if (args.scaling)
+      checkCpuAllowed(args.cpu);
+    else
+      pinTo(args.cpu);
+  }
   if (args.scaling) return scaling(args);
   Config c = benchConfig();
   System system = args.from_path.empty() ? buildSystem(c) : systemFromTrajectory(args.from_path, c);

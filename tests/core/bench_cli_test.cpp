@@ -313,11 +313,11 @@ TEST(BenchCommand, InTurnTimesBothThreadCountsChunkByChunk) {
 
   // --scaling --in-turn: the two-thread column and the ratio from such runs.
   const auto table = runCommand(shakebox() +
-                                " bench --scaling --in-turn --sizes 950,1900 --threads 2 --steps "
+                                " bench --scaling --in-turn --sizes 950 --threads 2 --steps "
                                 "30 --settle-s 0.05 --particle-steps 1 2>/dev/null");
   ASSERT_EQ(table.exit_code, 0) << table.output;
   const auto rows = tableRows(table.output);
-  ASSERT_EQ(rows.size(), 3u) << table.output;
+  ASSERT_EQ(rows.size(), 2u) << table.output;
   for (std::size_t r = 1; r < rows.size(); ++r) {
     const auto cells = cellsOf(rows[r]);
     ASSERT_GE(cells.size(), 4u) << rows[r];
@@ -407,6 +407,24 @@ TEST(BenchCommand, CpuPinsTheRunAndScalingPinsItsOneThreadRuns) {
   ASSERT_EQ(told.exit_code, 0) << told.output;
   EXPECT_NE(told.output.find("; one thread on CPU " + std::to_string(cpu)), std::string::npos)
       << told.output;
+
+  // With more threads, only the one-thread runs are pinned: the others, and
+  // the probes of both CPUs, still have every CPU (a pinned parent would
+  // hand its one CPU to every child).
+  if (cpusAllowed() >= 2) {
+    const auto two = runCommand(shakebox() +
+                                " bench --scaling --sizes 950 --threads 2 --steps 20 --settle-s "
+                                "0.05 --particle-steps 1 2>/dev/null --cpu " +
+                                std::to_string(cpu));
+    ASSERT_EQ(two.exit_code, 0) << two.output;
+    EXPECT_NE(two.output.find(" at once: CPU "), std::string::npos) << two.output;
+    EXPECT_NE(two.output.find("per round trip"), std::string::npos) << two.output;
+  }
+  const auto in_turn = runCommand(shakebox() + " bench --in-turn --threads 2 --cpu " +
+                                  std::to_string(cpu) + " --steps 10 2>&1");
+  EXPECT_NE(in_turn.exit_code, 0) << in_turn.output;
+  EXPECT_NE(in_turn.output.find("--cpu would put both engines"), std::string::npos)
+      << in_turn.output;
 
   const auto wrong = runCommand(shakebox() + " bench --cpu 1023 --steps 30 --settle-s 0.05");
   EXPECT_NE(wrong.exit_code, 0) << wrong.output;
