@@ -52,7 +52,6 @@ InTurnTimes timeInTurn(const System& system, const SimulationOptions& one,
     }
     times.one_s.push_back(one_s);
     times.many_s.push_back(many_s);
-    times.chunk_steps.push_back(here);
   }
   times.same_state = sameState(sim_one, sim_many);
   return times;

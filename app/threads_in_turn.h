@@ -17,7 +17,6 @@ namespace shakebox::app {
 struct InTurnTimes {
   // Seconds of each chunk, pair by pair: one thread, then the other count.
   std::vector<double> one_s, many_s;
-  std::vector<long> chunk_steps;
   // Whether both engines ended in the same state, to the bit (positions,
   // velocities, angles, spins): the engine's promise, checked here at the
   // size and thread count being timed.
