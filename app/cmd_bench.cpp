@@ -214,18 +214,14 @@ Measured resultOf(FILE* child, const std::string& command) {
 
 // One size on `threads` threads, in a child process (one thread: on
 // scalingCpu(), so that every round and size runs on the same CPU; the CPUs
-// of a VM can differ in speed).
+// of a VM can differ in speed). With --in-turn, more than one thread is
+// timed in turn with one thread in that child (its rate is the other
+// count's, with the ratio of the two).
 Measured measureInChild(const BenchArgs& args, long grains, int threads) {
-  const std::string command =
-      childCommand(args, grains, threads, scalingSteps(args), scalingRuns(args, grains),
-                   threads == 1 ? scalingCpu(args) : -1);
-  return resultOf(startChild(command), command);
-}
-// --scaling --in-turn: one size on one thread and on `threads` in turn, in
-// one child (its rate is the other count's, with the ratio of the two).
-Measured measureInTurnInChild(const BenchArgs& args, long grains, int threads) {
-  const std::string command =
-      childCommand(args, grains, threads, scalingSteps(args), 1, -1, /*in_turn=*/true);
+  const bool in_turn = args.in_turn && threads > 1;
+  const std::string command = childCommand(args, grains, threads, scalingSteps(args),
+                                           in_turn ? 1 : scalingRuns(args, grains),
+                                           threads == 1 ? scalingCpu(args) : -1, in_turn);
   return resultOf(startChild(command), command);
 }
 
@@ -339,9 +335,7 @@ void scaling(const BenchArgs& args) {
         reference[s].push_back(std::sqrt(before * latest_reference));
       }
       reference_fresh = !two;
-      if (two)
-        many[s].push_back(args.in_turn ? measureInTurnInChild(args, args.sizes[s], args.threads)
-                                       : measureInChild(args, args.sizes[s], args.threads));
+      if (two) many[s].push_back(measureInChild(args, args.sizes[s], args.threads));
     }
   }
   std::printf(
