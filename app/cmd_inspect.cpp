@@ -256,7 +256,7 @@ void inspectTrajectory(const InspectArgs& args) {
   }
   std::printf("  frames: %zu, t = %.6g .. %.6g s", frames, t0, t1);
   if (k > 0) {
-    std::printf(", %d per period (%zu strobe periods)\n", k, periods);
+    std::printf(", %d per period (%zu strobe period%s)\n", k, periods, periods == 1 ? "" : "s");
   } else {
     std::printf(", not phase-locked\n");
   }

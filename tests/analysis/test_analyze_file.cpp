@@ -350,6 +350,7 @@ TEST(AnalyzeCli, InspectDescribesATrajectory) {
   EXPECT_NE(t.out.find("9 grains, 1 intruder, 2 walls"), std::string::npos) << t.out;
   EXPECT_NE(t.out.find("A = 2 cm, f = 2.5 Hz"), std::string::npos) << t.out;
   EXPECT_NE(t.out.find("forces: no"), std::string::npos) << t.out;
+  EXPECT_NE(t.out.find("4 per period (12 strobe periods)"), std::string::npos) << t.out;
   const CommandResult j = shakebox("inspect \"" + risingFile() + "\" --json", "cli_traj_json");
   ASSERT_EQ(j.exit_code, 0) << j.err;
   EXPECT_NE(j.out.find("\"kind\":\"trajectory\""), std::string::npos) << j.out;
