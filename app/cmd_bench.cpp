@@ -256,13 +256,22 @@ std::string cpuModel() {
   return "unknown CPU";
 }
 
+std::string formatted(const char* format, double v) {
+  char out[32];
+  std::snprintf(out, sizeof out, format, v);
+  return out;
+}
+std::string threeFigures(double v) {
+  return formatted("%.3g", v);
+}
+// Two decimals, or two figures below 0.1: on a loaded host two threads can
+// run a thousand times slower than one, and 0.00 would read as nothing.
+std::string ratioText(double v) {
+  return formatted(v != 0.0 && std::fabs(v) < 0.1 ? "%.2g" : "%.2f", v);
+}
+
 // A table cell: the median, and with several rounds the smallest and largest.
-std::string cell(const std::vector<double>& values, const char* format) {
-  auto text = [&](double v) {
-    char out[32];
-    std::snprintf(out, sizeof out, format, v);
-    return std::string(out);
-  };
+std::string cell(const std::vector<double>& values, std::string (*text)(double)) {
   std::string c = text(analysis::percentile(values, 0.5));
   if (values.size() > 1)
     c += " [" + text(*std::min_element(values.begin(), values.end())) + "–" +
@@ -363,11 +372,12 @@ void scaling(const BenchArgs& args) {
       }
     }
     std::printf("| %ld (%ld; %ld) | %s |", args.sizes[s], one[s].front().particles,
-                one[s].front().dynamic, cell(rate_one, "%.3g").c_str());
+                one[s].front().dynamic, cell(rate_one, threeFigures).c_str());
     if (two)
-      std::printf(" %s | %s |", cell(rate_many, "%.3g").c_str(), cell(ratio, "%.2f").c_str());
-    std::printf(" %s | %s | %.0f |\n", cell(cost, "%.2f").c_str(), cell(grain_cost, "%.2f").c_str(),
-                analysis::percentile(bytes, 0.5));
+      std::printf(" %s | %s |", cell(rate_many, threeFigures).c_str(),
+                  cell(ratio, ratioText).c_str());
+    std::printf(" %s | %s | %.0f |\n", cell(cost, ratioText).c_str(),
+                cell(grain_cost, ratioText).c_str(), analysis::percentile(bytes, 0.5));
   }
   if (two && args.in_turn)
     std::printf(
@@ -383,7 +393,7 @@ void scaling(const BenchArgs& args) {
         "size's one-thread run (the geometric mean of the two); %ld grains timed so %zu time%s: "
         "%s\n",
         args.sizes.front(), args.sizes.front(), bracket_rates.size(),
-        bracket_rates.size() == 1 ? "" : "s", cell(bracket_rates, "%.3g").c_str());
+        bracket_rates.size() == 1 ? "" : "s", cell(bracket_rates, threeFigures).c_str());
   std::printf(
       "\none core's memory bandwidth (triad, best of 3): %.1f GB/s before, %.1f GB/s after; on a "
       "shared host it varies, and the largest sizes may follow it\n",
@@ -391,10 +401,11 @@ void scaling(const BenchArgs& args) {
   if (two_cpus) {
     std::printf(
         "the same one-thread run (%ld grains, %ld steps) on CPU %d and CPU %d at once: CPU %d at "
-        "%.2f× CPU %d's rate before the table, %.2f× after (threads go at the slower one's "
+        "%s× CPU %d's rate before the table, %s× after (threads go at the slower one's "
         "pace)\n",
         balance_before.grains, balance_before.steps, cpus[0], cpus[1], cpus[1],
-        balance_before.ratio, cpus[0], cpuBalance(args, cpus[0], cpus[1]).ratio);
+        ratioText(balance_before.ratio).c_str(), cpus[0],
+        ratioText(cpuBalance(args, cpus[0], cpus[1]).ratio).c_str());
     // The steps in flight hand each grain's data from one core to the other
     // once per sweep: where the state is beyond the caches, the hand-over's
     // cost bounds what threads gain.
@@ -410,13 +421,28 @@ void scaling(const BenchArgs& args) {
   }
 }
 
-// Resident memory, a page mapped at several places counted once (the
-// engine maps its shared buffers once per step in flight): the proportional
-// set size, or the resident set where the kernel does not give it.
+// Resident memory of the process's own data, a page mapped at several places
+// counted once (the engine maps its shared buffers once per step in flight):
+// the proportional set size of its anonymous and shared-memory pages. Not
+// the file-backed pages (code, libraries): their share falls as other
+// processes map the same libraries, so the whole proportional set size of a
+// small box could shrink while its engine was built (ctest -j2: -2034 bytes
+// per particle at 950 grains). The whole proportional set size where the
+// kernel does not split it, the resident set where it gives neither.
 double residentBytes() {
   std::ifstream rollup("/proc/self/smaps_rollup");
-  for (std::string line; std::getline(rollup, line);)
-    if (line.rfind("Pss:", 0) == 0) return 1024.0 * std::stod(line.substr(4));
+  double pss_kb = -1, anon_kb = -1, shmem_kb = -1;
+  for (std::string line; std::getline(rollup, line);) {
+    const auto value = [&](const char* key, double& kb) {
+      const std::string k = key;
+      if (line.rfind(k, 0) == 0) kb = std::stod(line.substr(k.size()));
+    };
+    value("Pss:", pss_kb);
+    value("Pss_Anon:", anon_kb);
+    value("Pss_Shmem:", shmem_kb);
+  }
+  if (anon_kb >= 0 && shmem_kb >= 0) return 1024.0 * (anon_kb + shmem_kb);
+  if (pss_kb >= 0) return 1024.0 * pss_kb;
   std::ifstream statm("/proc/self/statm");
   double pages = 0, resident = 0;
   statm >> pages >> resident;
@@ -529,9 +555,10 @@ void reportInTurn(const BenchArgs& args, const System& system, const SimulationO
     std::printf("  %d threads: %.3g particle-steps/s (%.2f s)\n", options.threads, many_rate,
                 many_s);
     std::printf(
-        "  %d threads against 1, pair by pair: %.2f× [%.2f–%.2f] (median [smallest–largest] "
-        "of %zu pairs); in all %.2f×\n",
-        options.threads, median, smallest, largest, ratios.size(), one_s / many_s);
+        "  %d threads against 1, pair by pair: %s× [%s–%s] (median [smallest–largest] of %zu "
+        "pairs); in all %s×\n",
+        options.threads, ratioText(median).c_str(), ratioText(smallest).c_str(),
+        ratioText(largest).c_str(), ratios.size(), ratioText(one_s / many_s).c_str());
     if (t.same_state) std::printf("  both engines ended in the same state, to the bit\n");
   }
   if (!t.same_state)
@@ -566,6 +593,9 @@ void execute(const BenchArgs& args) {
       pinTo(args.cpu);
   }
   if (args.scaling) return scaling(args);
+  // Before the settling engine: the timed one reuses the heap that one gave
+  // back, which a later reading would not count.
+  const double memory_before = residentBytes();
   Config c = benchConfig();
   System system = args.from_path.empty() ? buildSystem(c) : systemFromTrajectory(args.from_path, c);
   checkTimeStep(system, c);
@@ -579,7 +609,6 @@ void execute(const BenchArgs& args) {
     settle(settling, c.run, {});
     system = settling.currentSystem();
   }
-  const double memory_before = residentBytes();
   int copies = 1;
   if (args.grains > 0) {
     const std::size_t per_box = system.dynamic - (system.intruder() >= 0 ? 1 : 0);

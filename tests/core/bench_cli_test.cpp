@@ -65,6 +65,9 @@ TEST(BenchCommand, JsonNamesTheRunAndItsSpeed) {
   for (const char* key : {"\"particle_steps_per_s\": ", "\"particles\": ", "\"copies\": 2",
                           "\"threads\": 1", "\"steps\": 30", "\"bytes_per_particle\": "})
     EXPECT_NE(r.output.find(key), std::string::npos) << key << " in " << r.output;
+  // The engine's own pages: positive however other processes share the
+  // libraries (the whole proportional set size once read -2034 per particle).
+  EXPECT_GT(jsonDouble(r.output, "bytes_per_particle"), 100.0) << r.output;
 }
 
 TEST(BenchCommand, ScalingPrintsOneRowPerSizeWithBothThreadCounts) {
@@ -94,6 +97,8 @@ TEST(BenchCommand, ScalingPrintsOneRowPerSizeWithBothThreadCounts) {
                           (static_cast<double>(particles) / static_cast<double>(dynamic)) /
                           (1171.0 / 951.0);
   EXPECT_NEAR(per_grain, expected, 0.01) << rows[2];
+  for (std::size_t row = 1; row < rows.size(); ++row)
+    EXPECT_GT(std::stod(cellsOf(rows[row]).back()), 100.0) << rows[row];  // bytes per particle
   EXPECT_NE(r.output.find("memory bandwidth (triad, best of 3): "), std::string::npos) << r.output;
   // Two threads on a machine that has two CPUs for them: the hand-over of a
   // cache line between them, timed (a round trip takes some tens of ns on
