@@ -9,7 +9,9 @@ shakebox_test(core_tests
            BenchCommand.ScalingPrintsOneRowPerSizeWithBothThreadCounts
            BenchCommand.ScalingTimesTheFirstSizeAroundEachLaterSize
            BenchCommand.ScalingRepeatsGivesMediansAndRanges
-           BenchCommand.BlockTimesGiveOneRowPerPlace)
+           BenchCommand.BlockTimesGiveOneRowPerPlace
+           BenchCommand.InTurnTimesBothThreadCountsChunkByChunk
+           BenchCommand.CpuPinsTheRunAndScalingPinsItsOneThreadRuns)
 
 # Bad inputs of every kind through the executable; writes foreign HDF5 files.
 shakebox_test(bad_input_tests
