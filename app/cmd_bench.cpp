@@ -593,8 +593,11 @@ void execute(const BenchArgs& args) {
       pinTo(args.cpu);
   }
   if (args.scaling) return scaling(args);
-  // Before the settling engine: the timed one reuses the heap that one gave
-  // back, which a later reading would not count.
+  // Before anything is built: the timed engine reuses the heap the settling
+  // engine (or HDF5, reading --from) gives back, which a later reading would
+  // not count. So a small box's reading holds their buffers too (the paper
+  // box 812-825 bytes per particle, read from a file 1161; 10^5 grains
+  // 758-779, from a file 769).
   const double memory_before = residentBytes();
   Config c = benchConfig();
   System system = args.from_path.empty() ? buildSystem(c) : systemFromTrajectory(args.from_path, c);
