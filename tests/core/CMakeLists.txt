@@ -1,3 +1,6 @@
+# BenchCommand.*: every bench test times runs, most of them on two threads;
+# two were once left off a list of names and ran beside other tests, 25-48 s
+# instead of 1 s, two threads 4000x slower than one on a loaded CI host.
 shakebox_test(core_tests
   SOURCES contact_test.cpp collision_test.cpp gear_test.cpp neighbor_test.cpp packing_test.cpp
           config_test.cpp initial_csv_test.cpp pair_order_test.cpp memory_order_test.cpp
@@ -6,12 +9,7 @@ shakebox_test(core_tests
   LIBS shakebox::core shakebox::traj
   THREADED PairOrder.* StepsInFlight.* Advance.* RunCommand.OneAndTwoThreadsGiveIdenticalBytes
            RunCommand.MoreThreadsThanCpusRunOnOnePerCpu
-           BenchCommand.ScalingPrintsOneRowPerSizeWithBothThreadCounts
-           BenchCommand.ScalingTimesTheFirstSizeAroundEachLaterSize
-           BenchCommand.ScalingRepeatsGivesMediansAndRanges
-           BenchCommand.BlockTimesGiveOneRowPerPlace
-           BenchCommand.InTurnTimesBothThreadCountsChunkByChunk
-           BenchCommand.CpuPinsTheRunAndScalingPinsItsOneThreadRuns)
+           BenchCommand.*)
 
 # Bad inputs of every kind through the executable; writes foreign HDF5 files.
 shakebox_test(bad_input_tests
