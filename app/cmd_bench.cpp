@@ -33,6 +33,7 @@
 #include <vector>
 
 #include "analysis/stats.h"
+#include "analysis/summary.h"
 #include "app/block_times.h"
 #include "app/commands.h"
 #include "app/host_probe.h"
@@ -256,18 +257,13 @@ std::string cpuModel() {
   return "unknown CPU";
 }
 
-std::string formatted(const char* format, double v) {
-  char out[32];
-  std::snprintf(out, sizeof out, format, v);
-  return out;
-}
 std::string threeFigures(double v) {
-  return formatted("%.3g", v);
+  return analysis::format("%.3g", v);
 }
 // Two decimals, or two figures below 0.1: on a loaded host two threads can
 // run a thousand times slower than one, and 0.00 would read as nothing.
 std::string ratioText(double v) {
-  return formatted(v != 0.0 && std::fabs(v) < 0.1 ? "%.2g" : "%.2f", v);
+  return analysis::format(v != 0.0 && std::fabs(v) < 0.1 ? "%.2g" : "%.2f", v);
 }
 
 // A table cell: the median, and with several rounds the smallest and largest.
@@ -431,15 +427,11 @@ void scaling(const BenchArgs& args) {
 // kernel does not split it, the resident set where it gives neither.
 double residentBytes() {
   std::ifstream rollup("/proc/self/smaps_rollup");
-  double pss_kb = -1, anon_kb = -1, shmem_kb = -1;
+  double pss_kb = -1, anon_kb = -1, shmem_kb = -1;  // each set only by its own line
   for (std::string line; std::getline(rollup, line);) {
-    const auto value = [&](const char* key, double& kb) {
-      const std::string k = key;
-      if (line.rfind(k, 0) == 0) kb = std::stod(line.substr(k.size()));
-    };
-    value("Pss:", pss_kb);
-    value("Pss_Anon:", anon_kb);
-    value("Pss_Shmem:", shmem_kb);
+    std::sscanf(line.c_str(), "Pss: %lf", &pss_kb);
+    std::sscanf(line.c_str(), "Pss_Anon: %lf", &anon_kb);
+    std::sscanf(line.c_str(), "Pss_Shmem: %lf", &shmem_kb);
   }
   if (anon_kb >= 0 && shmem_kb >= 0) return 1024.0 * (anon_kb + shmem_kb);
   if (pss_kb >= 0) return 1024.0 * pss_kb;
