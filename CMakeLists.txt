@@ -52,6 +52,8 @@ find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(PNG REQUIRED)
 find_package(Freetype REQUIRED)
+# Debian's libeigen3-dev: the 2x2 tensors of the coarse-grained fields (analysis/).
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 
 # The git version is baked into trajectories (/h5md/creator) and reports;
