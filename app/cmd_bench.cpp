@@ -275,7 +275,7 @@ std::string cell(const std::vector<double>& values, std::string (*text)(double))
   return c;
 }
 
-// The README's table: each size on one thread and on --threads threads,
+// The scaling table (docs/speed.md): each size on one thread and on --threads threads,
 // and the cost per particle-step against the first size; also per grain-step
 // (dynamic particles only), since the wall particles, cheap to step, are a
 // fifth of the paper box and 3 % of the widest. With --repeats,

@@ -69,8 +69,8 @@ int threadsForTheCpus(int asked) {
   std::fprintf(stderr,
                "shakebox run: note: --threads %d, but this process may use %zu CPU%s: running on "
                "%zu thread%s (more threads than CPUs wait for each other at every step: the "
-               "paper box ran at a fifth of one thread's speed, README \"Running a "
-               "simulation\"); the results are the same\n",
+               "paper box ran at a fifth of one thread's speed, docs/running.md, \"Threads\"); the "
+               "results are the same\n",
                asked, cpus, cpus == 1 ? "" : "s", cpus, cpus == 1 ? "" : "s");
   return static_cast<int>(cpus);
 }
@@ -150,7 +150,7 @@ void execute(const RunArgs& args) {
     std::fprintf(stderr,
                  "shakebox run: note: %zu grains on %d threads; below about %zu grains the "
                  "threads' hand-overs cost more than they share out (the paper box ran at about "
-                 "half the speed of one thread on two, README \"Running a simulation\"): "
+                 "half the speed of one thread on two, docs/running.md, \"Threads\"): "
                  "--threads 1 is likely faster; the results are the same\n",
                  s.grains, threads, kThreadsPayFromGrains);
   if (s.shake_steps > 0 || s.resumed_at_step >= 0)
@@ -180,7 +180,7 @@ void execute(const RunArgs& args) {
 void addRunCommand(CLI::App& app) {
   auto args = std::make_shared<RunArgs>();
   auto* cmd = app.add_subcommand("run", "Simulate one scenario and write an H5MD trajectory");
-  cmd->add_option("config", args->config_path, "Config file (TOML); see README for every key")
+  cmd->add_option("config", args->config_path, "Config file (TOML); every key is in docs/config.md")
       ->required();
   cmd->add_option("-o,--output", args->output_path, "Trajectory file to write (.h5)")->required();
   cmd->add_option("--set", args->overrides, "Override a key: section.key=value (repeatable)");

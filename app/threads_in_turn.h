@@ -4,7 +4,7 @@
 // order alternating from pair to pair (1, N, N, 1, 1, N, ...), so that each
 // pair of chunks times the same steps of the motion under the same minute of
 // the host. On a shared VM whose cores change speed by 15-30 % from minute to
-// minute (docs/speed-history.md), runs minutes apart do not resolve a
+// minute, runs minutes apart do not resolve a
 // two-thread ratio; chunks seconds apart do.
 #include <vector>
 

@@ -5,7 +5,7 @@
 // up in that table and checks it on the spot, so that an error names the line
 // it comes from; the few checks that relate two keys run once at the end, after
 // the overrides. toToml walks the same table, so the order of sections and keys
-// is stated once. README.md documents the same table for users.
+// is stated once. docs/config.md documents the same table for users.
 #include "core/config.h"
 
 #include <toml++/toml.h>

@@ -122,7 +122,7 @@ struct ConfigKeyInfo {
   std::string allowed;               // as the error messages say it
   std::string qualified() const { return section + "." + name; }
 };
-// Every key of the config, in the order of the README's reference.
+// Every key of the config, in the order of docs/config.md.
 std::vector<ConfigKeyInfo> configKeys();
 
 }  // namespace shakebox

@@ -2,9 +2,8 @@
 // The order in which the engine keeps particles in memory. Shaking mixes a
 // bed within a minute of simulated time; particles kept in their first
 // order then meet neighbours anywhere in memory, and a wide box of 10^6
-// grains ran 4x slower than the same box freshly numbered
-// (docs/speed-history.md). So the engine sorts its particles along the box
-// every kResortEveryStep steps.
+// grains ran 4x slower than the same box freshly numbered. So the engine
+// sorts its particles along the box every kResortEveryStep steps.
 //
 // The order: strips `strip_cm` wide across the longer side of the cloud
 // (columns for a wide box, rows for a tall one), strip by strip, and along

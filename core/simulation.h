@@ -41,7 +41,7 @@ struct SimulationOptions {
   double max_overlap_ratio = 0.5;
   // Trajectories do not depend on it (the pair order is canonical); 0.8 cm
   // was fastest on the paper box and on wide boxes of 1e5-1e6 grains
-  // (measured 0.2-1.6 cm: docs/speed-history.md).
+  // (skins of 0.2-1.6 cm measured).
   double skin_cm = 0.8;
   int threads = 1;
   // Preparation only: a drag −m·drag·v (and −I·drag·Ω) that keeps grains

@@ -119,7 +119,7 @@ std::vector<std::string> wrongTypes(const ConfigKeyInfo& key) {
 TEST(BadInputCatalogue, TheKeyTableListsEveryKey) {
   const std::vector<ConfigKeyInfo> keys = configKeys();
   EXPECT_GE(keys.size(), 36u);
-  // The README's reference and the parser agree on these; a key missing from
+  // docs/config.md and the parser agree on these; a key missing from
   // the table would escape every case below.
   for (const char* k : {"box.width_cm", "grains.count", "run.dt_s", "run.seed",
                         "output.track_interval_s", "initial.csv", "box.wall_mass"}) {

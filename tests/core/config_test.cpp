@@ -20,7 +20,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const fs::path kSourceDir = fs::path(__FILE__).parent_path();  // tests/core
+// From the configured source tree: __FILE__ is relative where ccache rewrites
+// paths (base_dir), and ctest runs from the build directory.
+const fs::path kSourceDir = fs::path(SHAKEBOX_SOURCE_DIR) / "tests" / "core";
 
 // The message of the ConfigError that `f` throws; fails the test if it throws
 // nothing.
@@ -759,13 +761,13 @@ TEST(Config, ToTomlWritesAbsentOptionalsAsComments) {
 }
 
 // ---------------------------------------------------------------------------
-// README.md, configuration reference
+// docs/config.md, the configuration reference
 
 // Every key written by toToml has a row `| `key` | ... | default | ...` in the
 // docs table under "## [section]", and that default, read as TOML, gives the
 // Config default.
 TEST(ConfigDocs, EveryKeyIsDocumentedWithItsDefault) {
-  const fs::path docs = kSourceDir / ".." / ".." / "README.md";
+  const fs::path docs = fs::path(SHAKEBOX_SOURCE_DIR) / "docs" / "config.md";
   std::ifstream in(docs);
   ASSERT_TRUE(in) << docs;
   // section -> key -> default column

@@ -78,7 +78,7 @@ TEST(EnergyAudit, AFixedWallDoesNoWorkAndTheQuadratureConvergesAtSecondOrder) {
 
 // The paper's box, shrunk to run in a few seconds: 200 grains, an intruder,
 // 3 Hz for 10 periods. The issue asks for 1e-3 of the work over 100 periods
-// of the paper scenario (measured there: see README); here 10 periods.
+// of the paper scenario (measured there: docs/running.md); here 10 periods.
 TEST(EnergyAudit, ShakenBoxBalancesWorkDissipationAndEnergy) {
   RunRequest r;
   r.config = parseConfig(

@@ -15,7 +15,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const fs::path kSourceDir = fs::path(__FILE__).parent_path();  // tests/core
+// From the configured source tree: __FILE__ is relative where ccache rewrites
+// paths (base_dir), and ctest runs from the build directory.
+const fs::path kSourceDir = fs::path(SHAKEBOX_SOURCE_DIR) / "tests" / "core";
 
 // A fresh directory for each test, removed at the end.
 class TempDir : public shakebox::testing::TempDir {
