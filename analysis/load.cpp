@@ -4,40 +4,24 @@
 #include <string>
 
 #include "analysis/error.h"
+#include "traj/box_frame.h"
 #include "traj/layout.h"
 
 namespace shakebox::analysis {
 
 namespace {
 
-bool sameTime(double a, double b) {
-  return std::abs(a - b) <= 1e-9 * std::max(1.0, std::abs(a));
-}
-
-// One observable sampled at the frames, checked against the frame times.
+// One observable sampled at the frames, checked against the frame times
+// (traj/box_frame.h): absent, it is missing input (a measurement skipped);
+// not matching the frames, an error.
 std::vector<double> atFrames(const traj::Reader& reader, const char* group) {
-  if (!reader.has(group)) {
-    throw MissingInput(reader.path() + ": missing dataset " + std::string(group) + "/value");
+  try {
+    return traj::observableAtFrames(reader, group);
+  } catch (const traj::MissingData& e) {
+    throw MissingInput(e.what());
+  } catch (const traj::FrameMismatch& e) {
+    throw Error(e.what());
   }
-  const traj::Series s = reader.observable(group);
-  const std::size_t frames = reader.frameCount();
-  if (s.width != 1) {
-    throw Error(reader.path() + ": " + group + " has " + std::to_string(s.width) +
-                " values per sample, expected 1");
-  }
-  if (s.size() < frames) {
-    throw Error(reader.path() + ": " + group + " has " + std::to_string(s.size()) +
-                " samples for " + std::to_string(frames) + " frames");
-  }
-  const auto& t = reader.frameTime_s();
-  for (std::size_t f = 0; f < frames; ++f) {
-    if (!sameTime(s.time_s[f], t[f])) {
-      throw Error(reader.path() + ": " + group + " sample " + std::to_string(f) +
-                  " is at t = " + std::to_string(s.time_s[f]) + " s, frame " + std::to_string(f) +
-                  " at " + std::to_string(t[f]) + " s");
-    }
-  }
-  return {s.value.begin(), s.value.begin() + static_cast<long>(frames)};
 }
 
 }  // namespace

@@ -27,7 +27,9 @@
 #include "render/plot.h"
 #include "render/png_io.h"
 #include "render/renderer.h"
+#include "render/results_plot.h"
 #include "render/snapshot.h"
+#include "traj/box_frame.h"
 #include "traj/reader.h"
 
 namespace shakebox::app {
@@ -36,6 +38,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using render::Axes;
+using render::fixed;
 
 // Text sizes of render::AxesStyle are pixels at this resolution; --dpi scales them.
 constexpr int kBaseDpi = 100;
@@ -115,12 +118,6 @@ std::string baseName(const std::string& path) {
   return fs::path(path).filename().string();
 }
 
-std::string fixed(double v, int decimals) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.*f", decimals, v);
-  return buffer;
-}
-
 double styleScale(const OutputArgs& out) {
   return double(out.dpi) / kBaseDpi;
 }
@@ -169,19 +166,13 @@ struct Frame {
 
 Frame loadFrame(const traj::Reader& reader, std::size_t frame, bool with_speed) {
   Frame f;
-  std::vector<double> position;
-  reader.position_cm(frame, position);
-  const double offset = analysis::frameBoxOffsets(reader).at(frame);
+  traj::BoxFrame at = traj::boxFrame(reader, frame);
+  f.x = std::move(at.x_cm);
+  f.y = std::move(at.y_cm);
+  f.time_s = at.time_s;
   const std::size_t n = reader.particleCount();
-  f.x.resize(n);
-  f.y.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    f.x[i] = position[2 * i];
-    f.y[i] = position[2 * i + 1] - offset;
-  }
   f.radius = reader.radius_cm();
   f.species = reader.species();
-  f.time_s = reader.frameTime_s().at(frame);
   if (with_speed) {
     // Speed relative to the box, which moves with the walls.
     std::vector<double> velocity;
@@ -330,43 +321,15 @@ render::Series& styled(render::Series& s, double scale) {
 
 void addFlux(Axes& ax, const analysis::AnalysisResults& r, const std::string& label, bool alone,
              double scale) {
-  const analysis::FluxProfile& f = r.flux;
-  render::Series& phi = styled(ax.plot(f.height_cm, f.phi_particles_per_period,
-                                       alone ? "\u03a6 = j_{centre} \u2212 j_{walls}" : label),
-                               scale);
-  if (f.has_stderr) phi.y_err = f.phi_stderr_particles_per_period;
-  if (alone) {
-    render::Series& c =
-        styled(ax.plot(f.height_cm, f.j_centre_particles_per_period, "j_{centre}"), scale);
-    c.color = render::Color::rgb8(0, 114, 178);
-    c.dash = render::Dash::dashed(c.line_width_px);
-    render::Series& w =
-        styled(ax.plot(f.height_cm, f.j_walls_particles_per_period, "j_{walls}"), scale);
-    w.color = render::Color::rgb8(230, 159, 0);
-    w.dash = render::Dash::dotted(w.line_width_px);
-    ax.ref_lines.push_back(
-        {false,
-         f.surface.mean_cm,
-         {render::colors::kGrey, scale, render::Dash::dashed(scale), render::LineCap::Butt}});
-  }
+  styled(render::addFlux(ax, r.flux, alone ? "\u03a6 = j_{centre} \u2212 j_{walls}" : label),
+         scale);
+  if (alone) render::addFluxTerms(ax, r.flux, scale);
 }
 
 void addHeight(Axes& ax, const analysis::AnalysisResults& r, const std::string& label, bool alone,
                double scale) {
-  const analysis::IntruderResult& in = r.intruder;
-  styled(ax.plot(in.time_s, in.height_cm, alone ? "" : label), scale).line_width_px = 1.2 * scale;
-  if (alone) {
-    ax.ref_lines.push_back(
-        {true,
-         in.start_height_cm + in.threshold_cm,
-         {render::colors::kGrey, scale, render::Dash::dashed(scale), render::LineCap::Butt}});
-    if (in.rose) {
-      ax.ref_lines.push_back({false,
-                              in.time_s.front() + in.waiting_time_s,
-                              {render::Color::rgb8(213, 94, 0), scale,
-                               render::Dash::dotted(2 * scale), render::LineCap::Butt}});
-    }
-  }
+  styled(render::addHeight(ax, r.intruder, alone ? "" : label), scale).line_width_px = 1.2 * scale;
+  if (alone) render::addRiseMarks(ax, r.intruder, scale);
 }
 
 void addRing(Axes& ax, const analysis::AnalysisResults& r, const std::string& label, bool alone,

@@ -8,6 +8,7 @@
 #include "core/contact.h"
 #include "core/initial_csv.h"
 #include "core/rng.h"
+#include "traj/box_frame.h"
 #include "traj/reader.h"
 
 namespace shakebox {
@@ -317,17 +318,14 @@ System systemFromTrajectory(const std::string& path, const Config& c) {
   const std::size_t frames = reader->frameCount();
   if (frames == 0) throw ConfigError("--from " + path + ": the file holds no complete frame");
   const std::size_t last = frames - 1;
-  std::vector<double> pos, vel, angle, omega;
-  double offset = 0.0;
+  std::vector<double> vel, angle, omega;
+  traj::BoxFrame at;
   try {
-    reader->position_cm(last, pos);
+    // Box frame: the saved frame may be taken while the box was displaced.
+    at = traj::boxFrame(*reader, last);
     reader->velocity_cm_per_s(last, vel);
     reader->angle_rad(last, angle);
     reader->omega_rad_per_s(last, omega);
-    if (reader->has(traj::path::kBoxOffset)) {
-      const traj::Series box = reader->observable(traj::path::kBoxOffset);
-      if (box.size() > last) offset = box.value[last];
-    }
   } catch (const traj::Error& e) {
     throw ConfigError(std::string("--from: ") + e.what());
   }
@@ -365,9 +363,8 @@ System systemFromTrajectory(const std::string& path, const Config& c) {
     if (species[p] < kGrain || species[p] > kWall)
       throw ConfigError("--from " + path + ": particle " + std::to_string(p) +
                         " has unknown species " + std::to_string(species[p]));
-    // Box frame: the saved frame may be taken while the box was displaced.
-    addParticle(s, pos[2 * p], pos[2 * p + 1] - offset, vel[2 * p], vel[2 * p + 1], omega[p],
-                radius[p], species[p]);
+    addParticle(s, at.x_cm[p], at.y_cm[p], vel[2 * p], vel[2 * p + 1], omega[p], radius[p],
+                species[p]);
     s.angle_rad.back() = angle[p];
   }
   partition(s);

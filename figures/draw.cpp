@@ -11,8 +11,10 @@
 #include "render/plot.h"
 #include "render/png_io.h"
 #include "render/renderer.h"
+#include "render/results_plot.h"
 #include "render/schematic.h"
 #include "render/snapshot.h"
+#include "traj/box_frame.h"
 #include "traj/reader.h"
 
 namespace shakebox::figures {
@@ -21,12 +23,7 @@ namespace {
 
 using render::Axes;
 using render::Figure;
-
-std::string fixed(double v, int decimals) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.*f", decimals, v);
-  return text;
-}
+using render::fixed;
 
 // One GL context for all figures of a call.
 render::Renderer& renderer() {
@@ -138,10 +135,7 @@ DrawnFigure fig2(const Study& s, const std::string& dir) {
 }
 
 void addFlux(Axes& ax, const RunResult& r, const std::string& name, std::size_t color) {
-  const auto& f = r.results.flux;
-  render::Series& s = ax.plot(f.height_cm, f.phi_particles_per_period, name);
-  if (f.has_stderr) s.y_err = f.phi_stderr_particles_per_period;
-  s.color = render::seriesColor(color);
+  render::addFlux(ax, r.results.flux, name).color = render::seriesColor(color);
 }
 
 DrawnFigure fig3(const Study& s, const std::string& dir) {
@@ -170,8 +164,7 @@ DrawnFigure fig3(const Study& s, const std::string& dir) {
 }
 
 void addHeight(Axes& ax, const RunResult& r, const std::string& name, std::size_t color) {
-  const auto& in = r.results.intruder;
-  render::Series& s = ax.plot(in.time_s, in.height_cm, name);
+  render::Series& s = render::addHeight(ax, r.results.intruder, name);
   s.color = render::seriesColor(color);
   s.line_width_px = 1.3;
 }
@@ -330,16 +323,10 @@ std::optional<Snapshot> loadSnapshot(const std::string& path, bool last) {
   const traj::Reader reader(path);
   if (reader.frameCount() == 0) return std::nullopt;
   const std::size_t frame = last ? reader.frameCount() - 1 : 0;
-  std::vector<double> xy;
-  reader.position_cm(frame, xy);
-  double offset = 0.0;
-  if (reader.has(traj::path::kBoxOffset))
-    offset = reader.observable(traj::path::kBoxOffset).value.at(frame);
+  traj::BoxFrame at = traj::boxFrame(reader, frame);
   Snapshot s;
-  for (std::size_t p = 0; p < reader.particleCount(); ++p) {
-    s.x.push_back(xy[2 * p]);
-    s.y.push_back(xy[2 * p + 1] - offset);
-  }
+  s.x = std::move(at.x_cm);
+  s.y = std::move(at.y_cm);
   s.r = reader.radius_cm();
   s.species = reader.species();
   s.speed.assign(s.r.size(), 0.0);

@@ -15,6 +15,7 @@ add_library(shakebox_render
   png_io.cpp
   plot.cpp
   renderer.cpp
+  results_plot.cpp
   schematic.cpp
   snapshot.cpp
   ticks.cpp
@@ -22,6 +23,8 @@ add_library(shakebox_render
 )
 add_library(shakebox::render ALIAS shakebox_render)
 target_include_directories(shakebox_render PUBLIC ${PROJECT_SOURCE_DIR})
+# results_plot.h adapts analysis results (analysis -> render, never back).
+target_link_libraries(shakebox_render PUBLIC shakebox::analysis)
 target_link_libraries(shakebox_render PRIVATE PkgConfig::OSMESA PNG::PNG Freetype::Freetype
                       shakebox::version)
 shakebox_warnings(shakebox_render)

@@ -32,6 +32,7 @@
 #include <string>
 #include <vector>
 
+#include "traj/box_frame.h"
 #include "traj/error.h"
 #include "traj/layout.h"
 #include "traj/reader.h"
@@ -74,16 +75,13 @@ Snapshot readSnapshot(const std::string& path, long frame_arg) {
   shakebox::traj::Reader r(path);
   const std::size_t frame = frameIndex(r, frame_arg);
   Snapshot s;
-  std::vector<double> pos, vel, omega;
-  r.position_cm(frame, pos);
+  std::vector<double> vel, omega;
+  const shakebox::traj::BoxFrame at = shakebox::traj::boxFrame(r, frame);
   r.velocity_cm_per_s(frame, vel);
   r.omega_rad_per_s(frame, omega);
   if (r.mass_g().empty()) throw std::runtime_error(path + ": no /particles/all/mass");
   const std::size_t n = r.particleCount();
-  if (r.has(shakebox::traj::path::kBoxOffset)) {
-    const auto off = r.observable(shakebox::traj::path::kBoxOffset);
-    if (frame < off.size()) s.box_offset_cm = off.value[frame];
-  }
+  s.box_offset_cm = at.box_offset_cm;
   if (r.has(shakebox::traj::path::kBoxVelocity)) {
     const auto vb = r.observable(shakebox::traj::path::kBoxVelocity);
     if (frame < vb.size()) s.box_velocity_cm_per_s = vb.value[frame];
@@ -91,8 +89,8 @@ Snapshot readSnapshot(const std::string& path, long frame_arg) {
   s.time_s = r.frameTime_s()[frame];
   s.width_cm = r.boxWidth_cm();
   for (std::size_t p = 0; p < n; ++p) {
-    s.x.push_back(pos[2 * p]);
-    s.y.push_back(pos[2 * p + 1] - s.box_offset_cm);
+    s.x.push_back(at.x_cm[p]);
+    s.y.push_back(at.y_cm[p]);
     s.vx.push_back(vel[2 * p]);
     s.vy.push_back(vel[2 * p + 1]);
     s.omega.push_back(omega[p]);

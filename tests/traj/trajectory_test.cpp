@@ -9,6 +9,7 @@
 #include <fstream>
 
 #include "tests/traj/sample_setup.h"
+#include "traj/box_frame.h"
 #include "traj/reader.h"
 #include "traj/writer.h"
 
@@ -186,6 +187,63 @@ TEST(Trajectory, MissingFileNotHdf5AndForeignHdf5AreClearErrors) {
   }
   EXPECT_NE(message(out("foreign.h5")).find("missing group /particles/all"), std::string::npos)
       << message(out("foreign.h5"));
+}
+
+// The box frame: lab-frame y less that frame's box offset, x as it is.
+TEST(BoxFrame, SubtractsThatFramesBoxOffset) {
+  const std::string path = out("box_frame.h5");
+  writeSample(path, 5, false);
+  const Reader r(path);
+  const BoxFrame f = boxFrame(r, 3);
+  EXPECT_EQ(f.box_offset_cm, std::sin(3));
+  EXPECT_DOUBLE_EQ(f.time_s, 0.15);
+  std::vector<double> lab;
+  r.position_cm(3, lab);
+  ASSERT_EQ(f.x_cm.size(), 3u);
+  for (std::size_t p = 0; p < 3; ++p) {
+    EXPECT_EQ(f.x_cm[p], lab[2 * p]);
+    EXPECT_EQ(f.y_cm[p], lab[2 * p + 1] - std::sin(3));
+  }
+  EXPECT_THROW(boxFrame(r, 5), Error);
+}
+
+// A missing offset is refused, never read as 0; so are offsets that are not
+// at the frames' times.
+TEST(BoxFrame, AMissingOrMisplacedOffsetIsRefusedNamingTheDataset) {
+  const std::string missing = out("box_frame_missing.h5");
+  writeSample(missing, 3, false);
+  {
+    hid_t f = H5Fopen(missing.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    ASSERT_GE(f, 0);
+    ASSERT_GE(H5Ldelete(f, path::kBoxOffset, H5P_DEFAULT), 0);
+    H5Fclose(f);
+  }
+  try {
+    boxFrame(Reader(missing), 1);
+    FAIL() << "a frame without its box offset";
+  } catch (const MissingData& e) {
+    EXPECT_NE(std::string(e.what()).find(path::kBoxOffset), std::string::npos) << e.what();
+  }
+  const std::string shifted = out("box_frame_shifted.h5");
+  writeSample(shifted, 3, false);
+  {
+    hid_t f = H5Fopen(shifted.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    ASSERT_GE(f, 0);
+    const std::string time = std::string(path::kBoxOffset) + "/time";
+    hid_t d = H5Dopen2(f, time.c_str(), H5P_DEFAULT);
+    ASSERT_GE(d, 0);
+    const double later[3] = {0.0, 0.06, 0.1};
+    ASSERT_GE(H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, later), 0);
+    H5Dclose(d);
+    H5Fclose(f);
+  }
+  try {
+    boxFrame(Reader(shifted), 0);
+    FAIL() << "box offsets at other times than the frames";
+  } catch (const FrameMismatch& e) {
+    EXPECT_NE(std::string(e.what()).find("sample 1 is at t = 0.06"), std::string::npos)
+        << e.what();
+  }
 }
 
 // Files cut short: cut_short_test.cpp.
