@@ -19,6 +19,8 @@ add_library(shakebox_analysis
   load.cpp
   analyze.cpp
   summary.cpp
+  consistency.cpp
+  compare_results.cpp
 )
 add_library(shakebox::analysis ALIAS shakebox_analysis)
 target_include_directories(shakebox_analysis PUBLIC ${PROJECT_SOURCE_DIR})

@@ -7,6 +7,10 @@
 
 namespace shakebox::app {
 
+namespace compare {
+struct Options;
+}
+
 struct CommandExit {
   int code;
 };
@@ -17,5 +21,8 @@ void addAnalyzeCommand(CLI::App& app);
 void addInspectCommand(CLI::App& app);
 void addRenderCommand(CLI::App& app);
 void addFiguresCommand(CLI::App& app);
+void addCompareCommand(CLI::App& app);
+// The tolerance options of `compare`, shared with `figures --check`.
+void addCompareOptions(CLI::App& cmd, compare::Options& options);
 
 }  // namespace shakebox::app

@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   shakebox::app::addInspectCommand(app);
   shakebox::app::addRenderCommand(app);
   shakebox::app::addFiguresCommand(app);
+  shakebox::app::addCompareCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -45,6 +45,11 @@ ImageDifference compareImages(const Image& actual, const Image& expected) {
   return d;
 }
 
+bool withinTolerance(const ImageDifference& difference, const Tolerance& tolerance) {
+  return difference.same_size && difference.rms <= tolerance.max_rms &&
+         difference.max_channel <= tolerance.max_channel;
+}
+
 GoldenCheck checkAgainstGolden(const Image& actual, const std::string& golden_path,
                                const std::string& failure_dir, const Tolerance& tolerance,
                                bool update) {
@@ -67,7 +72,7 @@ GoldenCheck checkAgainstGolden(const Image& actual, const std::string& golden_pa
       msg << "size " << actual.width() << "x" << actual.height() << " differs from golden "
           << expected.width() << "x" << expected.height();
     } else {
-      check.passed = d.rms <= tolerance.max_rms && d.max_channel <= tolerance.max_channel;
+      check.passed = withinTolerance(d, tolerance);
       msg << "rms " << d.rms << " (tolerance " << tolerance.max_rms << "), max channel "
           << d.max_channel << " (tolerance " << tolerance.max_channel << "), " << d.differing_pixels
           << " pixels differ";

@@ -43,11 +43,10 @@ TEST(FigureRegression, EveryFigureMatchesItsGolden) {
   fs::create_directories(out);
   const auto drawn = drawFigures(study, out);
   ASSERT_EQ(drawn.size(), 10u);
-  // Tolerance: the same renderer (Mesa llvmpipe) draws the same pixels on
-  // every run; RMS 1 level and single channels up to 128 leave room for
-  // another Mesa build rasterising an edge differently (the render suite's
-  // numbers), while a moved line, a missing series or new text fails.
-  const render::Tolerance tolerance{1.0, 128};
+  // The goldens' tolerance (render/image_compare.h says why): room for
+  // another Mesa build rasterising an edge differently, while a moved line, a
+  // missing series or new text fails.
+  const render::Tolerance tolerance = render::kDefaultTolerance;
   for (const DrawnFigure& f : drawn) {
     EXPECT_TRUE(f.drawn) << f.file << ": " << f.why_not;
     if (!f.drawn) continue;

@@ -30,19 +30,8 @@ InkStats inkStats(const Image& image, int x0, int y0, int x1, int y1, double thr
 // Where failure images go: SHAKEBOX_TEST_OUTPUT_DIR/render.
 std::string outputDir();
 
-// Golden tolerance (decoded pixels, 8-bit levels). On the machine that wrote
-// a golden the output is byte-identical (Canvas.SameBytesOnEveryRun), so any
-// difference comes from another Mesa/LLVM/FreeType build: shader rounding on a
-// different SIMD width moves coverage by a level or two; a different
-// rasteriser or FreeType version can flip single edge samples (1/16 of the
-// way between ink and paper, 16 levels at 4× supersampling) along glyph and
-// disk edges. Such changes stay far below an RMS of 1 level over the image,
-// and below 128 in any channel (measured: Mesa's other rasteriser, softpipe,
-// against llvmpipe differs by RMS 0.04–0.05 and at most 12 levels; llvmpipe
-// on 1 thread and on many gives the same bytes). A real regression — a
-// missing tick label, a disk or frame moved by one pixel, a wrong colour —
-// gives an RMS of several levels or a channel off by more than half the range.
-inline constexpr Tolerance kGoldenTolerance{1.0, 128};
+// Golden tolerance: render::kDefaultTolerance (image_compare.h says why).
+inline constexpr Tolerance kGoldenTolerance = kDefaultTolerance;
 
 // Compares with tests/render/golden/<name>.png; with SHAKEBOX_UPDATE_GOLDEN=1
 // in the environment, rewrites the golden instead. Records a test failure
