@@ -21,6 +21,7 @@ add_library(shakebox_analysis
   summary.cpp
   consistency.cpp
   compare_results.cpp
+  summary_table.cpp
 )
 add_library(shakebox::analysis ALIAS shakebox_analysis)
 target_include_directories(shakebox_analysis PUBLIC ${PROJECT_SOURCE_DIR})

@@ -10,6 +10,7 @@
 #include "analysis/compare_results.h"
 #include "analysis/error.h"
 #include "analysis/results_io.h"
+#include "analysis/summary_table.h"
 #include "render/png_io.h"
 
 namespace shakebox::app::compare {
@@ -27,6 +28,10 @@ bool hasPngName(const fs::path& p) {
   return lower(p.extension().string()) == ".png";
 }
 
+bool hasCsvName(const fs::path& p) {
+  return lower(p.extension().string()) == ".csv";
+}
+
 bool hasHdf5Name(const fs::path& p) {
   const std::string e = lower(p.extension().string());
   return e == ".h5" || e == ".hdf5";
@@ -36,14 +41,20 @@ bool hasHdf5Name(const fs::path& p) {
 Kind kindOfFile(const fs::path& p) {
   if (hasPngName(p)) return Kind::Image;
   if (hasHdf5Name(p) && analysis::isAnalysisFile(p.string())) return Kind::Analysis;
+  if (hasCsvName(p) && analysis::isSummaryCsv(p.string())) return Kind::StudySummary;
+  if (hasCsvName(p)) {
+    throw BadInput("'" + p.string() +
+                   "' is not a study summary (summary.csv of 'shakebox study': a header starting "
+                   "with 'case' and <quantity>_mean, <quantity>_sem columns)");
+  }
   if (hasHdf5Name(p)) {
     throw BadInput("'" + p.string() +
                    "' is not an analysis file (written by 'shakebox analyze'): it cannot be read "
                    "as one, or its root lacks format = \"shakebox-analysis\"");
   }
   throw BadInput("'" + p.string() +
-                 "' is neither a PNG image (.png) nor an analysis file (.h5 of 'shakebox "
-                 "analyze')");
+                 "' is neither a PNG image (.png), an analysis file (.h5 of 'shakebox analyze') "
+                 "nor a study summary (summary.csv of 'shakebox study')");
 }
 
 // Files of a known kind under `root`, by relative path; counts the others.
@@ -69,6 +80,8 @@ std::map<std::string, Kind> listFolder(const fs::path& root, const Options& opti
       files[rel.generic_string()] = Kind::Image;
     } else if (hasHdf5Name(rel) && analysis::isAnalysisFile(it->path().string())) {
       files[rel.generic_string()] = Kind::Analysis;
+    } else if (hasCsvName(rel) && analysis::isSummaryCsv(it->path().string())) {
+      files[rel.generic_string()] = Kind::StudySummary;
     } else {
       ++skipped;
     }
@@ -87,8 +100,8 @@ Inputs collectFolders(const fs::path& e, const fs::path& a, const Options& optio
     if (other == actual.end()) {
       in.expected_only.push_back(name);
     } else if (other->second != kind) {
-      throw BadInput("mixed kinds: '" + name + "' is an " + kindName(kind) + " in '" + e.string() +
-                     "' and an " + kindName(other->second) + " in '" + a.string() + "'");
+      throw BadInput("mixed kinds: '" + name + "' is " + kindName(kind) + " in '" + e.string() +
+                     "' and " + kindName(other->second) + " in '" + a.string() + "'");
     } else {
       in.pairs.push_back({name, (e / name).string(), (a / name).string(), kind});
     }
@@ -151,6 +164,17 @@ NumbersResult compareAnalysisPair(const Pair& p, const Options& options) {
   return {p.name, analysis::compareAnalyses(expected, actual, options.numbers)};
 }
 
+NumbersResult compareSummaryPair(const Pair& p, const Options& options) {
+  analysis::SummaryTable expected, actual;
+  try {
+    expected = analysis::readSummaryCsv(p.expected_path);
+    actual = analysis::readSummaryCsv(p.actual_path);
+  } catch (const analysis::Error& e) {
+    throw BadInput(e.what());
+  }
+  return {p.name, analysis::compareSummaries(expected, actual, options.numbers)};
+}
+
 void writeText(const fs::path& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary);
   out << text;
@@ -161,7 +185,15 @@ void writeText(const fs::path& path, const std::string& text) {
 }  // namespace
 
 const char* kindName(Kind k) {
-  return k == Kind::Image ? "image" : "analysis file";
+  switch (k) {
+    case Kind::Image:
+      return "an image";
+    case Kind::Analysis:
+      return "an analysis file";
+    case Kind::StudySummary:
+      return "a study summary";
+  }
+  return "?";
 }
 
 Inputs collectInputs(const std::string& expected, const std::string& actual,
@@ -183,8 +215,8 @@ Inputs collectInputs(const std::string& expected, const std::string& actual,
   }
   const Kind ek = kindOfFile(expected), ak = kindOfFile(actual);
   if (ek != ak) {
-    throw BadInput("mixed kinds: '" + expected + "' is an " + kindName(ek) + ", '" + actual +
-                   "' an " + kindName(ak));
+    throw BadInput("mixed kinds: '" + expected + "' is " + kindName(ek) + ", '" + actual + "' " +
+                   kindName(ak));
   }
   Inputs in;
   in.expected_root = expected;
@@ -235,8 +267,10 @@ Outcome comparePairs(const Inputs& inputs, const Options& options) {
   for (const Pair& p : inputs.pairs) {
     if (p.kind == Kind::Image) {
       o.images.push_back(compareImagePair(p, options));
-    } else {
+    } else if (p.kind == Kind::Analysis) {
       o.numbers.push_back(compareAnalysisPair(p, options));
+    } else {
+      o.numbers.push_back(compareSummaryPair(p, options));
     }
   }
   return o;

@@ -1,7 +1,8 @@
 #pragma once
 // `shakebox compare` and the --check of `figures`: pairs the files of two
 // results (two files, or two folders matched by relative path), compares
-// each pair (images: render/image_compare.h; numbers: analysis/consistency.h)
+// each pair (images: render/image_compare.h; numbers: analysis/consistency.h,
+// of analysis files and of study summaries, analysis/summary_table.h)
 // and writes the diff images and the report. Every input is read and checked
 // before anything is written.
 #include <stdexcept>
@@ -27,8 +28,8 @@ struct Options {
   std::vector<std::string> skip_folders;
 };
 
-enum class Kind { Image, Analysis };
-const char* kindName(Kind k);  // "image", "analysis file"
+enum class Kind { Image, Analysis, StudySummary };
+const char* kindName(Kind k);  // "an image", "an analysis file", "a study summary"
 
 struct Pair {
   std::string name;  // relative path in a folder comparison, else the expected file's name

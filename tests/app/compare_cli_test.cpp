@@ -225,5 +225,29 @@ TEST(CompareNumbers, AnalysisFilesPassOrNameWhatMoved) {
   EXPECT_EQ(r.exit_code, 0) << r.output;
 }
 
+// Study summaries (summary.csv of `shakebox study`), in folders beside other files.
+TEST(CompareNumbers, StudySummariesCaseByCase) {
+  const testing::TempDir t("shakebox_compare_");
+  const std::string header =
+      "case,box.frequency_hz,runs,failed,peak_flux_n,peak_flux_mean,peak_flux_sd,peak_flux_sem,"
+      "peak_flux_ci_low,peak_flux_ci_high\n";
+  fs::create_directories(t.path() / "e");
+  fs::create_directories(t.path() / "a");
+  t.write("e/summary.csv", header + "f2.6,2.6,3,0,3,0.5,0.3,0.2,0.2,0.8\n" +
+                               "f3.0,3.0,3,0,3,35,2,1.2,33,37\n");
+  t.write("a/summary.csv", header + "f2.6,2.6,3,0,3,0.4,0.3,0.2,0.2,0.8\n" +
+                               "f3.0,3.0,3,0,3,20,2,1.2,18,22\n");
+  t.write("a/results.csv", "run,case\n");  // not a summary: not compared
+  const std::string e = (t.path() / "e").string(), a = (t.path() / "a").string();
+  auto r = runCommand(compare(e + " " + a));
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("## Numbers: summary.csv"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("- peak_flux [f3.0] (-8.8 sigma)"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("peak_flux [f2.6] ("), std::string::npos) << r.output;
+  r = runCommand(compare(e + "/summary.csv " + e + "/summary.csv"));
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  expectBadInput(e + "/summary.csv " + a + "/results.csv", "is not a study summary");
+}
+
 }  // namespace
 }  // namespace shakebox

@@ -355,8 +355,8 @@ TEST(BadInputCatalogue, MissingInputFilesAreNamed) {
   for (const std::string& args :
        {"analyze /nonexistent/t.h5 -o " + dir() + "/never_a.h5",
         std::string("inspect /nonexistent/t.h5"), "render snapshot /nonexistent/t.h5" + png,
-        "render field /nonexistent/t.h5" + png,
-        "render plot /nonexistent/t.h5 --what flux" + png}) {
+        "render field /nonexistent/t.h5" + png, "render plot /nonexistent/t.h5 --what flux" + png,
+        "compare /nonexistent/t.h5 /nonexistent/t.h5 -o " + dir() + "/never_diff"}) {
     expectRefused(shakebox(args), {"/nonexistent/t.h5"}, args);
   }
 }
@@ -468,6 +468,9 @@ TEST(BadInputCatalogue, FilesOfAnotherProgramAreRefusedByEverySubcommand) {
                   "render plot " + f.path);
     expectRefused(shakebox("render field " + made().analysis + " --over " + f.path + png), {f.path},
                   "render field --over " + f.path);
+    expectRefused(
+        shakebox("compare " + made().analysis + " " + f.path + " -o " + dir() + "/never_diff"),
+        {f.path}, "compare with " + f.path);
   }
   // Each of shakebox's own files where the other kind belongs.
   expectRefused(shakebox("run " + config + " -o " + dir() + "/never.h5" + kTinyRun + " --from " +
