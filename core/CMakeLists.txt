@@ -13,6 +13,8 @@ add_library(shakebox_core STATIC
   cpu.cpp
   simulation.cpp
   simulation_pairs.cpp
+  simulation_contacts.cpp
+  frame_contacts.cpp
   simulation_pipeline.cpp
   shared_prefix.cpp
 )

@@ -97,6 +97,17 @@ void saveCheckpoint(const std::string& path, const Checkpoint& c) {
                                   l.total_steps, l.settle_steps, l.settled, l.complete});
   r.put("loop_values", std::vector<double>{l.settle_s, l.settle_ke_per_grain_erg,
                                            l.max_overlap_ratio, l.energy_at_start_erg});
+  if (c.have_contacts) {
+    std::vector<std::int64_t> ids;
+    std::vector<double> values;
+    for (const PairContact& p : c.contacts) {
+      ids.insert(ids.end(), {p.id_i, p.id_j});
+      values.insert(values.end(),
+                    {p.normal_dyn, p.shear_dyn, p.branch_x_cm, p.branch_y_cm, p.overlap_cm});
+    }
+    r.put("contacts_ids", std::move(ids));
+    r.put("contacts_values", std::move(values));
+  }
   traj::saveRecord(path, r);
 }
 
@@ -185,6 +196,20 @@ Checkpoint loadCheckpoint(const std::string& path) {
   l.settle_ke_per_grain_erg = values[1];
   l.max_overlap_ratio = values[2];
   l.energy_at_start_erg = values[3];
+  c.have_contacts = r.has("contacts_ids");
+  if (c.have_contacts) {
+    const auto ids = narrow<std::uint32_t>(r.ints("contacts_ids"), path, "contacts_ids");
+    const auto& v = r.doubles("contacts_values");
+    const std::size_t pairs = ids.size() / 2;
+    if (ids.size() != 2 * pairs || v.size() != 5 * pairs)
+      throw traj::Error(path + ": entries contacts_ids/contacts_values have the wrong length");
+    for (std::size_t k = 0; k < pairs; ++k) {
+      if (ids[2 * k] >= n || ids[2 * k + 1] >= n)
+        throw traj::Error(path + ": entry contacts_ids names a particle out of range");
+      c.contacts.push_back({ids[2 * k], ids[2 * k + 1], v[5 * k], v[5 * k + 1], v[5 * k + 2],
+                            v[5 * k + 3], v[5 * k + 4]});
+    }
+  }
   return c;
 }
 

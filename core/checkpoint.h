@@ -33,6 +33,11 @@ struct Checkpoint {
   System system;
   SimulationState simulation;
   RunLoopState loop;
+  // With output.contacts: the pairs of the last force evaluation, which a
+  // frame due right after the checkpoint records (the state they were
+  // evaluated at is gone by then).
+  bool have_contacts = false;
+  std::vector<PairContact> contacts;
 };
 
 std::string checkpointPath(const std::string& trajectory_path);

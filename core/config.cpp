@@ -324,6 +324,7 @@ constexpr auto kKeys = std::to_array<Key>({
     {"output", "frame_interval_s",
      FloatKey{&field<&C::output, &OutputConfig::frame_interval_s>, aboveUpTo(0, kMaxTimeS)}},
     {"output", "forces", BoolKey{&field<&C::output, &OutputConfig::forces>}},
+    {"output", "contacts", BoolKey{&field<&C::output, &OutputConfig::contacts>}},
     {"output", "track_interval_s",
      FloatKey{&field<&C::output, &OutputConfig::track_interval_s>, aboveUpTo(0, kMaxTimeS)}},
     {"output", "checkpoint_interval_s",

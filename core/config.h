@@ -75,6 +75,7 @@ struct OutputConfig {
   int frames_per_period = 1;       // phase-locked frames, the first at φ = 0
   double frame_interval_s = 0.1;   // used when amplitude_cm = 0
   bool forces = false;             // write the total contact force per particle
+  bool contacts = false;           // write the touching pairs and their forces per frame
   double track_interval_s = 0.01;  // intruder track and energies
   // Wall-clock seconds between checkpoints (`<output>.checkpoint`) while
   // shaking; 0 = none. Does not change the trajectory.

@@ -10,6 +10,7 @@
 
 #include "core/checkpoint.h"
 #include "core/drive.h"
+#include "core/frame_contacts.h"
 #include "core/packing.h"
 #include "traj/reader.h"
 #include "traj/writer.h"
@@ -72,8 +73,10 @@ struct Schedule {
   }
 };
 
+// `contacts`: the pairs behind the frame's forces (output.contacts), or null.
 void writeFrame(traj::Writer& writer, const Simulation& sim, bool forces,
-                std::vector<double> (&buffers)[5]) {
+                const std::vector<PairContact>* contacts, std::vector<double> (&buffers)[5],
+                traj::Contacts& rows) {
   sim.positions(buffers[0]);
   sim.velocities(buffers[1]);
   sim.angles(buffers[2]);
@@ -87,6 +90,10 @@ void writeFrame(traj::Writer& writer, const Simulation& sim, bool forces,
   f.angle_rad = buffers[2];
   f.omega_rad_per_s = buffers[3];
   if (forces) f.force_dyn = buffers[4];
+  if (contacts != nullptr) {
+    trajectoryRows(*contacts, rows);
+    f.contacts = rows.rows();
+  }
   const double t = sim.time_s();
   f.box_offset_cm = sim.drive().offset_cm(t);
   f.box_velocity_cm_per_s = sim.drive().velocity_cm_per_s(t);
@@ -136,7 +143,7 @@ void writeTrack(traj::Writer& writer, const Simulation& sim, long intruder,
 
 SettleResult settle(Simulation& sim, const RunConfig& run,
                     const std::function<void(const RunProgress&)>& progress,
-                    const std::atomic<bool>* stop) {
+                    const std::atomic<bool>* stop, std::vector<PairContact>* contacts) {
   SettleResult result;
   const auto settle_steps = static_cast<std::int64_t>(std::llround(run.settle_s / run.dt_s));
   const std::int64_t check_every = std::max<std::int64_t>(1, std::llround(0.05 / run.dt_s));
@@ -152,7 +159,8 @@ SettleResult settle(Simulation& sim, const RunConfig& run,
     const std::int64_t done_before = sim.stepCount() - first;
     const std::int64_t until_check = check_every - done_before % check_every;
     const std::int64_t until_report = kProgressEvery - done_before % kProgressEvery;
-    sim.advance(std::min({until_check, until_report, settle_steps - done_before}));
+    advanceRecordingContacts(sim, std::min({until_check, until_report, settle_steps - done_before}),
+                             contacts);
     const std::int64_t done = sim.stepCount() - first;
     if (done % check_every == 0) {
       result.ke_per_grain_erg = sim.meanKineticEnergyPerDynamic_erg();
@@ -192,6 +200,7 @@ traj::WriterSetup writerSetup(const Config& c, const System& system) {
   setup.box_width_cm = system.container.present ? c.box.width_cm : 0.0;
   setup.wall_height_cm = system.container.wall_height_cm;
   setup.forces = c.output.forces;
+  setup.contacts = c.output.contacts;
   setup.intruder_track = system.intruder() >= 0;
   setup.config_toml = toToml(c);
   setup.seed = c.run.seed;
@@ -257,6 +266,10 @@ void copyPrefix(const std::string& from, traj::Writer& to, const traj::WriterSet
   for (const traj::Series* s : {&offset, &velocity, &phase, &frequency})
     if (s->size() < frames) throw ConfigError(from + ": frame observables are cut short");
   std::vector<double> buffers[5];
+  traj::Contacts contacts;
+  if (setup.contacts && frames > 0 && !in.hasContacts())
+    throw ConfigError(from + ": holds no " + std::string(traj::path::kContacts) +
+                      " for its checkpoint's run with output.contacts = true");
   for (std::size_t f = 0; f < frames; ++f) {
     in.position_cm(f, buffers[0]);
     in.velocity_cm_per_s(f, buffers[1]);
@@ -272,6 +285,10 @@ void copyPrefix(const std::string& from, traj::Writer& to, const traj::WriterSet
     if (setup.forces) {
       in.force_dyn(f, buffers[4]);
       frame.force_dyn = buffers[4];
+    }
+    if (setup.contacts) {
+      in.contacts(f, contacts);
+      frame.contacts = contacts.rows();
     }
     frame.box_offset_cm = offset.value[f];
     frame.box_velocity_cm_per_s = velocity.value[f];
@@ -325,8 +342,12 @@ double trajectoryBytes(const Config& c, std::size_t particles) {
                                               : c.run.duration_s / c.output.frame_interval_s));
   // Per frame: 6 (8 with forces) doubles a particle, 4 scalars of the box
   // and the drive, step and time in each of 9 groups.
+  // With contacts, at most 3 touching pairs a particle (the hexagonal
+  // packing's 6 neighbours each, shared), 56 bytes each (2 ids, F_N, F_S, branch,
+  // overlap), and a count with its step and time.
   const double per_frame =
-      8.0 * static_cast<double>(particles) * (c.output.forces ? 8.0 : 6.0) + 8.0 * 4 + 16.0 * 9;
+      8.0 * static_cast<double>(particles) * (c.output.forces ? 8.0 : 6.0) + 8.0 * 4 + 16.0 * 9 +
+      (c.output.contacts ? 3.0 * 56.0 * static_cast<double>(particles) + 24.0 : 0.0);
   // Per sample: 12 doubles in 5 groups, each with its step and time.
   const double samples =
       1.0 + std::min(steps, std::floor(c.run.duration_s / c.output.track_interval_s));
@@ -347,7 +368,7 @@ void checkDiskSpace(const Config& c, std::size_t particles, const std::string& o
   std::snprintf(text, sizeof text,
                 ": this run would write about %.3g GiB of frames and samples, and the disk "
                 "holding it has %.3g GiB free (lower run.duration_s or "
-                "output.frames_per_period, or set output.forces = false)",
+                "output.frames_per_period, or set output.forces and output.contacts = false)",
                 needed / 1073741824.0, static_cast<double>(space.available) / 1073741824.0);
   throw ConfigError(output_path + text);
 }
@@ -407,6 +428,16 @@ RunSummary runSimulation(const RunRequest& request) {
 
   checkDiskSpace(c, system.size(), request.output_path);
   Simulation sim(system, simulationOptions(c, request.threads));
+  // With output.contacts: the pairs of the last force evaluation, valid
+  // while no step has been taken since (a frame writes them beside the
+  // forces of that evaluation). First the constructor's.
+  std::vector<PairContact> pending;
+  bool pending_valid = false;
+  std::vector<PairContact>* record = c.output.contacts ? &pending : nullptr;
+  if (record != nullptr) {
+    sim.touchingPairs(ContactsAt::Current, pending);
+    pending_valid = true;
+  }
   sim.restartClock(DriveSpec{});  // no drive while settling
   const long intruder = system.intruder();
   const traj::WriterSetup setup = writerSetup(c, system);
@@ -422,6 +453,8 @@ RunSummary runSimulation(const RunRequest& request) {
     }
     loop = resume->loop;
     loop.complete = false;
+    pending = resume->contacts;
+    pending_valid = record != nullptr && resume->have_contacts;
     // Built aside and renamed over the old file: a kill meanwhile loses nothing.
     const std::string rebuilt = request.output_path + ".resume.tmp";
     writer = std::make_unique<traj::Writer>(rebuilt, setup);
@@ -463,7 +496,14 @@ RunSummary runSimulation(const RunRequest& request) {
     loop.track_written = static_cast<std::int64_t>(writer->trackSamplesWritten());
     loop.max_overlap_ratio = summary.max_overlap_ratio;
     loop.complete = complete;
-    Checkpoint checkpoint{toToml(c), kEngineRevision, system, sim.state(), loop};
+    Checkpoint checkpoint{
+        toToml(c),
+        kEngineRevision,
+        system,
+        sim.state(),
+        loop,
+        record != nullptr && pending_valid,
+        record != nullptr && pending_valid ? pending : std::vector<PairContact>{}};
     saveCheckpoint(checkpoint_path, checkpoint);
     ++summary.checkpoints;
     last_checkpoint = std::chrono::steady_clock::now();
@@ -472,7 +512,7 @@ RunSummary runSimulation(const RunRequest& request) {
   try {
     if (!resume) {
       if (request.from_path.empty() && c.run.settle_s > 0.0) {
-        const SettleResult settled = settle(sim, c.run, request.progress, request.stop);
+        const SettleResult settled = settle(sim, c.run, request.progress, request.stop, record);
         loop.settle_steps = settled.steps;
         loop.settle_s = settled.time_s;
         loop.settled = settled.settled;
@@ -494,6 +534,7 @@ RunSummary runSimulation(const RunRequest& request) {
     summary.settle_ke_per_grain_erg = loop.settle_ke_per_grain_erg;
 
     std::vector<double> buffers[5];
+    traj::Contacts rows;
     bool first_iteration = true;
     while (!summary.interrupted) {
       // Checkpoints fall between steps, before the step's frame: a resumed
@@ -514,7 +555,12 @@ RunSummary runSimulation(const RunRequest& request) {
       const double t = sim.time_s();
       if (frames.due(driven ? sim.drive().phase_rad(t) : t)) {
         sim.checkState();
-        writeFrame(*writer, sim, c.output.forces, buffers);
+        if (record != nullptr && !pending_valid)
+          throw ConfigError(
+              request.output_path + ": the contacts of the frame at step " +
+              std::to_string(sim.stepCount()) + " are not known" +
+              (resume ? " (the checkpoint holds none: run again without --resume)" : ""));
+        writeFrame(*writer, sim, c.output.forces, record, buffers, rows);
         // A fast drive with few steps per frame could owe several frames at
         // once; skip to the next future target instead of writing duplicates.
         frames.passed(driven ? sim.drive().phase_rad(t) : t);
@@ -540,7 +586,13 @@ RunSummary runSimulation(const RunRequest& request) {
           break;
         }
       }
-      const double overlap = sim.advance(ahead);
+      // The contacts of a frame's force evaluation are taken just before
+      // the step that makes it.
+      const double t_end = static_cast<double>(now + ahead) * c.run.dt_s;
+      const bool frame_at_end =
+          record != nullptr && frames.due(driven ? sim.drive().phase_rad(t_end) : t_end);
+      const double overlap = advanceRecordingContacts(sim, ahead, frame_at_end ? record : nullptr);
+      pending_valid = frame_at_end;
       loop.total_steps += ahead;
       summary.max_overlap_ratio = std::max(summary.max_overlap_ratio, overlap);
       if (request.progress && sim.stepCount() % kProgressEvery == 0)

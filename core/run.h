@@ -82,10 +82,12 @@ struct SettleResult {
 // then under the paper's law alone until the mean kinetic energy per dynamic
 // particle is below run.settle_ke_per_grain_erg, or run.settle_s has passed.
 // `progress` (may be empty) is called every 1000 steps. Throws RunFailure.
-// `stop` (may be null) ends it early, with interrupted set.
+// `stop` (may be null) ends it early, with interrupted set. `contacts` (may
+// be null) gets the pairs of the last step's force evaluation.
 SettleResult settle(Simulation& sim, const RunConfig& run,
                     const std::function<void(const RunProgress&)>& progress,
-                    const std::atomic<bool>* stop = nullptr);
+                    const std::atomic<bool>* stop = nullptr,
+                    std::vector<PairContact>* contacts = nullptr);
 
 SimulationOptions simulationOptions(const Config& config, int threads);
 DriveSpec driveSpec(const Config& config);

@@ -74,6 +74,26 @@ struct SimulationOptions {
   bool share_buffers = true;
 };
 
+// One touching pair of a force evaluation, by id: the force on i is
+// F_N n + F_S t with n = branch / |branch| and t = (−n_y, n_x) (SPEC §2), j
+// gets its negative.
+struct PairContact {
+  std::uint32_t id_i = 0, id_j = 0;
+  double normal_dyn = 0.0, shear_dyn = 0.0;     // F_N, F_S
+  double branch_x_cm = 0.0, branch_y_cm = 0.0;  // r_i − r_j
+  double overlap_cm = 0.0;                      // ξ
+};
+
+// Which state touchingPairs evaluates the contact law at.
+enum class ContactsAt {
+  // The predicted state the next step computes its forces at: called
+  // before a step, it gives the pairs behind that step's contactForces().
+  NextStep,
+  // The corrected state now, walls at the current time: before the first
+  // step, the state the constructor computed its forces at.
+  Current,
+};
+
 struct Energies {
   double kinetic_translational_erg = 0, kinetic_rotational_erg = 0;
   double potential_gravitational_erg = 0, potential_elastic_erg = 0;
@@ -155,6 +175,12 @@ class Simulation {
   // Total contact force on each particle (gravity excluded), from the last
   // force evaluation (at the predicted state of the last step).
   void contactForces(std::vector<double>& xy) const;
+  // The touching pairs and their forces at `at`, in pair-list order (each
+  // particle's pairs in the order its force sums add them), computed afresh
+  // by the same law and arithmetic as a step's: nothing a step does depends
+  // on it, and it costs a step's force evaluation (for frames that record
+  // their contacts: core/simulation_contacts.cpp).
+  void touchingPairs(ContactsAt at, std::vector<PairContact>& out) const;
   Energies energies() const;
   // Energy budget since the last restartClock() (or construction).
   const EnergyAudit& audit() const { return audit_; }

@@ -25,6 +25,20 @@
 //   /observables/energy_audit     step, time, value [m][4] erg, since shaking began: work of the
 //                                 walls on the grains, dissipated by normal and by shear damping,
 //                                 and the balance error ΔE − (work − dissipated)
+//   /connectivity/contacts        the touching pairs of each frame (output.contacts; optional):
+//                                 attrs particles_group = "/particles/all"
+//     count                       step, time, value [n] int64: pairs in each frame
+//     pair                        [M][2] int64 particle ids (first < second)
+//     normal_force, shear_force   [M] dyn: F_N, F_S (SPEC §2; force on the first particle
+//                                 F_N n + F_S t, n = branch/|branch|, t = (−n_y, n_x);
+//                                 the second gets its negative)
+//     branch                      [M][2] cm: r_first − r_second (lab frame)
+//     overlap                     [M] cm: ξ = R_first + R_second − |branch|
+//                                 Ragged: frame f's pairs are rows [Σ_{g<f} count[g], + count[f])
+//                                 of the flat datasets, sorted by first id, then second. The
+//                                 forces are those of the evaluation behind /particles/all/force
+//                                 (at the predicted state of the frame's last step): summed over
+//                                 each particle's pairs they are its force.
 //   /parameters                   config (TOML text), seed, build_flags, frames_per_period,
 //                                 frame_interval_s, dt_s (scalar datasets)
 //
@@ -59,6 +73,9 @@ inline constexpr const char* kIntruderVelocity = "/observables/intruder_velocity
 inline constexpr const char* kKineticEnergy = "/observables/kinetic_energy";
 inline constexpr const char* kPotentialEnergy = "/observables/potential_energy";
 inline constexpr const char* kEnergyAudit = "/observables/energy_audit";
+inline constexpr const char* kConnectivity = "/connectivity";
+inline constexpr const char* kContacts = "/connectivity/contacts";
+inline constexpr const char* kContactCount = "/connectivity/contacts/count";
 inline constexpr const char* kParameters = "/parameters";
 }  // namespace path
 

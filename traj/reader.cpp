@@ -172,6 +172,9 @@ struct Reader::Impl {
   double width = std::numeric_limits<double>::quiet_NaN();
   double height = std::numeric_limits<double>::quiet_NaN();
   FileState state;
+  // Of /connectivity/contacts: where each complete frame's rows start (one
+  // more entry than frames); empty without contacts.
+  std::vector<std::size_t> contact_first;
   // Set when the writer never closed the file or the file is shorter than
   // recorded: then a sample counts only when its bytes lie inside the file.
   bool verify = false;
@@ -210,6 +213,9 @@ struct Reader::Impl {
 
   // Reads the particle table and counts the complete frames.
   void load();
+  // Of the first `complete` frames, those whose contacts are all there;
+  // fills contact_first.
+  std::size_t loadContacts(std::size_t complete);
 
   Handle open(const std::string& object) const {
     if (!exists(object)) throw Error(path + ": missing dataset " + object);
@@ -408,6 +414,7 @@ void Reader::Impl::load() {
   }
   r.frame_step = r.readSamples<std::int64_t>(step, 0, complete, 1, H5T_NATIVE_INT64);
   if (r.verify) complete = increasingSteps(r.frame_step);
+  if (r.exists(std::string(path::kContactCount) + "/step")) complete = r.loadContacts(complete);
   r.frame_step.resize(complete);
   r.frames = complete;
   if (has_time) {
@@ -415,6 +422,45 @@ void Reader::Impl::load() {
   } else {
     r.frame_time.assign(complete, std::numeric_limits<double>::quiet_NaN());
   }
+}
+
+std::size_t Reader::Impl::loadContacts(std::size_t complete) {
+  const std::string group = path::kContacts;
+  const std::string count_group = path::kContactCount;
+  complete = std::min({complete, samples(count_group), rows(count_group + "/value")});
+  if (verify)
+    for (const char* object : {"/step", "/value"})
+      complete = trusted(count_group + object, complete);
+  const auto counts =
+      readSamples<std::int64_t>(count_group + "/value", 0, complete, 1, H5T_NATIVE_INT64);
+  const auto steps =
+      readSamples<std::int64_t>(count_group + "/step", 0, complete, 1, H5T_NATIVE_INT64);
+  // Rows that every flat dataset holds (and, in a file cut short, whose
+  // bytes are inside it).
+  std::size_t rows_there = std::numeric_limits<std::size_t>::max();
+  for (const auto& [name, columns] : {std::pair<const char*, std::size_t>{"pair", 2},
+                                      {"normal_force", 1},
+                                      {"shear_force", 1},
+                                      {"branch", 2},
+                                      {"overlap", 1}}) {
+    const std::string object = group + "/" + name;
+    Handle set = open(object);
+    const auto dims = dimsOf(set.get());
+    if (dims.empty() || (columns == 1 ? dims.size() != 1 : dims.size() != 2 || dims[1] != columns))
+      throw Error(path + ": dataset " + object + " must be [contacts]" +
+                  (columns == 1 ? "" : "[" + std::to_string(columns) + "]"));
+    rows_there = std::min<std::size_t>(rows_there, trusted(set.get(), dims[0]));
+  }
+  contact_first.assign(1, 0);
+  std::size_t f = 0;
+  for (; f < complete; ++f) {
+    // A frame's contacts belong to the frame of the same step.
+    if (counts[f] < 0 || steps[f] != frame_step[f] ||
+        contact_first[f] + static_cast<std::size_t>(counts[f]) > rows_there)
+      break;
+    contact_first.push_back(contact_first[f] + static_cast<std::size_t>(counts[f]));
+  }
+  return f;
 }
 
 Reader::~Reader() = default;
@@ -479,6 +525,32 @@ void Reader::omega_rad_per_s(std::size_t frame, std::vector<double>& out) const 
 void Reader::force_dyn(std::size_t frame, std::vector<double>& out) const {
   h5::QuietErrors quiet;
   impl_->perFrame(path::kForce, frame, 2, out);
+}
+
+bool Reader::hasContacts() const {
+  return !impl_->contact_first.empty();
+}
+
+void Reader::contacts(std::size_t frame, Contacts& out) const {
+  h5::QuietErrors quiet;
+  const Impl& r = *impl_;
+  if (!hasContacts())
+    throw Error(r.path + ": no " + path::kContacts + " (run with output.contacts = true)");
+  if (frame >= r.frames)
+    throw Error(r.path + ": frame " + std::to_string(frame) + " is out of range (the file has " +
+                std::to_string(r.frames) + " frames)");
+  const std::size_t first = r.contact_first[frame];
+  const std::size_t count = r.contact_first[frame + 1] - first;
+  const std::string group = path::kContacts;
+  out.pair = r.readSamples<std::int64_t>(group + "/pair", first, count, 2, H5T_NATIVE_INT64);
+  out.normal_dyn = r.readLeading(group + "/normal_force", first, count, 1);
+  out.shear_dyn = r.readLeading(group + "/shear_force", first, count, 1);
+  out.branch_cm = r.readLeading(group + "/branch", first, count, 2);
+  out.overlap_cm = r.readLeading(group + "/overlap", first, count, 1);
+  for (std::int64_t id : out.pair)
+    if (id < 0 || static_cast<std::size_t>(id) >= r.particles)
+      throw Error(r.path + ": " + group + "/pair names particle " + std::to_string(id) + " of " +
+                  std::to_string(r.particles) + " (file damaged?)");
 }
 
 Series Reader::observable(const std::string& group_path) const {

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "traj/contacts.h"
 #include "traj/error.h"
 #include "traj/layout.h"
 
@@ -74,6 +75,11 @@ class Reader {
   void angle_rad(std::size_t frame, std::vector<double>& out) const;
   void omega_rad_per_s(std::size_t frame, std::vector<double>& out) const;
   void force_dyn(std::size_t frame, std::vector<double>& out) const;
+  // The touching pairs of a frame (/connectivity/contacts). Throws
+  // traj::Error naming the group when the file has none, or when frame >=
+  // frameCount().
+  bool hasContacts() const;
+  void contacts(std::size_t frame, Contacts& out) const;
 
   // A whole observable group (e.g. path::kBoxOffset). Throws traj::Error
   // naming the dataset when it is absent.

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "shakebox/version.h"
+#include "traj/contact_series.h"
 #include "traj/hdf5_util.h"
 #include "traj/sync_to_disk.h"
 
@@ -118,6 +119,7 @@ struct Writer::Impl {
   TimeSeries position, velocity, angle, omega, force;
   TimeSeries box_offset, box_velocity, drive_phase, drive_frequency;
   TimeSeries intruder_position, intruder_velocity, kinetic, potential, audit;
+  ContactSeries contacts;
   std::vector<double> frame_times;
   std::size_t frames = 0, track_samples = 0;
   bool closed = false;
@@ -190,6 +192,7 @@ Writer::Writer(const std::string& path, const WriterSetup& setup) : impl_(new Im
   w.kinetic = TimeSeries(f, path, path::kKineticEnergy, {2}, "erg");
   w.potential = TimeSeries(f, path, path::kPotentialEnergy, {2}, "erg");
   w.audit = TimeSeries(f, path, path::kEnergyAudit, {4}, "erg");
+  if (setup.contacts) w.contacts = ContactSeries(f, path);
   {
     Handle params = h5::createGroup(f, path::kParameters);
     h5::writeScalarString(params.get(), "config", setup.config_toml);
@@ -229,6 +232,7 @@ void Writer::appendFrame(const Frame& frame) {
   w.box_velocity.append(s, t, &frame.box_velocity_cm_per_s);
   w.drive_phase.append(s, t, &frame.drive_phase_rad);
   w.drive_frequency.append(s, t, &frame.drive_frequency_hz);
+  if (w.setup.contacts) w.contacts.append(s, t, frame.contacts);
   h5::check(H5Fflush(w.file.get(), H5F_SCOPE_GLOBAL), w.path, "cannot flush a frame");
   w.frame_times.push_back(t);
   ++w.frames;
@@ -295,6 +299,7 @@ void Writer::close() {
   w.kinetic = {};
   w.potential = {};
   w.audit = {};
+  w.contacts = {};
   const herr_t status = H5Fclose(w.file.release());
   // A finished run is on disk when it says so: a power cut after this
   // cannot leave a cut-short file behind.

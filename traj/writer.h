@@ -9,6 +9,7 @@
 #include <span>
 #include <string>
 
+#include "traj/contacts.h"
 #include "traj/error.h"
 #include "traj/layout.h"
 
@@ -22,6 +23,7 @@ struct WriterSetup {
   double box_width_cm = 0.0;
   double wall_height_cm = 0.0;
   bool forces = false;          // create /particles/all/force
+  bool contacts = false;        // create /connectivity/contacts
   bool intruder_track = false;  // create /observables/intruder_*
   std::string config_toml;      // the resolved config
   std::uint64_t seed = 0;
@@ -39,6 +41,7 @@ struct Frame {
   std::span<const double> angle_rad;          // [N]
   std::span<const double> omega_rad_per_s;    // [N]
   std::span<const double> force_dyn;          // [N][2], only with setup.forces
+  ContactRows contacts;                       // only with setup.contacts
   double box_offset_cm = 0.0;
   double box_velocity_cm_per_s = 0.0;
   double drive_phase_rad = 0.0;

@@ -84,6 +84,7 @@ void expectSame(const Config& a, const Config& b) {
   EXPECT_EQ(a.output.frames_per_period, b.output.frames_per_period);
   SHAKEBOX_EXPECT_SAME_DOUBLE(output.frame_interval_s);
   EXPECT_EQ(a.output.forces, b.output.forces);
+  EXPECT_EQ(a.output.contacts, b.output.contacts);
   SHAKEBOX_EXPECT_SAME_DOUBLE(output.track_interval_s);
   SHAKEBOX_EXPECT_SAME_DOUBLE(output.checkpoint_interval_s);
   EXPECT_EQ(a.initial.csv, b.initial.csv);
@@ -180,6 +181,7 @@ max_overlap_ratio = 0.125
 frames_per_period = 8
 frame_interval_s = 0.05
 forces = true
+contacts = true
 track_interval_s = 0.02
 [initial]
 csv = "/data/packing.csv"
@@ -218,6 +220,7 @@ csv = "/data/packing.csv"
   EXPECT_EQ(c.output.frames_per_period, 8);
   EXPECT_EQ(c.output.frame_interval_s, 0.05);
   EXPECT_TRUE(c.output.forces);
+  EXPECT_TRUE(c.output.contacts);
   EXPECT_EQ(c.output.track_interval_s, 0.02);
   EXPECT_EQ(c.initial.csv, "/data/packing.csv");
   EXPECT_EQ(c.source_path, "all.toml");
@@ -653,6 +656,7 @@ TEST(Config, ToTomlRoundTripsChangedValuesBitForBit) {
   c.output.frames_per_period = 7;
   c.output.frame_interval_s = 1.0 / 7.0;
   c.output.forces = true;
+  c.output.contacts = true;
   c.output.track_interval_s = 0.001;
   c.output.checkpoint_interval_s = 0.1 + 0.7;
   c.initial.csv = "/data/a \"quoted\" \\ path\t.csv";
@@ -727,6 +731,7 @@ TEST(Config, ToTomlWritesSectionsAndKeysInOrder) {
       "frames_per_period = 1",
       "frame_interval_s = 0.1",
       "forces = false",
+      "contacts = false",
       "track_interval_s = 0.01",
       "checkpoint_interval_s = 60.0",
       "[initial]",
@@ -821,10 +826,10 @@ TEST(ConfigDocs, EveryKeyIsDocumentedWithItsDefault) {
         << key << " = " << value;
     EXPECT_EQ(toToml(parsed), toToml(defaults)) << "default of " << section << "." << key;
   }
-  EXPECT_EQ(keys, 36);
+  EXPECT_EQ(keys, 37);
   std::size_t documented = 0;
   for (const auto& [s, keys_in_section] : rows) documented += keys_in_section.size();
-  EXPECT_EQ(documented, 36u) << "docs list keys that do not exist";
+  EXPECT_EQ(documented, 37u) << "docs list keys that do not exist";
 }
 
 }  // namespace

@@ -32,7 +32,8 @@ const char* kConfig =
     "[grains]\ncount = 60\n"
     "[intruder]\nradius_cm = 2.0\n"
     "[run]\nsettle_s = 0.5\nduration_s = 12.0\nseed = 7\n"
-    "[output]\nframes_per_period = 4\nforces = true\ncheckpoint_interval_s = 0.02\n";
+    "[output]\nframes_per_period = 4\nforces = true\ncontacts = true\n"
+    "checkpoint_interval_s = 0.02\n";
 
 std::string writeConfig(const std::string& name, const std::string& text) {
   const std::string path = outputDir() + "/" + name;
@@ -63,6 +64,15 @@ void expectSameData(const std::string& a_path, const std::string& b_path) {
     ASSERT_EQ(va, vb) << "omega, frame " << f;
     a.force_dyn(f, va), b.force_dyn(f, vb);
     ASSERT_EQ(va, vb) << "force, frame " << f;
+    ASSERT_EQ(a.hasContacts(), b.hasContacts());
+    if (!a.hasContacts()) continue;
+    traj::Contacts ca, cb;
+    a.contacts(f, ca), b.contacts(f, cb);
+    ASSERT_EQ(ca.pair, cb.pair) << "contacts, frame " << f;
+    ASSERT_EQ(ca.normal_dyn, cb.normal_dyn) << "contacts, frame " << f;
+    ASSERT_EQ(ca.shear_dyn, cb.shear_dyn) << "contacts, frame " << f;
+    ASSERT_EQ(ca.branch_cm, cb.branch_cm) << "contacts, frame " << f;
+    ASSERT_EQ(ca.overlap_cm, cb.overlap_cm) << "contacts, frame " << f;
   }
   for (const char* group :
        {traj::path::kBoxOffset, traj::path::kBoxVelocity, traj::path::kDrivePhase,

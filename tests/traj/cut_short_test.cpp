@@ -36,6 +36,20 @@ double positionOf(int frame, int particle, int component) {
   return 1000.0 * frame + 10.0 * particle + 0.25 * (component + 1);
 }
 
+// Frame k's contacts: k % 4 of them (none in every fourth frame), values
+// that encode frame and row.
+Contacts contactsOf(int frame) {
+  Contacts c;
+  for (int q = 0; q < frame % 4; ++q) {
+    c.pair.insert(c.pair.end(), {q, q + 1 + frame % 7});
+    c.normal_dyn.push_back(1000.0 * frame + q);
+    c.shear_dyn.push_back(-1000.0 * frame - q);
+    c.branch_cm.insert(c.branch_cm.end(), {0.5 * frame, 0.25 * q});
+    c.overlap_cm.push_back(0.001 * (frame + q));
+  }
+  return c;
+}
+
 // Writes kFrames frames (with forces and a track sample each) and records
 // the file's length after each frame was appended. `die` ends the process
 // with SIGKILL instead of closing, as a killed run would.
@@ -43,7 +57,8 @@ void writeFrames(const std::string& path, bool die, std::vector<std::uintmax_t>&
                  std::ostream* lengths_log = nullptr) {
   const std::vector<double> radius(kParticles, 1.0), mass(kParticles, 6.28);
   const std::vector<std::int32_t> species(kParticles, 0);
-  const WriterSetup setup = testing::sampleSetup(radius, mass, species, true);
+  WriterSetup setup = testing::sampleSetup(radius, mass, species, true);
+  setup.contacts = true;
   Writer writer(path, setup);
   std::vector<double> pos(2 * kParticles), vel(2 * kParticles), ang(kParticles), om(kParticles),
       force(2 * kParticles);
@@ -69,6 +84,8 @@ void writeFrames(const std::string& path, bool die, std::vector<std::uintmax_t>&
     frame.box_velocity_cm_per_s = std::cos(k);
     frame.drive_phase_rad = 0.5 * k;
     frame.drive_frequency_hz = 2.8;
+    const Contacts contacts = contactsOf(k);
+    frame.contacts = contacts.rows();
     TrackSample sample;
     sample.step = frame.step;
     sample.time_s = frame.time_s;
@@ -156,6 +173,10 @@ void checkCut(const Fixture& f, std::uintmax_t length, bool closed_by_writer) {
   EXPECT_LE(frames, expected + 1);
   ASSERT_EQ(reader->particleCount(), static_cast<std::size_t>(kParticles));
   std::vector<double> pos, vel, ang, om, force;
+  if (frames > 0) {
+    ASSERT_TRUE(reader->hasContacts());
+  }
+  Contacts contacts;
   for (std::size_t k = 0; k < frames; ++k) {
     const int frame = static_cast<int>(k);
     ASSERT_EQ(reader->frameStep()[k], 100 * (frame + 1));
@@ -165,6 +186,13 @@ void checkCut(const Fixture& f, std::uintmax_t length, bool closed_by_writer) {
     reader->angle_rad(k, ang);
     reader->omega_rad_per_s(k, om);
     reader->force_dyn(k, force);
+    reader->contacts(k, contacts);
+    const Contacts written = contactsOf(frame);
+    ASSERT_EQ(contacts.pair, written.pair) << "frame " << k;
+    ASSERT_EQ(contacts.normal_dyn, written.normal_dyn) << "frame " << k;
+    ASSERT_EQ(contacts.shear_dyn, written.shear_dyn) << "frame " << k;
+    ASSERT_EQ(contacts.branch_cm, written.branch_cm) << "frame " << k;
+    ASSERT_EQ(contacts.overlap_cm, written.overlap_cm) << "frame " << k;
     for (int p = 0; p < kParticles; ++p) {
       for (int c = 0; c < 2; ++c) {
         ASSERT_EQ(pos[2 * p + c], positionOf(frame, p, c)) << "frame " << k;

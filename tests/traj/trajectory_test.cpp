@@ -103,6 +103,77 @@ TEST(Trajectory, ReadsBackWhatWasWritten) {
   EXPECT_EQ(r.observable(path::kDriveFrequency).unit, "Hz");
 }
 
+TEST(Trajectory, ContactsReadBackFrameByFrame) {
+  const std::string path = out("contacts.h5");
+  const std::vector<double> radius{1.0, 4.0, 1.0}, mass{6.28, 100.5, 6.28};
+  const std::vector<std::int32_t> species{0, 1, 2};
+  WriterSetup setup = testing::sampleSetup(radius, mass, species, false);
+  setup.contacts = true;
+  {
+    Writer w(path, setup);
+    std::vector<double> pos(6, 0.0), vel(6, 0.0), ang(3, 0.0), om(3, 0.0);
+    for (int k = 0; k < 3; ++k) {
+      // Frame 1 has no contact; frames 0 and 2 have k + 1.
+      Contacts c;
+      for (int q = 0; k != 1 && q <= k; ++q) {
+        c.pair.insert(c.pair.end(), {q, 2});
+        c.normal_dyn.push_back(10.0 * k + q);
+        c.shear_dyn.push_back(-q);
+        c.branch_cm.insert(c.branch_cm.end(), {1.5, -0.5 * q});
+        c.overlap_cm.push_back(0.01 * q);
+      }
+      Frame fr;
+      fr.step = 10 * k;
+      fr.time_s = 0.1 * k;
+      fr.position_cm = pos;
+      fr.velocity_cm_per_s = vel;
+      fr.angle_rad = ang;
+      fr.omega_rad_per_s = om;
+      fr.contacts = c.rows();
+      w.appendFrame(fr);
+    }
+    // Rows of unequal lengths are refused.
+    Contacts bad;
+    bad.pair = {0, 1};
+    bad.normal_dyn = {1.0};
+    Frame fr;
+    fr.position_cm = pos;
+    fr.velocity_cm_per_s = vel;
+    fr.angle_rad = ang;
+    fr.omega_rad_per_s = om;
+    fr.contacts = bad.rows();
+    EXPECT_THROW(w.appendFrame(fr), Error);
+    w.close();
+  }
+  Reader r(path);
+  ASSERT_TRUE(r.hasContacts());
+  Contacts c;
+  r.contacts(0, c);
+  EXPECT_EQ(c.pair, (std::vector<std::int64_t>{0, 2}));
+  r.contacts(1, c);
+  EXPECT_EQ(c.size(), 0u);
+  r.contacts(2, c);
+  EXPECT_EQ(c.pair, (std::vector<std::int64_t>{0, 2, 1, 2, 2, 2}));
+  EXPECT_EQ(c.normal_dyn, (std::vector<double>{20.0, 21.0, 22.0}));
+  EXPECT_EQ(c.shear_dyn, (std::vector<double>{0.0, -1.0, -2.0}));
+  EXPECT_EQ(c.branch_cm, (std::vector<double>{1.5, 0.0, 1.5, -0.5, 1.5, -1.0}));
+  EXPECT_EQ(c.overlap_cm, (std::vector<double>{0.0, 0.01, 0.02}));
+  EXPECT_THROW(r.contacts(3, c), Error);
+  EXPECT_TRUE(r.has(std::string(path::kContacts) + "/normal_force"));
+
+  // Without contacts: none, and a message that says how to get them.
+  const std::string plain = out("no_contacts.h5");
+  writeSample(plain, 2, false);
+  Reader p(plain);
+  EXPECT_FALSE(p.hasContacts());
+  try {
+    p.contacts(0, c);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("output.contacts = true"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Trajectory, LayoutIsH5md) {
   const std::string path = out("layout.h5");
   writeSample(path, 2, false);
