@@ -8,6 +8,7 @@ add_library(shakebox_analysis
   stats.cpp
   cg_kernel.cpp
   coarse_grain.cpp
+  fields.cpp
   strobe.cpp
   velocity_field.cpp
   flux.cpp

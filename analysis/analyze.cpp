@@ -18,7 +18,9 @@ Measurement parseMeasurement(const std::string& name) {
   if (name == "intruder") return Measurement::Intruder;
   if (name == "ring") return Measurement::Ring;
   if (name == "ramp") return Measurement::Ramp;
-  throw Error("unknown measurement '" + name + "': allowed are field, flux, intruder, ring, ramp");
+  if (name == "fields") return Measurement::Fields;
+  throw Error("unknown measurement '" + name +
+              "': allowed are field, flux, intruder, ring, ramp, fields");
 }
 
 const char* measurementName(Measurement m) {
@@ -33,6 +35,8 @@ const char* measurementName(Measurement m) {
       return "ring";
     case Measurement::Ramp:
       return "ramp";
+    case Measurement::Fields:
+      return "fields";
   }
   return "?";
 }
@@ -53,9 +57,13 @@ class Runner {
   Runner(const AnalysisOptions& options, AnalysisResults& results)
       : options_(options), results_(results) {}
 
-  bool wanted(Measurement m) const { return options_.only.empty() || options_.only.count(m) > 0; }
+  bool wanted(Measurement m) const {
+    if (m == Measurement::Fields) return required(m);
+    return options_.only.empty() || options_.only.count(m) > 0;
+  }
   bool required(Measurement m) const {
-    return options_.only.count(m) > 0 || (m == Measurement::Ring && !options_.pair_path.empty());
+    return options_.only.count(m) > 0 || (m == Measurement::Ring && !options_.pair_path.empty()) ||
+           (m == Measurement::Fields && options_.fields);
   }
 
   // Runs `body` for a wanted measurement. Missing input (MissingInput, or a
@@ -154,10 +162,19 @@ AnalysisResults analyzeTrajectory(const std::string& path, const AnalysisOptions
   }
 
   if (!have_strobes) {
-    for (Measurement m : {Measurement::Field, Measurement::Flux, Measurement::Ramp}) {
+    for (Measurement m :
+         {Measurement::Field, Measurement::Flux, Measurement::Ramp, Measurement::Fields}) {
       runner.skip(m, strobe_problem);
     }
   } else {
+    runner.run(Measurement::Fields, [&] {
+      // One strobe frame per period of the window: the phase-locked average.
+      std::vector<std::size_t> frames;
+      for (std::size_t p = 0; p < r.window.periods; ++p)
+        frames.push_back(strobes.frame[r.window.first_period + p]);
+      r.fields = continuumFields(reader, frames, options.fields_options, r.warnings);
+      r.has_fields = true;
+    });
     runner.run(Measurement::Field, [&] {
       FieldOptions fo = options.field;
       fo.include_intruder = options.include_intruder;

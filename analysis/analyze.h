@@ -7,6 +7,7 @@
 #include <set>
 #include <string>
 
+#include "analysis/fields.h"
 #include "analysis/flux.h"
 #include "analysis/force_ring.h"
 #include "analysis/intruder.h"
@@ -16,9 +17,10 @@
 
 namespace shakebox::analysis {
 
-enum class Measurement { Field, Flux, Intruder, Ring, Ramp };
+enum class Measurement { Field, Flux, Intruder, Ring, Ramp, Fields };
 
-// "field", "flux", "intruder", "ring", "ramp"; throws analysis::Error otherwise.
+// "field", "flux", "intruder", "ring", "ramp", "fields" (the coarse-grained
+// continuum fields); throws analysis::Error otherwise.
 Measurement parseMeasurement(const std::string& name);
 const char* measurementName(Measurement m);
 
@@ -36,6 +38,10 @@ struct AnalysisOptions {
   RampOptions ramp;  // plane_cm = 0: ramp_plane_fraction * surface (all strobes)
   double ramp_plane_fraction = 0.5;
   std::string pair_path;  // run without the intruder, for the force ring
+  // The coarse-grained fields (--fields) over the window's strobe frames:
+  // only when asked for (here or in `only`), being the slowest.
+  bool fields = false;
+  FieldsOptions fields_options;
   // Measurements explicitly asked for: each must be possible (else an error
   // names what is missing). Empty: everything the file allows, the rest noted.
   std::set<Measurement> only;

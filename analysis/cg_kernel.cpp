@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "analysis/error.h"
+#include "analysis/summary.h"
 
 namespace shakebox::analysis {
 
@@ -26,8 +27,7 @@ const char* kernelShapeName(KernelShape shape) {
 
 CgKernel::CgKernel(KernelShape shape, double width_cm) : shape_(shape), width_cm_(width_cm) {
   if (!(std::isfinite(width_cm) && width_cm > 0.0))
-    throw Error("coarse-graining width " + std::to_string(width_cm) +
-                " cm: must be a finite number > 0");
+    throw Error(format("coarse-graining width %g cm: must be a finite number > 0", width_cm));
   if (shape == KernelShape::Gaussian) {
     cutoff_cm_ = kGaussianCutoffWidths * width_cm;
     // ∫ over the disk r < c of exp(−r²/2w²) dA = 2πw² (1 − exp(−c²/2w²)).

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "analysis/error.h"
+#include "analysis/summary.h"
 
 namespace shakebox::analysis {
 
@@ -71,15 +72,13 @@ void spread(const CgGrid& g, double reach, double x_lo, double x_hi, double y_lo
 
 CgGrid makeGrid(double x_lo, double x_hi, double y_lo, double y_hi, double cell) {
   if (!(finite(cell) && cell > 0.0))
-    throw Error("field cell " + std::to_string(cell) + " cm: must be a finite number > 0");
+    throw Error(format("field cell %g cm: must be a finite number > 0", cell));
   if (!(finite(x_lo) && finite(x_hi) && x_hi > x_lo && finite(y_lo) && finite(y_hi) && y_hi > y_lo))
-    throw Error("field grid [" + std::to_string(x_lo) + ", " + std::to_string(x_hi) + "] x [" +
-                std::to_string(y_lo) + ", " + std::to_string(y_hi) + "] cm is empty");
+    throw Error(format("field grid [%g, %g] x [%g, %g] cm is empty", x_lo, x_hi, y_lo, y_hi));
   const double nx = std::ceil((x_hi - x_lo) / cell - 1e-9);
   const double ny = std::ceil((y_hi - y_lo) / cell - 1e-9);
   if (nx * ny > 1e8)
-    throw Error("field grid of " + std::to_string(nx) + " x " + std::to_string(ny) +
-                " cells: more than 1e8 (a larger cell?)");
+    throw Error(format("field grid of %.0f x %.0f cells: more than 1e8 (a larger cell?)", nx, ny));
   CgGrid g;
   g.x0_cm = x_lo;
   g.y0_cm = y_lo;
@@ -183,8 +182,7 @@ Principal principalOf(const Eigen::Matrix2d& symmetric) {
 CgFields deriveFields(const CgSums& s, double min_density_fraction) {
   if (s.frames == 0) throw Error("coarse graining: no frame to derive fields from");
   if (!(finite(min_density_fraction) && min_density_fraction >= 0.0 && min_density_fraction < 1.0))
-    throw Error("field mask fraction " + std::to_string(min_density_fraction) +
-                ": must lie in [0, 1)");
+    throw Error(format("field mask fraction %g: must lie in [0, 1)", min_density_fraction));
   const std::size_t cells = s.grid.cells();
   const double per_frame = 1.0 / static_cast<double>(s.frames);
   CgFields f;

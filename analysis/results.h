@@ -197,6 +197,51 @@ struct RampResult {
   double hysteresis_hz = 0.0;  // rising.frequency_hz - falling.frequency_hz
 };
 
+// Coarse-grained continuum fields (analysis/coarse_grain.h, docs/fields.md),
+// phase-locked: averaged over the window's strobe frames, and per strobe
+// frame. Cells [ny][nx] row-major as the velocity field's; vectors add a
+// last dimension [2] (x, y), tensors [2][2] row-major (xx, xy, yx, yy: row =
+// force component, column = branch component). Stresses in dyn cm⁻¹,
+// positive in compression. Material: grains and the intruder; the wall
+// particles are the boundary. Velocities in the box frame.
+struct ContinuumFields {
+  std::string kernel;  // "gauss" or "lucy"
+  double width_cm = 0.0, cutoff_cm = 0.0, cell_cm = 0.0;
+  double min_density_fraction = 0.0;  // mask: density below this × the densest cell's
+  std::vector<double> x_cm, y_cm;     // cell centres, nx and ny
+  bool has_contacts = false;          // contact stress and fabric computed (output.contacts)
+  // The strobe frames averaged: source frame index and time.
+  std::vector<std::int64_t> frame;
+  std::vector<double> frame_time_s;
+  double material_mass_g = 0.0;  // grains and intruder
+  double mass_in_grid_g = 0.0;   // ∫ density dA over the grid (averaged)
+  double mean_contacts = 0.0;    // touching pairs per frame, walls' included
+  double mean_wall_contacts = 0.0;
+  // Averaged.
+  std::vector<double> density_g_per_cm2;            // [ny][nx]
+  std::vector<double> velocity_cm_per_s;            // [ny][nx][2]
+  std::vector<double> temperature_cm2_per_s2;       // [ny][nx] tr σᵏ / ρ
+  std::vector<double> kinetic_stress_dyn_per_cm;    // [ny][nx][2][2]
+  std::vector<double> contact_stress_dyn_per_cm;    // [ny][nx][2][2]
+  std::vector<double> stress_dyn_per_cm;            // [ny][nx][2][2] kinetic + contact
+  std::vector<double> pressure_dyn_per_cm;          // [ny][nx] tr σ / 2
+  std::vector<double> shear_stress_dyn_per_cm;      // [ny][nx] (σ₁ − σ₂) / 2
+  std::vector<double> principal_stress_dyn_per_cm;  // [ny][nx][2] σ₁ ≥ σ₂
+  std::vector<double> principal_angle_rad;          // [ny][nx] σ₁'s axis from +x
+  std::vector<double> fabric;                       // [ny][nx][2][2] trace 1
+  std::vector<double> fabric_anisotropy;            // [ny][nx]
+  std::vector<double> contact_density_per_cm2;      // [ny][nx] contact ends per cm²
+  std::vector<std::uint8_t> mask;                   // [ny][nx] 1: too dilute
+  // Per strobe frame [frames][...]: density, velocity, contact stress
+  // (empty with per_frame off).
+  std::vector<double> frame_density_g_per_cm2, frame_velocity_cm_per_s,
+      frame_contact_stress_dyn_per_cm;
+
+  std::size_t nx() const { return x_cm.size(); }
+  std::size_t ny() const { return y_cm.size(); }
+  std::size_t index(std::size_t i, std::size_t j) const { return j * nx() + i; }
+};
+
 struct AnalysisResults {
   int format_version = kResultsFormatVersion;
   std::string source;   // trajectory path
@@ -220,6 +265,8 @@ struct AnalysisResults {
   ForceRingResult force_ring;
   bool has_ramp = false;
   RampResult ramp;
+  bool has_fields = false;
+  ContinuumFields fields;
 };
 
 }  // namespace shakebox::analysis

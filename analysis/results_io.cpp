@@ -201,6 +201,57 @@ void writeRamp(const Location& root, const RampResult& r) {
   writeTransition(l, "falling", r.falling);
 }
 
+void writeFields(const Location& root, const ContinuumFields& f) {
+  Handle g = h5::createGroup(root, "fields");
+  const Location l = at(g, root, "fields");
+  const auto ny = static_cast<hsize_t>(f.ny()), nx = static_cast<hsize_t>(f.nx());
+  const std::vector<hsize_t> cells{ny, nx}, vectors{ny, nx, 2}, tensors{ny, nx, 2, 2};
+  h5::writeDataset(l, "x_cm", f.x_cm, "cm");
+  h5::writeDataset(l, "y_cm", f.y_cm, "cm");
+  h5::writeDataset(l, "frame", f.frame, "1");
+  h5::writeDataset(l, "frame_time_s", f.frame_time_s, "s");
+  h5::writeDataset(l, "density", f.density_g_per_cm2, "g cm-2", cells);
+  h5::writeDataset(l, "velocity", f.velocity_cm_per_s, "cm s-1", vectors);
+  h5::writeDataset(l, "temperature", f.temperature_cm2_per_s2, "cm2 s-2", cells);
+  h5::writeDataset(l, "kinetic_stress", f.kinetic_stress_dyn_per_cm, "dyn cm-1", tensors);
+  h5::writeDataset(l, "stress", f.stress_dyn_per_cm, "dyn cm-1", tensors);
+  h5::writeDataset(l, "pressure", f.pressure_dyn_per_cm, "dyn cm-1", cells);
+  h5::writeDataset(l, "shear_stress", f.shear_stress_dyn_per_cm, "dyn cm-1", cells);
+  h5::writeDataset(l, "principal_stress", f.principal_stress_dyn_per_cm, "dyn cm-1", vectors);
+  h5::writeDataset(l, "principal_angle", f.principal_angle_rad, "rad", cells);
+  h5::writeDataset(l, "mask", f.mask, "1", cells);
+  if (f.has_contacts) {
+    h5::writeDataset(l, "contact_stress", f.contact_stress_dyn_per_cm, "dyn cm-1", tensors);
+    h5::writeDataset(l, "fabric", f.fabric, "1", tensors);
+    h5::writeDataset(l, "fabric_anisotropy", f.fabric_anisotropy, "1", cells);
+    h5::writeDataset(l, "contact_density", f.contact_density_per_cm2, "cm-2", cells);
+  }
+  const auto frames = static_cast<hsize_t>(f.frame.size());
+  if (!f.frame_density_g_per_cm2.empty()) {
+    Handle pg = h5::createGroup(l, "frames");
+    const Location pl = at(pg, l, "frames");
+    h5::writeDataset(pl, "density", f.frame_density_g_per_cm2, "g cm-2", {frames, ny, nx});
+    h5::writeDataset(pl, "velocity", f.frame_velocity_cm_per_s, "cm s-1", {frames, ny, nx, 2});
+    if (f.has_contacts)
+      h5::writeDataset(pl, "contact_stress", f.frame_contact_stress_dyn_per_cm, "dyn cm-1",
+                       {frames, ny, nx, 2, 2});
+  }
+  setAttribute(l, "kernel", f.kernel);
+  setAttribute(l, "width_cm", f.width_cm);
+  setAttribute(l, "cutoff_cm", f.cutoff_cm);
+  setAttribute(l, "cell_cm", f.cell_cm);
+  setAttribute(l, "min_density_fraction", f.min_density_fraction);
+  setAttribute(l, "has_contacts", f.has_contacts);
+  setAttribute(l, "material_mass_g", f.material_mass_g);
+  setAttribute(l, "mass_in_grid_g", f.mass_in_grid_g);
+  setAttribute(l, "mean_contacts", f.mean_contacts);
+  setAttribute(l, "mean_wall_contacts", f.mean_wall_contacts);
+  setAttribute(l, "layout",
+               "cells row-major [ny][nx] at (x_cm[i], y_cm[j]), box frame; vectors [..][2] (x, "
+               "y); tensors [..][2][2] row = force component, column = branch component; "
+               "stresses positive in compression");
+}
+
 // ---- reading -------------------------------------------------------------
 
 std::size_t sizeAttr(const Location& l, const char* name) {
@@ -383,6 +434,53 @@ ForceRingResult readRing(const Location& root) {
   return r;
 }
 
+ContinuumFields readFields(const Location& root) {
+  Handle g = h5::openGroup(root, "fields");
+  const Location l = at(g, root, "fields");
+  ContinuumFields f;
+  f.x_cm = h5::readDataset<double>(l, "x_cm");
+  f.y_cm = h5::readDataset<double>(l, "y_cm");
+  const std::size_t cells = f.nx() * f.ny();
+  f.frame = h5::readDataset<std::int64_t>(l, "frame");
+  f.frame_time_s = readLines<double>(l, "frame_time_s", f.frame.size());
+  f.density_g_per_cm2 = readCells<double>(l, "density", cells);
+  f.velocity_cm_per_s = readCells<double>(l, "velocity", 2 * cells);
+  f.temperature_cm2_per_s2 = readCells<double>(l, "temperature", cells);
+  f.kinetic_stress_dyn_per_cm = readCells<double>(l, "kinetic_stress", 4 * cells);
+  f.stress_dyn_per_cm = readCells<double>(l, "stress", 4 * cells);
+  f.pressure_dyn_per_cm = readCells<double>(l, "pressure", cells);
+  f.shear_stress_dyn_per_cm = readCells<double>(l, "shear_stress", cells);
+  f.principal_stress_dyn_per_cm = readCells<double>(l, "principal_stress", 2 * cells);
+  f.principal_angle_rad = readCells<double>(l, "principal_angle", cells);
+  f.mask = readCells<std::uint8_t>(l, "mask", cells);
+  f.has_contacts = boolAttr(l, "has_contacts");
+  if (f.has_contacts) {
+    f.contact_stress_dyn_per_cm = readCells<double>(l, "contact_stress", 4 * cells);
+    f.fabric = readCells<double>(l, "fabric", 4 * cells);
+    f.fabric_anisotropy = readCells<double>(l, "fabric_anisotropy", cells);
+    f.contact_density_per_cm2 = readCells<double>(l, "contact_density", cells);
+  }
+  if (h5::exists(l, "frames")) {
+    Handle pg = h5::openGroup(l, "frames");
+    const Location pl = at(pg, l, "frames");
+    const std::size_t n = f.frame.size();
+    f.frame_density_g_per_cm2 = readCells<double>(pl, "density", n * cells);
+    f.frame_velocity_cm_per_s = readCells<double>(pl, "velocity", 2 * n * cells);
+    if (f.has_contacts)
+      f.frame_contact_stress_dyn_per_cm = readCells<double>(pl, "contact_stress", 4 * n * cells);
+  }
+  f.kernel = h5::stringAttribute(l, "kernel");
+  f.width_cm = h5::doubleAttribute(l, "width_cm");
+  f.cutoff_cm = h5::doubleAttribute(l, "cutoff_cm");
+  f.cell_cm = h5::doubleAttribute(l, "cell_cm");
+  f.min_density_fraction = h5::doubleAttribute(l, "min_density_fraction");
+  f.material_mass_g = h5::doubleAttribute(l, "material_mass_g");
+  f.mass_in_grid_g = h5::doubleAttribute(l, "mass_in_grid_g");
+  f.mean_contacts = h5::doubleAttribute(l, "mean_contacts");
+  f.mean_wall_contacts = h5::doubleAttribute(l, "mean_wall_contacts");
+  return f;
+}
+
 RampTransition readTransition(const Location& parent, const std::string& name) {
   Handle g = h5::openGroup(parent, name);
   const Location l = at(g, parent, name);
@@ -441,6 +539,7 @@ void writeAnalysis(const std::string& path, const AnalysisResults& r) {
   if (r.has_intruder) writeIntruder(root, r.intruder);
   if (r.has_force_ring) writeRing(root, r.force_ring);
   if (r.has_ramp) writeRamp(root, r.ramp);
+  if (r.has_fields) writeFields(root, r.fields);
   if (H5Fflush(file.get(), H5F_SCOPE_GLOBAL) < 0) throw Error(path + ": cannot flush");
 }
 
@@ -490,6 +589,8 @@ AnalysisResults readAnalysis(const std::string& path) {
   if (r.has_force_ring) r.force_ring = readRing(root);
   r.has_ramp = h5::exists(root, "ramp");
   if (r.has_ramp) r.ramp = readRamp(root);
+  r.has_fields = h5::exists(root, "fields");
+  if (r.has_fields) r.fields = readFields(root);
   return r;
 }
 
@@ -626,6 +727,26 @@ std::vector<std::string> writeCsv(const std::string& directory, const AnalysisRe
                   t->low_std_particles, t->threshold_particles, t->periods);
     }
     written.push_back(summary.close());
+  }
+  if (r.has_fields) {
+    const ContinuumFields& f = r.fields;
+    Csv csv(dir / "fields.csv",
+            "i,j,x_cm,y_cm,density_g_per_cm2,vx_cm_per_s,vy_cm_per_s,temperature_cm2_per_s2,"
+            "pressure_dyn_per_cm,shear_stress_dyn_per_cm,sxx_dyn_per_cm,sxy_dyn_per_cm,"
+            "syx_dyn_per_cm,syy_dyn_per_cm,sigma1_dyn_per_cm,sigma2_dyn_per_cm,"
+            "principal_angle_rad,fabric_anisotropy,mask");
+    for (std::size_t j = 0; j < f.ny(); ++j)
+      for (std::size_t i = 0; i < f.nx(); ++i) {
+        const std::size_t c = f.index(i, j);
+        csv.row(i, j, f.x_cm[i], f.y_cm[j], f.density_g_per_cm2[c], f.velocity_cm_per_s[2 * c],
+                f.velocity_cm_per_s[2 * c + 1], f.temperature_cm2_per_s2[c],
+                f.pressure_dyn_per_cm[c], f.shear_stress_dyn_per_cm[c], f.stress_dyn_per_cm[4 * c],
+                f.stress_dyn_per_cm[4 * c + 1], f.stress_dyn_per_cm[4 * c + 2],
+                f.stress_dyn_per_cm[4 * c + 3], f.principal_stress_dyn_per_cm[2 * c],
+                f.principal_stress_dyn_per_cm[2 * c + 1], f.principal_angle_rad[c],
+                f.has_contacts ? f.fabric_anisotropy[c] : 0.0, static_cast<int>(f.mask[c]));
+      }
+    written.push_back(csv.close());
   }
   {
     Csv meta(dir / "analysis_info.csv", "key,value");

@@ -37,6 +37,19 @@
 //                    attrs plane_height_cm, running_mean_periods, threshold_sigmas,
 //                    reference_fraction, has_hysteresis, hysteresis_hz
 //     /rising, /falling                 attrs of RampTransition
+//   /fields          coarse-grained continuum fields (--fields; docs/fields.md): x_cm [nx],
+//                    y_cm [ny] (cell centres, box frame), frame [F] int64, frame_time_s [F];
+//                    density [ny][nx] g cm-2, velocity [ny][nx][2] cm s-1, temperature
+//                    [ny][nx] cm2 s-2, kinetic_stress, stress [ny][nx][2][2] dyn cm-1,
+//                    pressure, shear_stress [ny][nx] dyn cm-1, principal_stress [ny][nx][2],
+//                    principal_angle [ny][nx] rad, mask [ny][nx] uint8; with contacts also
+//                    contact_stress [ny][nx][2][2] dyn cm-1, fabric [ny][nx][2][2],
+//                    fabric_anisotropy [ny][nx], contact_density [ny][nx] cm-2
+//                    attrs kernel, width_cm, cutoff_cm, cell_cm, min_density_fraction,
+//                    has_contacts, material_mass_g, mass_in_grid_g, mean_contacts,
+//                    mean_wall_contacts, layout
+//     /frames        density [F][ny][nx], velocity [F][ny][nx][2], contact_stress
+//                    [F][ny][nx][2][2] (with contacts): each strobe frame's
 //
 // A group is present exactly when the matching has_* flag is true.
 #include <string>
@@ -62,7 +75,7 @@ bool isAnalysisFile(const std::string& path);
 // Writes one CSV per measurement present (header line first, units in the
 // column names) into `directory` (created if absent): velocity_field.csv,
 // flux.csv, intruder.csv, force_ring.csv, force_ring_summary.csv,
-// force_ring_excess.csv (with a pair), ramp.csv, ramp_summary.csv, and always
+// force_ring_excess.csv (with a pair), ramp.csv, ramp_summary.csv, fields.csv, and always
 // analysis_info.csv (source, window, notes, warnings). Returns the paths written.
 std::vector<std::string> writeCsv(const std::string& directory, const AnalysisResults& results);
 

@@ -1,5 +1,7 @@
 #include "analysis/summary.h"
 
+#include <algorithm>
+
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
@@ -126,6 +128,20 @@ std::vector<std::string> describe(const AnalysisResults& r) {
         format("ramp (plane at %.3g cm, %zu periods): ", rp.plane_height_cm, rp.time_s.size()) +
         transitionLine("rising", rp.rising) + "; " + transitionLine("falling", rp.falling);
     if (rp.has_hysteresis) s += format("; hysteresis %+.3g Hz", rp.hysteresis_hz);
+    out.push_back(s);
+  }
+  if (r.has_fields) {
+    const ContinuumFields& f = r.fields;
+    double peak = 0.0;
+    for (double p : f.pressure_dyn_per_cm) peak = std::max(peak, p);
+    std::string s = format(
+        "fields (%s kernel, width %.3g cm, %zu x %zu cells of %.3g cm, %zu strobe frames): mass "
+        "in the grid %.4g of %.4g g; largest pressure %.4g dyn/cm",
+        f.kernel.c_str(), f.width_cm, f.nx(), f.ny(), f.cell_cm, f.frame.size(), f.mass_in_grid_g,
+        f.material_mass_g, peak);
+    s += f.has_contacts ? format("; %.0f contacts a frame (%.0f with walls)", f.mean_contacts,
+                                 f.mean_wall_contacts)
+                        : std::string("; no contacts in the file: kinetic stress only");
     out.push_back(s);
   }
   return out;

@@ -1,5 +1,6 @@
 // shakebox analyze TRAJ.h5 -o ANALYSIS.h5 [--pair OTHER.h5] [--from-period N] [--periods M]
-//                  [--csv DIR] [--cell-cm C] [--min-count N] [--only field,flux,...] ...
+//                  [--csv DIR] [--cell-cm C] [--min-count N] [--only field,flux,...]
+//                  [--fields [--kernel gauss|lucy] [--width-cm W]] ...
 // Runs the measurements of SPEC §5 (analysis/analyze.h) and writes the
 // analysis file (analysis/results_io.h). Notes and warnings go to stderr.
 #include <cstdio>
@@ -25,6 +26,7 @@ struct AnalyzeArgs {
   std::string output;
   std::string csv_dir;
   std::string only;
+  std::string kernel = "gauss";
   bool quiet = false;
   analysis::AnalysisOptions options;
 };
@@ -46,6 +48,7 @@ void execute(AnalyzeArgs& args) {
   // that cannot be written) exits with 2, as `shakebox run` does.
   try {
     args.options.only = parseOnly(args.only);
+    args.options.fields_options.kernel = analysis::parseKernelShape(args.kernel);
     r = analysis::analyzeTrajectory(args.input, args.options);
     analysis::writeAnalysis(args.output, r);
     if (!args.csv_dir.empty()) csv = analysis::writeCsv(args.csv_dir, r);
@@ -89,15 +92,31 @@ void addAnalyzeCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--csv", args->csv_dir, "Also write CSV files (header line, units) here");
   cmd->add_option("--only", args->only,
-                  "Comma-separated measurements that must be made (field,flux,intruder,ring,ramp); "
-                  "default: every one the file allows");
+                  "Comma-separated measurements that must be made (field,flux,intruder,ring,ramp,"
+                  "fields); default: every one the file allows (fields only with --fields)");
   cmd->add_flag("--include-intruder", o.include_intruder,
                 "Count the intruder in the velocity field and the flux (default: grains only)");
-  cmd->add_option("--cell-cm", o.field.cell_cm, "Velocity field cell size")->capture_default_str();
+  CLI::Option* cell = cmd->add_option("--cell-cm", o.field.cell_cm,
+                                      "Cell size of the velocity field (default 2) and, when "
+                                      "given, of the --fields grid (default 1)");
   cmd->add_option("--min-count", o.field.min_count, "Cells with fewer samples are masked")
       ->capture_default_str();
-  cmd->add_option("--grid-height-cm", o.field.height_cm,
-                  "Top of the velocity grid (default: the surface rounded up to a cell)");
+  CLI::Option* grid_height = cmd->add_option(
+      "--grid-height-cm", o.field.height_cm,
+      "Top of the grids (default: the surface, for --fields the highest grain's top, rounded "
+      "up to a cell)");
+  cmd->add_flag("--fields", o.fields,
+                "Coarse-grained continuum fields: density, velocity, temperature, stresses, "
+                "fabric (docs/fields.md; contact stress needs output.contacts = true)");
+  cmd->add_option("--kernel", args->kernel, "Coarse-graining kernel of --fields: gauss or lucy")
+      ->capture_default_str();
+  cmd->add_option("--width-cm", o.fields_options.width_cm,
+                  "Kernel width of --fields (its standard deviation per axis)")
+      ->capture_default_str();
+  cmd->add_option("--fields-min-density", o.fields_options.min_density_fraction,
+                  "--fields: velocity and temperature masked where the density is below this "
+                  "fraction of the densest cell's")
+      ->capture_default_str();
   cmd->add_option("--surface-cm", o.surface_cm, "Fix the surface height instead of measuring it");
   cmd->add_option("--surface-column-cm", o.surface.column_cm, "Column width for the surface height")
       ->capture_default_str();
@@ -130,8 +149,12 @@ void addAnalyzeCommand(CLI::App& app) {
                   "Lowest-f fraction of a branch that sets the fluctuation level")
       ->capture_default_str();
   cmd->add_flag("-q,--quiet", args->quiet, "Print notes and warnings only");
-  cmd->callback([args] {
+  cmd->callback([args, cell, grid_height] {
     args->options.ring.blocks = args->options.flux.blocks;
+    // The grid options apply to the fields' grid too where given.
+    if (cell->count() > 0) args->options.fields_options.cell_cm = args->options.field.cell_cm;
+    if (grid_height->count() > 0)
+      args->options.fields_options.height_cm = args->options.field.height_cm;
     execute(*args);
   });
 }

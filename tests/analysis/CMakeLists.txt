@@ -5,6 +5,7 @@ shakebox_test(shakebox_analysis_tests
   SOURCES
     test_stats.cpp
     test_coarse_grain.cpp
+    test_fields.cpp
     test_velocity_field.cpp
     test_flux.cpp
     test_intruder.cpp
