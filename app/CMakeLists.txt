@@ -2,10 +2,6 @@ add_executable(shakebox
   main.cpp
   progress.cpp
   cmd_run.cpp
-  cmd_bench.cpp
-  threads_in_turn.cpp
-  host_probe.cpp
-  block_times.cpp
   cmd_analyze.cpp
   cmd_inspect.cpp
   cmd_render.cpp

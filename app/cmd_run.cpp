@@ -10,9 +10,9 @@
 #include <vector>
 
 #include "app/commands.h"
-#include "app/host_probe.h"
 #include "app/progress.h"
 #include "core/config.h"
+#include "core/cpu.h"
 #include "core/run.h"
 #include "traj/error.h"
 

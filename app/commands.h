@@ -16,7 +16,6 @@ struct CommandExit {
 };
 
 void addRunCommand(CLI::App& app);
-void addBenchCommand(CLI::App& app);
 void addAnalyzeCommand(CLI::App& app);
 void addInspectCommand(CLI::App& app);
 void addRenderCommand(CLI::App& app);

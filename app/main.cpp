@@ -11,7 +11,6 @@ int main(int argc, char** argv) {
                        std::string(shakebox::kVersion) + " (" + shakebox::kGitVersion + ")");
   app.require_subcommand(1);
   shakebox::app::addRunCommand(app);
-  shakebox::app::addBenchCommand(app);
   shakebox::app::addAnalyzeCommand(app);
   shakebox::app::addInspectCommand(app);
   shakebox::app::addRenderCommand(app);

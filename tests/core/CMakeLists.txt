@@ -1,16 +1,12 @@
-# BenchCommand.*: every bench test times runs, most of them on two threads;
-# two were once left off a list of names and ran beside other tests, 25-48 s
-# instead of 1 s, two threads 4000x slower than one on a loaded CI host.
 shakebox_test(core_tests
   SOURCES contact_test.cpp collision_test.cpp gear_test.cpp neighbor_test.cpp packing_test.cpp
           config_test.cpp initial_csv_test.cpp pair_order_test.cpp memory_order_test.cpp
           pair_kernel_test.cpp shared_prefix_test.cpp block_times_test.cpp
-          run_cli_test.cpp energy_audit_test.cpp resume_test.cpp bench_cli_test.cpp
+          run_cli_test.cpp energy_audit_test.cpp resume_test.cpp
           contacts_test.cpp
   LIBS shakebox::core shakebox::traj
   THREADED PairOrder.* StepsInFlight.* Advance.* TouchingPairs.* RunCommand.OneAndTwoThreadsGiveIdenticalBytes
-           RunCommand.MoreThreadsThanCpusRunOnOnePerCpu
-           BenchCommand.*)
+           RunCommand.MoreThreadsThanCpusRunOnOnePerCpu)
 # contacts_test compares trajectories dataset by dataset.
 target_include_directories(core_tests_objects SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(core_tests_objects PRIVATE ${HDF5_DEFINITIONS})
