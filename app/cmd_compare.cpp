@@ -41,6 +41,13 @@ void addCompareOptions(CLI::App& cmd, compare::Options& o) {
       ->check(CLI::Range(0.0, 1.0));
 }
 
+void addCheckOptions(CLI::App& cmd, std::string& check_dir, compare::Options& o) {
+  cmd.add_option("--check", check_dir,
+                 "Then compare the results with this folder's, as 'shakebox compare' (diff "
+                 "images and report.md in OUTPUT/check; exit 1 when something moved)");
+  addCompareOptions(cmd, o);
+}
+
 void addCompareCommand(CLI::App& app) {
   auto args = std::make_shared<CompareArgs>();
   auto* cmd = app.add_subcommand(

@@ -33,29 +33,6 @@ struct FiguresArgs {
   compare::Options compare;
 };
 
-// The folders of a figures output that --check does not compare: the
-// trajectories, and the diff images of an earlier check.
-const std::vector<std::string> kNotCompared = {"cache", "check"};
-
-// --check DIR must be an existing folder apart from the output, which the
-// recomputation writes into.
-void checkCheckFolder(const FiguresArgs& args) {
-  std::error_code ec;
-  if (!std::filesystem::is_directory(args.check_dir, ec)) {
-    std::fprintf(stderr, "shakebox figures: error: --check '%s' is not a folder\n",
-                 args.check_dir.c_str());
-    throw CommandExit{2};
-  }
-  if (compare::sameOrInside(args.check_dir, args.output) ||
-      compare::sameOrInside(args.output, args.check_dir)) {
-    std::fprintf(stderr,
-                 "shakebox figures: error: --check '%s' and the output '%s' overlap: the "
-                 "recomputation would overwrite the expectations; use another -o\n",
-                 args.check_dir.c_str(), args.output.c_str());
-    throw CommandExit{2};
-  }
-}
-
 // The runs each figure needs; --only also takes recipe names themselves.
 const std::map<std::string, std::vector<std::string>>& figureRecipes() {
   static const std::map<std::string, std::vector<std::string>> m = {
@@ -76,9 +53,12 @@ const std::map<std::string, std::vector<std::string>>& figureRecipes() {
   return m;
 }
 
-void execute(FiguresArgs& args) {
+void execute(const FiguresArgs& args) {
   const auto start = std::chrono::steady_clock::now();
-  if (!args.check_dir.empty()) checkCheckFolder(args);
+  if (!args.check_dir.empty() &&
+      !compare::checkFolderUsable("shakebox figures", args.check_dir, args.output)) {
+    throw CommandExit{2};
+  }
   std::vector<std::string> recipes;
   for (const std::string& item : args.only) {
     std::stringstream list(item);
@@ -140,12 +120,10 @@ void execute(FiguresArgs& args) {
       stderr, "shakebox figures: %s/report.md written in %.0f s%s\n", args.output.c_str(),
       ctx.total_wall_s,
       failed ? (", " + std::to_string(failed) + " job(s) failed: see the report").c_str() : "");
-  int code = 0;
-  if (!args.check_dir.empty()) {
-    args.compare.skip_folders = kNotCompared;
-    code = compare::run("shakebox figures --check", args.check_dir, args.output,
-                        args.output + "/check", false, args.compare);
-  }
+  const int code = args.check_dir.empty()
+                       ? 0
+                       : compare::runCheck("shakebox figures --check", args.check_dir, args.output,
+                                           args.compare);
   if (failed) throw CommandExit{3};
   if (code != 0) throw CommandExit{code};
 }
@@ -165,10 +143,7 @@ void addFiguresCommand(CLI::App& app) {
                   "Only these figures (fig1..fig4, ring, waiting, ramp, onset, width) or recipes, "
                   "comma-separated");
   cmd->add_option("--recipes", args->recipes_dir, "Folder with recipes/ and profiles/");
-  cmd->add_option("--check", args->check_dir,
-                  "Then compare figures and analysis files with this folder (as 'shakebox "
-                  "compare'; diff images in OUTPUT/check)");
-  addCompareOptions(*cmd, args->compare);
+  addCheckOptions(*cmd, args->check_dir, args->compare);
   cmd->callback([args] { execute(*args); });
 }
 

@@ -21,7 +21,9 @@ void addInspectCommand(CLI::App& app);
 void addRenderCommand(CLI::App& app);
 void addFiguresCommand(CLI::App& app);
 void addCompareCommand(CLI::App& app);
-// The tolerance options of `compare`, shared with `figures --check`.
+// The tolerance options of `compare`; --check DIR and those options, for a
+// command that recomputes (figures, study; app/compare_files.h runCheck).
 void addCompareOptions(CLI::App& cmd, compare::Options& options);
+void addCheckOptions(CLI::App& cmd, std::string& check_dir, compare::Options& options);
 
 }  // namespace shakebox::app

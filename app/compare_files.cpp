@@ -318,4 +318,29 @@ int run(const std::string& who, const std::string& expected, const std::string& 
   return outcome.passed() ? 0 : 1;
 }
 
+bool checkFolderUsable(const std::string& who, const std::string& check_dir,
+                       const std::string& output) {
+  std::error_code ec;
+  if (!fs::is_directory(check_dir, ec)) {
+    std::fprintf(stderr, "%s: error: --check '%s' is not a folder\n", who.c_str(),
+                 check_dir.c_str());
+    return false;
+  }
+  if (sameOrInside(check_dir, output) || sameOrInside(output, check_dir)) {
+    std::fprintf(stderr,
+                 "%s: error: --check '%s' and the output '%s' overlap: the recomputation would "
+                 "overwrite the expectations; use another -o\n",
+                 who.c_str(), check_dir.c_str(), output.c_str());
+    return false;
+  }
+  return true;
+}
+
+int runCheck(const std::string& who, const std::string& check_dir, const std::string& output,
+             Options options) {
+  // The trajectories, and the diff images of an earlier check.
+  options.skip_folders.insert(options.skip_folders.end(), {"cache", "check"});
+  return run(who, check_dir, output, (fs::path(output) / "check").string(), false, options);
+}
+
 }  // namespace shakebox::app::compare

@@ -100,4 +100,17 @@ std::string jsonReport(const Outcome& outcome);
 int run(const std::string& who, const std::string& expected, const std::string& actual,
         const std::string& output_dir, bool json, const Options& options);
 
+// --check DIR of a command that recomputes into `output` (figures, study):
+// before recomputing, DIR must be an existing folder that neither is, holds
+// nor lies in `output`; false (the message on stderr, prefixed with `who`)
+// when not.
+bool checkFolderUsable(const std::string& who, const std::string& check_dir,
+                       const std::string& output);
+
+// After recomputing: compares `check_dir` (expected) with `output` (actual),
+// skipping their cache/ and check/ folders, diff images and report.md into
+// `output`/check. Returns the exit code, as run().
+int runCheck(const std::string& who, const std::string& check_dir, const std::string& output,
+             Options options);
+
 }  // namespace shakebox::app::compare
