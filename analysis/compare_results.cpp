@@ -81,6 +81,54 @@ void compareField(const VelocityField& e, const VelocityField& a, NumbersCompari
   out.profiles.push_back(std::move(p));
 }
 
+// RMS and largest difference of a per-cell quantity over cells unmasked on
+// both sides (masks of the same grid).
+struct CellDifference {
+  std::size_t cells = 0;
+  double rms = 0.0, largest = 0.0;
+};
+CellDifference cellDifference(const std::vector<double>& e, const std::vector<double>& a,
+                              const std::vector<std::uint8_t>& mask_e,
+                              const std::vector<std::uint8_t>& mask_a) {
+  CellDifference d;
+  double sum_squares = 0.0;
+  for (std::size_t k = 0; k < e.size() && k < a.size(); ++k) {
+    if ((k < mask_e.size() && mask_e[k]) || (k < mask_a.size() && mask_a[k])) continue;
+    const double delta = std::fabs(a[k] - e[k]);
+    d.largest = std::max(d.largest, delta);
+    sum_squares += delta * delta;
+    ++d.cells;
+  }
+  d.rms = d.cells ? std::sqrt(sum_squares / double(d.cells)) : 0.0;
+  return d;
+}
+
+void compareContinuum(const ContinuumFields& e, const ContinuumFields& a, NumbersComparison& out) {
+  ProfileComparison p;
+  p.name = "fields";
+  p.coordinate = "cell";
+  p.agreement = Agreement::NotJudged;
+  if (e.nx() != a.nx() || e.ny() != a.ny()) {
+    p.note = format(
+        "grids differ (%zux%zu and %zux%zu cells); no per-cell uncertainty in the "
+        "files",
+        e.nx(), e.ny(), a.nx(), a.ny());
+    out.profiles.push_back(std::move(p));
+    return;
+  }
+  const CellDifference rho =
+      cellDifference(e.density_g_per_cm2, a.density_g_per_cm2, e.mask, a.mask);
+  const CellDifference pressure =
+      cellDifference(e.pressure_dyn_per_cm, a.pressure_dyn_per_cm, e.mask, a.mask);
+  p.lines = rho.cells;
+  p.note = format(
+      "no per-cell uncertainty in the files: not judged; over %zu cells unmasked on "
+      "both sides the density differs by %.3g g/cm2 RMS (%.3g at most), the pressure "
+      "by %.3g dyn/cm RMS (%.3g at most)",
+      rho.cells, rho.rms, rho.largest, pressure.rms, pressure.largest);
+  out.profiles.push_back(std::move(p));
+}
+
 void compareIntruder(const IntruderResult& e, const IntruderResult& a,
                      const ConsistencyOptions& options, NumbersComparison& out) {
   QuantityComparison w =
@@ -193,6 +241,11 @@ NumbersComparison compareAnalyses(const AnalysisResults& expected, const Analysi
     compareField(expected.velocity_field, actual.velocity_field, out);
   } else if (expected.has_velocity_field != actual.has_velocity_field) {
     addOneSided(out, "velocity_field", expected.has_velocity_field);
+  }
+  if (expected.has_fields && actual.has_fields) {
+    compareContinuum(expected.fields, actual.fields, out);
+  } else if (expected.has_fields != actual.has_fields) {
+    addOneSided(out, "fields", expected.has_fields);
   }
   if (expected.has_intruder && actual.has_intruder) {
     compareIntruder(expected.intruder, actual.intruder, options, out);

@@ -7,7 +7,7 @@
 //   the paired run's values and the excess, with their block standard errors.
 // - Reported, not judged (the file holds no uncertainty for them): the
 //   surface height (its stored spread is over frames, not an error of the
-//   mean), the velocity field (no per-cell error), the intruder's waiting
+//   mean), the velocity field and the continuum fields (no per-cell error), the intruder's waiting
 //   time and top-phase period (one run), the ramp transitions (their
 //   resolution is half the running-mean window, not a standard error).
 #include "analysis/consistency.h"

@@ -210,6 +210,30 @@ TEST(CompareAnalyses, AMeasurementOnOneSideOnlyFails) {
   EXPECT_EQ(c.moved()[0], "force_ring (missing in the actual result)");
 }
 
+TEST(CompareAnalyses, ContinuumFieldsAreReportedNotJudged) {
+  AnalysisResults e = withFluxAndRing();
+  e.has_fields = true;
+  e.fields.x_cm = {0.5, 1.5};
+  e.fields.y_cm = {0.5};
+  e.fields.density_g_per_cm2 = {1.0, 2.0};
+  e.fields.pressure_dyn_per_cm = {10.0, 20.0};
+  e.fields.mask = {0, 0};
+  AnalysisResults a = e;
+  a.fields.density_g_per_cm2 = {1.0, 2.5};
+  a.fields.mask = {1, 0};  // only the second cell counts
+  const NumbersComparison c = compareAnalyses(e, a, kDefault);
+  EXPECT_TRUE(c.passed());
+  ASSERT_EQ(c.profiles.size(), 2u);
+  EXPECT_EQ(c.profiles[1].name, "fields");
+  EXPECT_EQ(c.profiles[1].agreement, Agreement::NotJudged);
+  EXPECT_NE(c.profiles[1].note.find("over 1 cells unmasked on both sides the density differs by "
+                                    "0.5 g/cm2 RMS (0.5 at most)"),
+            std::string::npos)
+      << c.profiles[1].note;
+  a.has_fields = false;
+  EXPECT_FALSE(compareAnalyses(e, a, kDefault).passed());
+}
+
 TEST(CompareAnalyses, FluxWithoutBlockErrorsIsNotJudged) {
   AnalysisResults e = withFluxAndRing();
   e.flux.has_stderr = false;
