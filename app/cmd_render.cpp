@@ -1,5 +1,6 @@
-// shakebox render snapshot TRAJ.h5 --frame K -o snap.png [--color species|size|speed]
+// shakebox render snapshot TRAJ.h5 --frame K -o snap.png [--color species|size|speed] [--contacts]
 // shakebox render field ANALYSIS.h5 -o field.png [--over TRAJ.h5 [--frame K]]
+//                       [--what velocity|density|pressure|shear|temperature]
 // shakebox render plot ANALYSIS.h5... --what flux|height|ring|ramp -o plot.png
 // Common: [--size WxH | WxHin] [--dpi N] [--title T]. Figures are drawn
 // headless (render/: OSMesa, FreeType, libpng); the PNG carries what was
@@ -24,10 +25,12 @@
 #include "app/commands.h"
 #include "render/canvas.h"
 #include "render/field.h"
+#include "render/force_network.h"
 #include "render/plot.h"
 #include "render/png_io.h"
 #include "render/renderer.h"
 #include "render/results_plot.h"
+#include "render/scalar_field.h"
 #include "render/snapshot.h"
 #include "traj/box_frame.h"
 #include "traj/reader.h"
@@ -193,8 +196,33 @@ struct SnapshotArgs {
   long long frame = -1;
   std::string color = "species";
   std::optional<double> vmin, vmax;
+  bool contacts = false;
   OutputArgs out;
 };
+
+// The frame's touching pairs as lines between the centres (box frame).
+void addContacts(Axes& axes, const traj::Reader& reader, std::size_t frame, const Frame& f,
+                 double scale) {
+  if (!reader.hasContacts())
+    throw std::invalid_argument("'" + reader.path() +
+                                "' holds no contacts (/connectivity/contacts;" +
+                                " run with output.contacts = true)");
+  traj::Contacts c;
+  reader.contacts(frame, c);
+  std::vector<double> x1, y1, x2, y2;
+  for (std::size_t k = 0; k < c.size(); ++k) {
+    const auto i = static_cast<std::size_t>(c.pair[2 * k]);
+    const auto j = static_cast<std::size_t>(c.pair[2 * k + 1]);
+    x1.push_back(f.x[i]);
+    y1.push_back(f.y[i]);
+    x2.push_back(f.x[j]);
+    y2.push_back(f.y[j]);
+  }
+  render::ForceNetworkOptions o;
+  o.max_width_px *= scale;
+  o.text_scale = scale;
+  render::addForceNetwork(axes, {x1, y1, x2, y2, c.normal_dyn}, o);
+}
 
 void runSnapshot(const SnapshotArgs& a) {
   checkDpi(a.out.dpi);
@@ -208,16 +236,20 @@ void runSnapshot(const SnapshotArgs& a) {
                                  : render::SnapshotColor::Species;
   o.color_min = a.vmin;
   o.color_max = a.vmax;
+  if (a.contacts) o.fade = 0.65f;
   const Frame f = loadFrame(reader, frame, o.color == render::SnapshotColor::Speed);
   Axes axes;
   axes.title = !a.out.title.empty() ? a.out.title
                                     : baseName(a.input) + ", frame " + std::to_string(frame) +
                                           ", t = " + fixed(f.time_s, 3) + " s";
   render::addSnapshot(axes, f.data(), o);
+  if (a.contacts) addContacts(axes, reader, frame, f, styleScale(a.out));
   render::Canvas canvas(size.width, size.height);
   render::drawAxes(canvas, canvas.bounds(), axes, render::AxesStyle{}.scaled(styleScale(a.out)));
   writeFigure(canvas, a.out,
-              "snapshot of frame " + std::to_string(frame) + " coloured by " + a.color, a.input);
+              "snapshot of frame " + std::to_string(frame) + " coloured by " + a.color +
+                  (a.contacts ? ", with its force network" : ""),
+              a.input);
 }
 
 // --- field -----------------------------------------------------------------
@@ -228,6 +260,10 @@ struct FieldArgs {
   std::optional<long long> frame;
   std::optional<double> arrow_scale_s;
   std::optional<double> reference_cm_per_s;
+  std::string what = "velocity";
+  std::optional<double> vmin, vmax;
+  bool no_crosses = false;
+  int crosses_every = 2;
   OutputArgs out;
 };
 
@@ -254,11 +290,70 @@ std::optional<render::CircleCm> intruderOver(const analysis::AnalysisResults& r,
   return render::CircleCm{x / double(n), y / double(n), in.radius_cm};
 }
 
+// A coarse-grained field (--fields) as a colour map; pressure and shear with
+// the principal stresses' crosses.
+void runScalarField(const FieldArgs& a, const analysis::AnalysisResults& r, const PixelSize& size) {
+  if (!r.has_fields)
+    throw std::invalid_argument("'" + a.input + "' holds no continuum fields (analyze --fields)" +
+                                notesAbout(r));
+  if (!a.over.empty()) throw std::invalid_argument("--over draws under velocity fields only");
+  const analysis::ContinuumFields& f = r.fields;
+  struct Kind {
+    const char* name;
+    const char* label;
+    const std::vector<double>* values;
+    bool masked, crosses;
+  };
+  const Kind kinds[] = {
+      {"density", "density (g cm^{-2})", &f.density_g_per_cm2, false, false},
+      {"pressure", "pressure (dyn cm^{-1})", &f.pressure_dyn_per_cm, false, true},
+      {"shear", "shear stress (dyn cm^{-1})", &f.shear_stress_dyn_per_cm, false, true},
+      {"temperature", "granular temperature (cm^{2} s^{-2})", &f.temperature_cm2_per_s2, true,
+       false},
+  };
+  const Kind* kind = nullptr;
+  for (const Kind& k : kinds)
+    if (a.what == k.name) kind = &k;
+  if (kind == nullptr)
+    throw std::invalid_argument("--what '" + a.what +
+                                "' is not one of velocity, density, pressure, shear, temperature");
+  const double scale = styleScale(a.out);
+  render::ScalarFieldOptions o;
+  o.label = kind->label;
+  o.vmin = a.vmin;
+  o.vmax = a.vmax;
+  o.line_scale = scale;
+  o.intruder = intruderOver(r, r.window.begin_s, r.window.end_s);
+  if (kind->crosses && !a.no_crosses)
+    o.crosses = render::PrincipalCrosses{f.principal_stress_dyn_per_cm, f.principal_angle_rad,
+                                         a.crosses_every, std::nullopt};
+  const std::vector<std::uint8_t> none;
+  Axes axes;
+  axes.title = !a.out.title.empty()
+                   ? a.out.title
+                   : std::string(kind->name == std::string("shear") ? "shear stress" : kind->name) +
+                         ", f = " + fixed(r.window.mean_frequency_hz, 2) + " Hz, " +
+                         std::to_string(f.frame.size()) + " strobe frames, " + f.kernel + " " +
+                         fixed(f.width_cm, 2) + " cm";
+  render::addScalarField(
+      axes, {f.x_cm, f.y_cm, f.cell_cm, *kind->values, kind->masked ? f.mask : none}, o);
+  render::Canvas canvas(size.width, size.height);
+  render::drawAxes(canvas, canvas.bounds(), axes, render::AxesStyle{}.scaled(scale));
+  writeFigure(canvas, a.out,
+              std::string(kind->name) + " field averaged over " + std::to_string(f.frame.size()) +
+                  " strobe frames",
+              a.input);
+}
+
 void runField(const FieldArgs& a) {
   checkDpi(a.out.dpi);
   const PixelSize size = parseSize(a.out.size, a.out.dpi);
   checkWritable(a.out.output);
   const analysis::AnalysisResults r = analysis::readAnalysis(a.input);
+  if (a.what != "velocity") {
+    runScalarField(a, r, size);
+    return;
+  }
   if (!r.has_velocity_field) {
     throw std::invalid_argument("'" + a.input + "' holds no velocity field" + notesAbout(r));
   }
@@ -495,11 +590,17 @@ void addRenderCommand(CLI::App& app) {
       ->capture_default_str();
   s->add_option("--vmin", snap->vmin, "Lower end of the colour scale (size: cm, speed: cm/s)");
   s->add_option("--vmax", snap->vmax, "Upper end of the colour scale");
+  s->add_flag("--contacts", snap->contacts,
+              "Draw the force network over the faded particles: a line between the centres of "
+              "each touching pair, its width proportional to the normal force (needs "
+              "output.contacts = true)");
   addOutputOptions(s, snap->out);
   s->callback([snap] { badInputExits2(runSnapshot, *snap); });
 
   auto field = std::make_shared<FieldArgs>();
-  auto* f = render_cmd->add_subcommand("field", "Velocity field of an analysis file (arrows)");
+  auto* f = render_cmd->add_subcommand(
+      "field",
+      "Velocity field (arrows) or a coarse-grained field (colour map) of an analysis file");
   f->add_option("analysis", field->input, "Analysis file written by 'shakebox analyze'")
       ->required();
   f->add_option("--over", field->over, "Draw over a faded snapshot of this trajectory");
@@ -509,6 +610,18 @@ void addRenderCommand(CLI::App& app) {
                 "Arrow length per speed, cm per cm/s (default: the 95th percentile fills 0.9 "
                 "cell); give the same value to figures that are compared");
   f->add_option("--reference", field->reference_cm_per_s, "Speed of the reference arrow (cm/s)");
+  f->add_option("--what", field->what,
+                "velocity (SPEC 5.1 arrows), or a field of 'analyze --fields': density, pressure, "
+                "shear, temperature")
+      ->check(CLI::IsMember({"velocity", "density", "pressure", "shear", "temperature"}))
+      ->capture_default_str();
+  f->add_option("--vmin", field->vmin, "Lower end of the colour scale (the field's unit)");
+  f->add_option("--vmax", field->vmax, "Upper end of the colour scale");
+  f->add_flag("--no-crosses", field->no_crosses,
+              "Pressure and shear without the crosses of the principal stresses");
+  f->add_option("--crosses-every", field->crosses_every, "A cross every N cells each way")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
   addOutputOptions(f, field->out);
   f->callback([field] { badInputExits2(runField, *field); });
 

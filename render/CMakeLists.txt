@@ -5,6 +5,8 @@ add_library(shakebox_render
   color.cpp
   colormap.cpp
   field.cpp
+  scalar_field.cpp
+  force_network.cpp
   figure.cpp
   geometry.cpp
   gl_api.cpp

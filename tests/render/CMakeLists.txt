@@ -5,6 +5,7 @@ shakebox_test(render_tests
     canvas_test.cpp
     cli_test.cpp
     colormap_test.cpp
+    field_map_test.cpp
     fixtures.cpp
     golden_test.cpp
     plot_test.cpp

@@ -16,6 +16,7 @@
 #include "tests/common/command.h"
 #include "tests/render/fixtures.h"
 #include "tests/render/support.h"
+#include "traj/contacts.h"
 #include "traj/writer.h"
 
 namespace shakebox::render {
@@ -120,6 +121,91 @@ const std::string& analysisFile() {
   return path;
 }
 
+// The packing fixture at rest with three contacts of 10, 20, 40 dyn.
+const std::string& contactsTrajectory() {
+  static const std::string path = [] {
+    const std::string p = dir() + "/contacts.h5";
+    const testing::PackingFixture f = testing::makePacking();
+    const std::size_t n = f.x_cm.size();
+    const std::vector<double> mass(n, 1.0), zeros(n, 0.0), vel(2 * n, 0.0);
+    traj::WriterSetup setup;
+    setup.radius_cm = f.radius_cm;
+    setup.mass_g = mass;
+    setup.species = f.species;
+    setup.box_width_cm = f.box_width_cm;
+    setup.wall_height_cm = 40.0;
+    setup.frames_per_period = 1;
+    setup.contacts = true;
+    traj::Writer writer(p, setup);
+    std::vector<double> pos(2 * n);
+    for (std::size_t i = 0; i < n; ++i) {
+      pos[2 * i] = f.x_cm[i];
+      pos[2 * i + 1] = f.y_cm[i];
+    }
+    traj::Contacts c;
+    for (int k = 0; k < 3; ++k) {
+      c.pair.insert(c.pair.end(), {k, k + 1});
+      c.normal_dyn.push_back(10.0 * (1 << k));
+      c.shear_dyn.push_back(0.0);
+      c.branch_cm.insert(c.branch_cm.end(),
+                         {pos[2 * k] - pos[2 * k + 2], pos[2 * k + 1] - pos[2 * k + 3]});
+      c.overlap_cm.push_back(0.01);
+    }
+    traj::Frame frame;
+    frame.position_cm = pos;
+    frame.velocity_cm_per_s = vel;
+    frame.angle_rad = zeros;
+    frame.omega_rad_per_s = zeros;
+    frame.contacts = c.rows();
+    writer.appendFrame(frame);
+    writer.close();
+    return p;
+  }();
+  return path;
+}
+
+// An analysis file with continuum fields: 10 x 8 cells of 2 cm, a pressure
+// rising with depth, principal axes vertical.
+const std::string& fieldsFile() {
+  static const std::string path = [] {
+    const std::string p = dir() + "/fields.h5";
+    analysis::AnalysisResults r;
+    r.source = "synthetic";
+    r.window.mean_frequency_hz = 2.8;
+    r.has_fields = true;
+    analysis::ContinuumFields& f = r.fields;
+    f.kernel = "gauss";
+    f.width_cm = 1.0;
+    f.cell_cm = 2.0;
+    f.has_contacts = true;
+    f.frame = {0, 4};
+    f.frame_time_s = {0.0, 1.0};
+    for (int i = 0; i < 10; ++i) f.x_cm.push_back(1.0 + 2.0 * i);
+    for (int j = 0; j < 8; ++j) f.y_cm.push_back(1.0 + 2.0 * j);
+    for (int j = 0; j < 8; ++j)
+      for (int i = 0; i < 10; ++i) {
+        const double p_ = 100.0 * (8 - j);
+        f.density_g_per_cm2.push_back(1.5);
+        f.velocity_cm_per_s.insert(f.velocity_cm_per_s.end(), {0.0, 0.0});
+        f.temperature_cm2_per_s2.push_back(0.1 * j);
+        for (auto* t : {&f.kinetic_stress_dyn_per_cm, &f.contact_stress_dyn_per_cm,
+                        &f.stress_dyn_per_cm, &f.fabric})
+          t->insert(t->end(), {0.5 * p_, 0.0, 0.0, 1.5 * p_});
+        f.pressure_dyn_per_cm.push_back(p_);
+        f.shear_stress_dyn_per_cm.push_back(0.5 * p_);
+        f.principal_stress_dyn_per_cm.insert(f.principal_stress_dyn_per_cm.end(),
+                                             {1.5 * p_, 0.5 * p_});
+        f.principal_angle_rad.push_back(0.5 * M_PI);
+        f.fabric_anisotropy.push_back(0.2);
+        f.contact_density_per_cm2.push_back(1.0);
+        f.mask.push_back(j == 7 ? 1 : 0);
+      }
+    analysis::writeAnalysis(p, r);
+    return p;
+  }();
+  return path;
+}
+
 std::map<std::string, std::string> textOf(const PngFile& png) {
   std::map<std::string, std::string> m;
   for (const auto& t : png.text) m[t.key] = t.value;
@@ -167,6 +253,26 @@ TEST(Cli, FieldAndFluxPlotFromAnAnalysisFile) {
   EXPECT_GT(testing::inkStats(png.image).total, 2000.0);
 }
 
+TEST(Cli, ContinuumFieldsAndForceNetwork) {
+  const std::string sh = shakebox::testing::shakebox() + " render ";
+  for (const char* what : {"density", "pressure", "shear", "temperature"}) {
+    const std::string out = dir() + "/field_" + what + ".png";
+    fs::remove(out);
+    const auto r =
+        runCommand(sh + "field " + fieldsFile() + " --what " + what + " --size 420x340 -o " + out);
+    ASSERT_EQ(r.exit_code, 0) << what << "\n" << r.output;
+    const PngFile png = readPng(out);
+    EXPECT_NE(textOf(png).at("Title").find(std::string(what) + " field"), std::string::npos);
+    EXPECT_GT(testing::inkStats(png.image).total, 5000.0) << what;
+  }
+  // The network: drawn over the faded particles, and the PNG says so.
+  const std::string with = dir() + "/network.png";
+  const auto r =
+      runCommand(sh + "snapshot " + contactsTrajectory() + " --contacts --size 420x340 -o " + with);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(textOf(readPng(with)).at("Title").find("with its force network"), std::string::npos);
+}
+
 TEST(Cli, BadInputFailsWithAMessageNamingTheProblem) {
   const std::string out = dir() + "/bad.png";
   const std::string s = shakebox::testing::shakebox() + " render ";
@@ -185,6 +291,11 @@ TEST(Cli, BadInputFailsWithAMessageNamingTheProblem) {
       {"snapshot " + trajectory() + " -o " + dir(), "it is a folder"},
       {"snapshot " + analysisFile() + " -o " + out, "/particles/all"},
       {"field " + trajectory() + " -o " + out, "not a shakebox analysis file"},
+      {"field " + analysisFile() + " --what pressure -o " + out, "holds no continuum fields"},
+      {"field " + fieldsFile() + " --what stress -o " + out, "stress not in"},
+      {"field " + fieldsFile() + " --what pressure --vmin 5 --vmax 5 -o " + out,
+       "colour range [5, 5] is empty"},
+      {"snapshot " + trajectory() + " --contacts -o " + out, "holds no contacts"},
   };
   for (const auto& [args, expected] : cases) {
     fs::remove(out);
