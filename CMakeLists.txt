@@ -56,6 +56,10 @@ find_package(Freetype REQUIRED)
 # Debian's libeigen3-dev: the 2x2 tensors of the coarse-grained fields (analysis/).
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+# Movies (render/video.h): FFmpeg's libraries encode and decode, libimagequant
+# makes the GIF palette.
+pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavcodec libavformat libavutil libswscale)
+pkg_check_modules(IMAGEQUANT REQUIRED IMPORTED_TARGET imagequant)
 
 # The git version is baked into trajectories (/h5md/creator) and reports;
 # it is read again at every build, not only when CMake configures.

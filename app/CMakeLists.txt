@@ -1,6 +1,8 @@
 add_executable(shakebox
   main.cpp
   progress.cpp
+  suggest.cpp
+  cmd_render_movie.cpp
   cmd_run.cpp
   cmd_analyze.cpp
   cmd_inspect.cpp

@@ -15,6 +15,7 @@
 #include "analysis/results_io.h"
 #include "analysis/summary.h"
 #include "app/commands.h"
+#include "app/json.h"
 #include "traj/error.h"
 
 namespace shakebox::app {
@@ -28,6 +29,7 @@ struct AnalyzeArgs {
   std::string only;
   std::string kernel = "gauss";
   bool quiet = false;
+  bool json = false;
   analysis::AnalysisOptions options;
 };
 
@@ -59,7 +61,19 @@ void execute(AnalyzeArgs& args) {
     std::fprintf(stderr, "shakebox analyze: error: %s\n", e.what());
     throw CommandExit{2};
   }
-  if (!args.quiet) {
+  if (args.json) {
+    Json j;
+    j.begin('{').field("input", args.input).field("output", args.output);
+    j.field("periods", r.window.periods).field("first_period", r.window.first_period);
+    j.field("frequency_hz", r.window.mean_frequency_hz);
+    j.field("velocity_field", r.has_velocity_field).field("flux", r.has_flux);
+    j.field("intruder", r.has_intruder).field("force_ring", r.has_force_ring);
+    j.field("ramp", r.has_ramp);
+    j.array("summary", analysis::describe(r)).array("csv", csv);
+    j.array("notes", r.notes).array("warnings", r.warnings).end('}');
+    std::printf("%s\n", j.str().c_str());
+    std::fflush(stdout);
+  } else if (!args.quiet) {
     std::printf("shakebox analyze: %s -> %s\n", args.input.c_str(), args.output.c_str());
     for (const auto& line : analysis::describe(r)) std::printf("  %s\n", line.c_str());
     if (!csv.empty()) std::printf("  csv: %zu files in %s\n", csv.size(), args.csv_dir.c_str());
@@ -149,6 +163,8 @@ void addAnalyzeCommand(CLI::App& app) {
                   "Lowest-f fraction of a branch that sets the fluctuation level")
       ->capture_default_str();
   cmd->add_flag("-q,--quiet", args->quiet, "Print notes and warnings only");
+  cmd->add_flag("--json", args->json,
+                "The summary as one JSON object on stdout (notes and warnings in it too)");
   cmd->callback([args, cell, grid_height] {
     args->options.ring.blocks = args->options.flux.blocks;
     // The grid options apply to the fields' grid too where given.

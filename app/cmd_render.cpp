@@ -2,6 +2,7 @@
 // shakebox render field ANALYSIS.h5 -o field.png [--over TRAJ.h5 [--frame K]]
 //                       [--what velocity|density|pressure|shear|temperature]
 // shakebox render plot ANALYSIS.h5... --what flux|height|ring|ramp -o plot.png
+// shakebox render movie TRAJ.h5 -o movie.mp4|movie.gif (app/cmd_render_movie.cpp)
 // Common: [--size WxH | WxHin] [--dpi N] [--title T]. Figures are drawn
 // headless (render/: OSMesa, FreeType, libpng); the PNG carries what was
 // drawn, the source file, the shakebox version and the GL renderer.
@@ -23,6 +24,7 @@
 #include "analysis/load.h"
 #include "analysis/results_io.h"
 #include "app/commands.h"
+#include "app/json.h"
 #include "render/canvas.h"
 #include "render/field.h"
 #include "render/force_network.h"
@@ -51,6 +53,7 @@ struct OutputArgs {
   std::string size = "1000x750";
   int dpi = kBaseDpi;
   std::string title;
+  bool json = false;
 };
 
 struct PixelSize {
@@ -132,6 +135,13 @@ void writeFigure(const render::Canvas& canvas, const OutputArgs& out, const std:
   const render::Image image = renderer.render(canvas);
   render::writePng(out.output, image, render::figureText(what, source, renderer.glRenderer()),
                    out.dpi);
+  if (out.json) {
+    Json j;
+    j.begin('{').field("output", out.output).field("what", what).field("source", source);
+    j.field("width", image.width()).field("height", image.height()).field("dpi", out.dpi);
+    std::printf("%s\n", j.end('}').str().c_str());
+    return;
+  }
   std::printf("shakebox render: %s -> %s (%dx%d px, %d dpi)\n", what.c_str(), out.output.c_str(),
               image.width(), image.height(), out.dpi);
 }
@@ -145,6 +155,7 @@ void addOutputOptions(CLI::App* cmd, OutputArgs& out) {
                   "PNG records it")
       ->capture_default_str();
   cmd->add_option("--title", out.title, "Title above the plot (default: says what is drawn)");
+  cmd->add_flag("--json", out.json, "The summary as one JSON object on stdout");
 }
 
 std::size_t resolveFrame(long long frame, std::size_t frames, const std::string& path) {
@@ -636,6 +647,8 @@ void addRenderCommand(CLI::App& app) {
   p->add_option("--ylim", plot->ylim, "y axis range: LO HI")->expected(2);
   addOutputOptions(p, plot->out);
   p->callback([plot] { badInputExits2(runPlot, *plot); });
+
+  addMovieCommand(*render_cmd);
 }
 
 }  // namespace shakebox::app

@@ -1,5 +1,7 @@
 // shakebox run CONFIG.toml -o traj.h5 [--set section.key=value]... [--from state.h5]
-//              [--threads N] [--resume] [--quiet]
+//              [--threads N] [--resume] [--quiet] [--json]
+// The summary goes to stdout (one JSON object with --json); progress, notes,
+// warnings and errors go to stderr.
 #include <unistd.h>
 
 #include <atomic>
@@ -10,6 +12,7 @@
 #include <vector>
 
 #include "app/commands.h"
+#include "app/json.h"
 #include "app/progress.h"
 #include "core/config.h"
 #include "core/cpu.h"
@@ -28,6 +31,7 @@ struct RunArgs {
   int threads = 1;
   bool resume = false;
   bool quiet = false;
+  bool json = false;
 };
 
 // SIGINT and SIGTERM ask the run to stop between two steps: it saves a
@@ -75,6 +79,31 @@ int threadsForTheCpus(int asked) {
   return static_cast<int>(cpus);
 }
 
+// The summary as one JSON object; the Python module's run() returns the same
+// keys (python/bind_run.cpp summaryDict; a test compares them).
+std::string summaryJson(const RunSummary& s, const RunRequest& request) {
+  Json j;
+  j.begin('{');
+  j.field("output", request.output_path).field("threads", request.threads);
+  j.field("particles", s.particles).field("grains", s.grains).field("walls", s.walls);
+  j.field("intruder", s.intruder);
+  j.field("settle_steps", static_cast<long long>(s.settle_steps));
+  j.field("shake_steps", static_cast<long long>(s.shake_steps));
+  j.field("shaken_s", static_cast<double>(s.shake_steps) * request.config.run.dt_s);
+  j.field("settle_s", s.settle_s).field("settled", s.settled);
+  j.field("settle_ke_per_grain_erg", s.settle_ke_per_grain_erg);
+  j.field("frames", s.frames).field("neighbor_builds", s.neighbor_builds);
+  j.field("max_overlap_ratio", s.max_overlap_ratio).field("wall_seconds", s.wall_seconds);
+  j.field("energy_change_erg", s.energy_change_erg).field("wall_work_erg", s.wall_work_erg);
+  j.field("dissipated_erg", s.dissipated_erg).field("balance_error_erg", s.balance_error_erg);
+  j.field("relative_balance_error", s.relativeBalanceError());
+  j.field("resumed_at_step", static_cast<long long>(s.resumed_at_step));
+  j.field("already_complete", s.already_complete).field("resume_note", s.resume_note);
+  j.field("checkpoints", s.checkpoints).field("interrupted", s.interrupted);
+  j.field("failure", s.failure);
+  return j.end('}').str();
+}
+
 void execute(const RunArgs& args) {
   RunRequest request;
   try {
@@ -90,7 +119,7 @@ void execute(const RunArgs& args) {
   request.resume = args.resume;
   request.stop = &g_stop;
   const StopOnSignals signals;
-  ProgressLine line("shakebox run", !args.quiet && isatty(STDERR_FILENO));
+  ProgressLine line("shakebox run", progressMode(args.quiet));
   const auto start = std::chrono::steady_clock::now();
   request.progress = [&](const RunProgress& p) {
     line.update(p.stage, p.time_s, p.total_s, p.steps,
@@ -112,17 +141,24 @@ void execute(const RunArgs& args) {
     throw badInput(e);
   }
   line.finish();
+  if (args.json) {
+    std::printf("%s\n", summaryJson(s, request).c_str());
+    std::fflush(stdout);
+  }
+  // Human-readable summary lines: stdout; unless --json, which replaces them.
+  std::FILE* const summary = args.json ? nullptr : stdout;
   if (!s.resume_note.empty())
     std::fprintf(stderr, "shakebox run: --resume: %s\n", s.resume_note.c_str());
   if (s.already_complete) {
-    std::fprintf(stderr,
-                 "shakebox run: --resume: %s is complete (%lld shaking steps, %zu frames); "
-                 "nothing to do (raise run.duration_s to extend it)\n",
-                 args.output_path.c_str(), static_cast<long long>(s.shake_steps), s.frames);
+    if (summary != nullptr)
+      std::fprintf(summary,
+                   "shakebox run: --resume: %s is complete (%lld shaking steps, %zu frames); "
+                   "nothing to do (raise run.duration_s to extend it)\n",
+                   args.output_path.c_str(), static_cast<long long>(s.shake_steps), s.frames);
     return;
   }
-  if (s.resumed_at_step >= 0)
-    std::fprintf(stderr, "shakebox run: resumed at shaking step %lld (t = %.6g s)\n",
+  if (s.resumed_at_step >= 0 && summary != nullptr)
+    std::fprintf(summary, "shakebox run: resumed at shaking step %lld (t = %.6g s)\n",
                  static_cast<long long>(s.resumed_at_step),
                  static_cast<double>(s.resumed_at_step) * request.config.run.dt_s);
   const double steps = static_cast<double>(s.settle_steps + s.shake_steps);
@@ -137,15 +173,16 @@ void execute(const RunArgs& args) {
                   s.settled ? "settled" : "NOT settled", s.settle_s, s.settle_ke_per_grain_erg);
     settle = text;
   }
-  std::fprintf(
-      stderr,
-      "shakebox run: %zu particles (%zu grains, %s, %zu wall); %s; shook %.3g s in %lld "
-      "steps (largest overlap %.2g R); %zu frames -> %s; %.1f s wall, %.3g particle-steps/s on %d "
-      "thread%s\n",
-      s.particles, s.grains, s.intruder ? "1 intruder" : "no intruder", s.walls, settle.c_str(),
-      static_cast<double>(s.shake_steps) * request.config.run.dt_s,
-      static_cast<long long>(s.shake_steps), s.max_overlap_ratio, s.frames,
-      args.output_path.c_str(), s.wall_seconds, rate, threads, threads == 1 ? "" : "s");
+  if (summary != nullptr)
+    std::fprintf(summary,
+                 "shakebox run: %zu particles (%zu grains, %s, %zu wall); %s; shook %.3g s in %lld "
+                 "steps (largest overlap %.2g R); %zu frames -> %s; %.1f s wall, %.3g "
+                 "particle-steps/s on %d "
+                 "thread%s\n",
+                 s.particles, s.grains, s.intruder ? "1 intruder" : "no intruder", s.walls,
+                 settle.c_str(), static_cast<double>(s.shake_steps) * request.config.run.dt_s,
+                 static_cast<long long>(s.shake_steps), s.max_overlap_ratio, s.frames,
+                 args.output_path.c_str(), s.wall_seconds, rate, threads, threads == 1 ? "" : "s");
   if (threads > 1 && s.grains < kThreadsPayFromGrains)
     std::fprintf(stderr,
                  "shakebox run: note: %zu grains on %d threads; below about %zu grains the "
@@ -153,8 +190,8 @@ void execute(const RunArgs& args) {
                  "half the speed of one thread on two, docs/running.md, \"Threads\"): "
                  "--threads 1 is likely faster; the results are the same\n",
                  s.grains, threads, kThreadsPayFromGrains);
-  if (s.shake_steps > 0 || s.resumed_at_step >= 0)
-    std::fprintf(stderr,
+  if ((s.shake_steps > 0 || s.resumed_at_step >= 0) && summary != nullptr)
+    std::fprintf(summary,
                  "shakebox run: energy audit while shaking: walls did %.6g erg of work, %.6g erg "
                  "dissipated, energy changed by %.6g erg; balance error %.3g erg = %.2g of the "
                  "work\n",
@@ -194,8 +231,9 @@ void addRunCommand(CLI::App& app) {
   cmd->add_flag("--resume", args->resume,
                 "Continue from OUTPUT.checkpoint (written every output.checkpoint_interval_s "
                 "and on SIGINT/SIGTERM); starts from the beginning when there is none");
-  cmd->add_flag("-q,--quiet", args->quiet,
-                "No progress line (the final summary is always printed)");
+  cmd->add_flag("-q,--quiet", args->quiet, "No progress (the final summary is always printed)");
+  cmd->add_flag("--json", args->json,
+                "The summary as one JSON object on stdout (the keys of Python's shakebox.run)");
   cmd->callback([args] { execute(*args); });
 }
 

@@ -25,5 +25,7 @@ void addCompareCommand(CLI::App& app);
 // command that recomputes (figures, study; app/compare_files.h runCheck).
 void addCompareOptions(CLI::App& cmd, compare::Options& options);
 void addCheckOptions(CLI::App& cmd, std::string& check_dir, compare::Options& options);
+// `render movie`, added by addRenderCommand (app/cmd_render_movie.cpp).
+void addMovieCommand(CLI::App& render_cmd);
 
 }  // namespace shakebox::app

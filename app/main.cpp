@@ -1,14 +1,19 @@
 // shakebox: one executable, one subcommand per job (app/commands.h).
+// Summaries go to stdout (JSON with --json where a command has it);
+// progress, notes, warnings and errors to stderr.
 #include <cstdio>
 #include <exception>
+#include <string>
+#include <vector>
 
 #include "app/commands.h"
+#include "app/suggest.h"
 #include "shakebox/version.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"shakebox: granular dynamics in a vibrated box (Poeschel & Herrmann 1995)"};
-  app.set_version_flag("--version",
-                       std::string(shakebox::kVersion) + " (" + shakebox::kGitVersion + ")");
+  app.set_version_flag("--version", std::string("shakebox ") + shakebox::kVersion + " (" +
+                                        shakebox::kGitVersion + ")");
   app.require_subcommand(1);
   shakebox::app::addRunCommand(app);
   shakebox::app::addAnalyzeCommand(app);
@@ -16,6 +21,14 @@ int main(int argc, char** argv) {
   shakebox::app::addRenderCommand(app);
   shakebox::app::addFiguresCommand(app);
   shakebox::app::addCompareCommand(app);
+  // A mistyped subcommand gets a suggestion, not CLI11's "A subcommand is required".
+  if (const std::string unknown =
+          shakebox::app::unknownSubcommand(app, std::vector<std::string>(argv + 1, argv + argc));
+      !unknown.empty()) {
+    std::fprintf(stderr, "shakebox: error: %s\nRun with --help for more information.\n",
+                 unknown.c_str());
+    return 2;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,5 +1,6 @@
 # Headless figures: OSMesa (through the GlContext interface) for the pixels,
-# FreeType for the type, libpng for the files. Takes plain data, never engine types.
+# FreeType for the type, libpng for the files, FFmpeg's libraries and
+# libimagequant for movies. Takes plain data, never engine types.
 add_library(shakebox_render
   canvas.cpp
   color.cpp
@@ -22,11 +23,14 @@ add_library(shakebox_render
   snapshot.cpp
   ticks.cpp
   text.cpp
+  movie.cpp
+  video.cpp
 )
 add_library(shakebox::render ALIAS shakebox_render)
 target_include_directories(shakebox_render PUBLIC ${PROJECT_SOURCE_DIR})
 # results_plot.h adapts analysis results (analysis -> render, never back).
 target_link_libraries(shakebox_render PUBLIC shakebox::analysis)
 target_link_libraries(shakebox_render PRIVATE PkgConfig::OSMESA PNG::PNG Freetype::Freetype
+                      PkgConfig::FFMPEG PkgConfig::IMAGEQUANT
                       shakebox::version)
 shakebox_warnings(shakebox_render)

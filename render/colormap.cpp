@@ -154,9 +154,32 @@ const Colormap& Colormap::viridis() {
   return kViridis;
 }
 
+// Moreland's "cool to warm" diverging map (Diverging Color Maps for
+// Scientific Visualization, 2009): its nine published anchors, blue through
+// light grey to red, linearly interpolated; for signed values (spin).
+const Colormap& Colormap::coolwarm() {
+  static const Colormap kCoolwarm("coolwarm", [] {
+    const float anchors[9][3] = {{59, 76, 192},   {98, 130, 234},  {141, 176, 254},
+                                 {184, 208, 249}, {221, 221, 221}, {245, 196, 173},
+                                 {244, 154, 123}, {222, 96, 77},   {180, 4, 38}};
+    std::vector<std::array<float, 3>> table(257);
+    for (std::size_t i = 0; i < table.size(); ++i) {
+      const double x = static_cast<double>(i) / 32.0;
+      const std::size_t k = std::min<std::size_t>(static_cast<std::size_t>(x), 7);
+      const float f = static_cast<float>(x - static_cast<double>(k));
+      for (int c = 0; c < 3; ++c)
+        table[i][c] = ((1.0f - f) * anchors[k][c] + f * anchors[k + 1][c]) / 255.0f;
+    }
+    return table;
+  }());
+  return kCoolwarm;
+}
+
 const Colormap& Colormap::byName(std::string_view name) {
   if (name == "viridis") return viridis();
-  throw std::invalid_argument("unknown colour map '" + std::string(name) + "'; known: viridis");
+  if (name == "coolwarm") return coolwarm();
+  throw std::invalid_argument("unknown colour map '" + std::string(name) +
+                              "'; known: viridis, coolwarm");
 }
 
 Color Colormap::operator()(double t) const {

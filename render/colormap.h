@@ -14,7 +14,9 @@ class Colormap {
   // viridis (van der Walt, Smith & Firing 2015, matplotlib's default; CC0):
   // lightness rises monotonically from dark blue to yellow.
   static const Colormap& viridis();
-  // "viridis"; throws std::invalid_argument listing the known names otherwise.
+  // Diverging, blue (negative) through light grey (0) to red (positive).
+  static const Colormap& coolwarm();
+  // "viridis" or "coolwarm"; throws std::invalid_argument listing the known names otherwise.
   static const Colormap& byName(std::string_view name);
 
   // t in [0, 1], clamped; a NaN t gives mid grey, so that a missing value is visible.

@@ -32,6 +32,7 @@ void validate(const SnapshotData& d, SnapshotColor color) {
   sizeCheck(d.radius_cm.size(), "radius_cm");
   sizeCheck(d.species.size(), "species");
   if (color == SnapshotColor::Speed) sizeCheck(d.speed_cm_per_s.size(), "speed_cm_per_s");
+  if (color == SnapshotColor::Spin) sizeCheck(d.spin_rad_per_s.size(), "spin_rad_per_s");
   for (std::size_t i = 0; i < n; ++i) {
     std::ostringstream msg;
     if (!std::isfinite(d.x_cm[i]) || !std::isfinite(d.y_cm[i])) {
@@ -44,6 +45,8 @@ void validate(const SnapshotData& d, SnapshotColor color) {
           << "; known: 0 (grain), 1 (intruder), 2 (wall)";
     } else if (color == SnapshotColor::Speed && !std::isfinite(d.speed_cm_per_s[i])) {
       msg << "speed_cm_per_s[" << i << "] is " << d.speed_cm_per_s[i];
+    } else if (color == SnapshotColor::Spin && !std::isfinite(d.spin_rad_per_s[i])) {
+      msg << "spin_rad_per_s[" << i << "] is " << d.spin_rad_per_s[i];
     }
     if (!msg.str().empty()) dataError(msg.str());
   }
@@ -98,6 +101,9 @@ void addSnapshot(Axes& axes, const SnapshotData& data, const SnapshotOptions& op
   if (options.color == SnapshotColor::Speed) {
     p->value.assign(data.speed_cm_per_s.begin(), data.speed_cm_per_s.end());
   }
+  if (options.color == SnapshotColor::Spin) {
+    p->value.assign(data.spin_rad_per_s.begin(), data.spin_rad_per_s.end());
+  }
 
   std::optional<ColorScale> scale;
   if (options.color != SnapshotColor::Species) {
@@ -109,6 +115,10 @@ void addSnapshot(Axes& axes, const SnapshotData& data, const SnapshotOptions& op
     }
     if (lo > hi) lo = hi = 0.0;  // no grains
     if (options.color == SnapshotColor::Speed) lo = 0.0;
+    if (options.color == SnapshotColor::Spin) {
+      hi = std::max(std::fabs(lo), std::fabs(hi));
+      lo = -hi;
+    }
     lo = options.color_min.value_or(lo);
     hi = options.color_max.value_or(hi);
     if (!(hi > lo)) {
@@ -122,11 +132,12 @@ void addSnapshot(Axes& axes, const SnapshotData& data, const SnapshotOptions& op
       lo -= pad;
       hi += pad;
     }
-    scale = ColorScale{&Colormap::viridis(), lo, hi};
+    const bool spin = options.color == SnapshotColor::Spin;
+    scale = ColorScale{spin ? &Colormap::coolwarm() : &Colormap::viridis(), lo, hi};
     if (options.colorbar) {
-      axes.colorbar =
-          ColorBar{*scale, options.color == SnapshotColor::Size ? "grain radius (cm)"
-                                                                : "grain speed (cm s^{-1})"};
+      axes.colorbar = ColorBar{*scale, options.color == SnapshotColor::Size ? "grain radius (cm)"
+                                       : spin ? "grain spin (rad s^{-1}, + counter-clockwise)"
+                                              : "grain speed (cm s^{-1})"};
     }
   }
 

@@ -2,7 +2,8 @@
 // Particle snapshots: disks at their radii in the box, world coordinates in
 // cm with the aspect preserved. Walls are grey and the intruder vermillion
 // with a black edge in every colouring, so that both stay distinguishable;
-// grains are coloured by species, radius or speed (viridis, with a colour bar).
+// grains are coloured by species, radius or speed (viridis, with a colour bar),
+// or spin (coolwarm, symmetric about 0).
 #include <cstdint>
 #include <limits>
 #include <optional>
@@ -23,10 +24,12 @@ struct SnapshotData {
   std::span<const double> y_cm;
   std::span<const double> radius_cm;
   std::span<const std::int32_t> species;
-  std::span<const double> speed_cm_per_s;  // needed only for SnapshotColor::Speed
+  std::span<const double> speed_cm_per_s;    // needed only for SnapshotColor::Speed
+  std::span<const double> spin_rad_per_s{};  // needed only for SnapshotColor::Spin
 };
 
-enum class SnapshotColor { Species, Size, Speed };
+// Spin: ω, counter-clockwise positive, on a diverging map symmetric about 0.
+enum class SnapshotColor { Species, Size, Speed, Spin };
 
 struct SnapshotOptions {
   SnapshotColor color = SnapshotColor::Species;
@@ -41,7 +44,7 @@ struct SnapshotOptions {
 
 // Validates (throws std::invalid_argument naming the array and index: sizes
 // that differ, a NaN or infinite coordinate, a radius <= 0, an unknown
-// species, a missing or NaN speed when colouring by speed), then sets up
+// species, a missing or NaN speed or spin when colouring by it), then sets up
 // `axes` (equal aspect, cm labels, the view, a colour bar) and adds the disks
 // as a layer. The data are copied.
 void addSnapshot(Axes& axes, const SnapshotData& data, const SnapshotOptions& options = {});

@@ -4,6 +4,7 @@ shakebox_test(core_tests
           pair_kernel_test.cpp shared_prefix_test.cpp block_times_test.cpp
           run_cli_test.cpp energy_audit_test.cpp resume_test.cpp
           contacts_test.cpp
+          cli_habits_test.cpp
   LIBS shakebox::core shakebox::traj
   THREADED PairOrder.* StepsInFlight.* Advance.* TouchingPairs.* RunCommand.OneAndTwoThreadsGiveIdenticalBytes
            RunCommand.MoreThreadsThanCpusRunOnOnePerCpu)

@@ -8,6 +8,7 @@ shakebox_test(render_tests
     field_map_test.cpp
     fixtures.cpp
     golden_test.cpp
+    movie_test.cpp
     plot_test.cpp
     png_test.cpp
     snapshot_test.cpp

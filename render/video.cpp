@@ -1,0 +1,327 @@
+#include "render/video.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <stdexcept>
+
+extern "C" {
+#include <libavcodec/avcodec.h>
+#include <libavformat/avformat.h>
+#include <libavutil/imgutils.h>
+#include <libavutil/opt.h>
+#include <libswscale/swscale.h>
+}
+#include <libimagequant.h>
+
+namespace shakebox::render {
+
+namespace {
+
+std::string avError(int code) {
+  char text[AV_ERROR_MAX_STRING_SIZE] = {};
+  av_strerror(code, text, sizeof text);
+  return text;
+}
+
+[[noreturn]] void fail(const std::string& path, const std::string& what, int code = 0) {
+  throw std::runtime_error("cannot write movie '" + path + "': " + what +
+                           (code != 0 ? ": " + avError(code) : std::string()));
+}
+
+std::string lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
+  return s;
+}
+
+// libimagequant's objects, freed in any order of failure.
+struct Quantizer {
+  liq_attr* attr = nullptr;
+  liq_result* result = nullptr;
+  ~Quantizer() {
+    if (result) liq_result_destroy(result);
+    if (attr) liq_attr_destroy(attr);
+  }
+};
+
+}  // namespace
+
+VideoFormat videoFormatOf(const std::string& path) {
+  const std::string ext = lower(std::filesystem::path(path).extension().string());
+  if (ext == ".mp4") return VideoFormat::Mp4;
+  if (ext == ".gif") return VideoFormat::Gif;
+  throw std::invalid_argument("movie '" + path + "': the file name must end in .mp4 (H.264) or " +
+                              ".gif");
+}
+
+struct VideoWriter::Impl {
+  std::string path, temp_path;
+  VideoFormat format = VideoFormat::Mp4;
+  VideoOptions options;
+  int width = 0, height = 0;
+  AVFormatContext* fmt = nullptr;
+  AVCodecContext* codec = nullptr;
+  AVStream* stream = nullptr;
+  AVFrame* frame = nullptr;
+  AVPacket* packet = nullptr;
+  SwsContext* sws = nullptr;
+  Quantizer quantizer;
+  std::vector<unsigned char> indices;
+  std::size_t frames = 0;
+  bool header_written = false, finished = false;
+
+  ~Impl() {
+    if (sws) sws_freeContext(sws);
+    if (packet) av_packet_free(&packet);
+    if (frame) av_frame_free(&frame);
+    if (codec) avcodec_free_context(&codec);
+    if (fmt) {
+      if (fmt->pb) avio_closep(&fmt->pb);
+      avformat_free_context(fmt);
+    }
+    if (!finished && !temp_path.empty()) std::remove(temp_path.c_str());
+  }
+
+  void open() {
+    const char* muxer = format == VideoFormat::Mp4 ? "mp4" : "gif";
+    int rc = avformat_alloc_output_context2(&fmt, nullptr, muxer, temp_path.c_str());
+    if (rc < 0 || fmt == nullptr) fail(path, std::string("no ") + muxer + " muxer", rc);
+    const AVCodec* encoder = nullptr;
+    if (format == VideoFormat::Mp4) {
+      encoder = avcodec_find_encoder_by_name("libx264");
+      if (encoder == nullptr) encoder = avcodec_find_encoder(AV_CODEC_ID_H264);
+      if (encoder == nullptr)
+        fail(path, "this FFmpeg has no H.264 encoder (Debian's libavcodec59 has libx264)");
+    } else {
+      encoder = avcodec_find_encoder(AV_CODEC_ID_GIF);
+      if (encoder == nullptr) fail(path, "this FFmpeg has no GIF encoder");
+    }
+    codec = avcodec_alloc_context3(encoder);
+    codec->width = width;
+    codec->height = height;
+    const AVRational rate = av_d2q(options.fps, 100000);
+    codec->time_base = av_inv_q(rate);
+    codec->framerate = rate;
+    codec->pix_fmt = format == VideoFormat::Mp4 ? AV_PIX_FMT_YUV420P : AV_PIX_FMT_PAL8;
+    if (format == VideoFormat::Mp4) {
+      codec->gop_size = std::max(1, static_cast<int>(std::lround(2 * options.fps)));
+      av_opt_set(codec->priv_data, "preset", "fast", 0);
+      av_opt_set_int(codec->priv_data, "crf", options.crf, 0);
+    }
+    if (fmt->oformat->flags & AVFMT_GLOBALHEADER) codec->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
+    rc = avcodec_open2(codec, encoder, nullptr);
+    if (rc < 0) fail(path, std::string("cannot open the ") + encoder->name + " encoder", rc);
+    stream = avformat_new_stream(fmt, nullptr);
+    stream->time_base = codec->time_base;
+    stream->avg_frame_rate = rate;
+    avcodec_parameters_from_context(stream->codecpar, codec);
+    rc = avio_open(&fmt->pb, temp_path.c_str(), AVIO_FLAG_WRITE);
+    if (rc < 0) fail(path, "cannot open " + temp_path, rc);
+    AVDictionary* mux_options = nullptr;
+    if (format == VideoFormat::Mp4) av_dict_set(&mux_options, "movflags", "+faststart", 0);
+    rc = avformat_write_header(fmt, &mux_options);
+    av_dict_free(&mux_options);
+    if (rc < 0) fail(path, "cannot write the header", rc);
+    header_written = true;
+    frame = av_frame_alloc();
+    frame->format = codec->pix_fmt;
+    frame->width = width;
+    frame->height = height;
+    rc = av_frame_get_buffer(frame, 0);
+    if (rc < 0) fail(path, "cannot allocate a frame", rc);
+    packet = av_packet_alloc();
+    if (format == VideoFormat::Mp4) {
+      sws = sws_getContext(width, height, AV_PIX_FMT_RGBA, width, height, AV_PIX_FMT_YUV420P,
+                           SWS_BICUBIC, nullptr, nullptr, nullptr);
+      if (sws == nullptr) fail(path, "no RGBA -> YUV 4:2:0 conversion");
+    }
+  }
+
+  void drain(bool flush) {
+    int rc = avcodec_send_frame(codec, flush ? nullptr : frame);
+    if (rc < 0) fail(path, "the encoder refused a frame", rc);
+    while ((rc = avcodec_receive_packet(codec, packet)) == 0) {
+      av_packet_rescale_ts(packet, codec->time_base, stream->time_base);
+      packet->stream_index = stream->index;
+      rc = av_interleaved_write_frame(fmt, packet);
+      if (rc < 0) fail(path, "cannot write a packet", rc);
+    }
+    if (rc != AVERROR(EAGAIN) && rc != AVERROR_EOF) fail(path, "the encoder failed", rc);
+  }
+
+  // One palette for the movie, from the first frame (its colour bar holds
+  // every colour of the scale).
+  void quantize(const Image& image) {
+    if (quantizer.result != nullptr) return;
+    quantizer.attr = liq_attr_create();
+    liq_set_max_colors(quantizer.attr, 256);
+    liq_image* liq = liq_image_create_rgba(quantizer.attr, image.bytes().data(), width, height, 0);
+    const liq_error e = liq_image_quantize(liq, quantizer.attr, &quantizer.result);
+    liq_image_destroy(liq);
+    if (e != LIQ_OK)
+      fail(path, "libimagequant could not make a palette (error " +
+                     std::to_string(static_cast<int>(e)) + ")");
+    liq_set_dithering_level(quantizer.result, options.gif_dithering);
+  }
+
+  void toPalette(const Image& image) {
+    quantize(image);
+    liq_image* liq = liq_image_create_rgba(quantizer.attr, image.bytes().data(), width, height, 0);
+    indices.resize(static_cast<std::size_t>(width) * height);
+    const liq_error e =
+        liq_write_remapped_image(quantizer.result, liq, indices.data(), indices.size());
+    liq_image_destroy(liq);
+    if (e != LIQ_OK) fail(path, "libimagequant could not remap a frame");
+    for (int y = 0; y < height; ++y)
+      std::copy_n(indices.data() + static_cast<std::size_t>(y) * width, width,
+                  frame->data[0] + static_cast<std::ptrdiff_t>(y) * frame->linesize[0]);
+    const liq_palette* palette = liq_get_palette(quantizer.result);
+    auto* argb = reinterpret_cast<std::uint32_t*>(frame->data[1]);
+    for (unsigned i = 0; i < 256; ++i) {
+      const liq_color c = i < palette->count ? palette->entries[i] : liq_color{0, 0, 0, 255};
+      argb[i] = 0xFF000000u | (std::uint32_t(c.r) << 16) | (std::uint32_t(c.g) << 8) | c.b;
+    }
+  }
+};
+
+VideoWriter::VideoWriter(const std::string& path, int width, int height,
+                         const VideoOptions& options)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.path = path;
+  m.format = videoFormatOf(path);
+  m.options = options;
+  const double max_fps = m.format == VideoFormat::Gif ? 50.0 : 120.0;
+  if (!(options.fps >= 1.0 && options.fps <= max_fps)) {
+    throw std::invalid_argument("--fps " + std::to_string(options.fps) + " is outside 1.." +
+                                std::to_string(static_cast<int>(max_fps)) +
+                                (m.format == VideoFormat::Gif ? " (GIF counts in 1/100 s)" : ""));
+  }
+  if (width < 16 || height < 16 ||
+      (m.format == VideoFormat::Mp4 && (width % 2 != 0 || height % 2 != 0))) {
+    throw std::invalid_argument("movie size " + std::to_string(width) + "x" +
+                                std::to_string(height) +
+                                ": each side must be at least 16 pixels, and even for MP4");
+  }
+  m.width = width;
+  m.height = height;
+  m.temp_path = path + ".part";
+  av_log_set_level(AV_LOG_ERROR);
+  m.open();
+}
+
+VideoWriter::~VideoWriter() = default;
+
+void VideoWriter::addFrame(const Image& image) {
+  Impl& m = *impl_;
+  if (image.width() != m.width || image.height() != m.height)
+    throw std::invalid_argument("movie frame of " + std::to_string(image.width()) + "x" +
+                                std::to_string(image.height()) + " pixels, the movie is " +
+                                std::to_string(m.width) + "x" + std::to_string(m.height));
+  const int rc = av_frame_make_writable(m.frame);
+  if (rc < 0) fail(m.path, "frame not writable", rc);
+  if (m.format == VideoFormat::Mp4) {
+    const std::uint8_t* src[1] = {image.bytes().data()};
+    const int stride[1] = {4 * m.width};
+    sws_scale(m.sws, src, stride, 0, m.height, m.frame->data, m.frame->linesize);
+  } else {
+    m.toPalette(image);
+  }
+  m.frame->pts = static_cast<std::int64_t>(m.frames);
+  m.drain(false);
+  ++m.frames;
+}
+
+void VideoWriter::finish() {
+  Impl& m = *impl_;
+  if (m.finished) return;
+  m.drain(true);
+  const int rc = av_write_trailer(m.fmt);
+  if (rc < 0) fail(m.path, "cannot write the trailer", rc);
+  avio_closep(&m.fmt->pb);
+  std::error_code ec;
+  std::filesystem::rename(m.temp_path, m.path, ec);
+  if (ec) fail(m.path, "cannot rename " + m.temp_path + " into place: " + ec.message());
+  m.finished = true;
+}
+
+std::size_t VideoWriter::frames() const {
+  return impl_->frames;
+}
+
+const char* VideoWriter::codecName() const {
+  return impl_->codec->codec->name;
+}
+
+DecodedVideo decodeVideo(const std::string& path) {
+  auto bad = [&](const std::string& what, int code = 0) {
+    return std::runtime_error("cannot decode movie '" + path + "': " + what +
+                              (code != 0 ? ": " + avError(code) : std::string()));
+  };
+  AVFormatContext* fmt = nullptr;
+  int rc = avformat_open_input(&fmt, path.c_str(), nullptr, nullptr);
+  if (rc < 0) throw bad("cannot open", rc);
+  struct Cleanup {
+    AVFormatContext** fmt;
+    AVCodecContext* codec = nullptr;
+    AVFrame* frame = nullptr;
+    AVPacket* packet = nullptr;
+    SwsContext* sws = nullptr;
+    ~Cleanup() {
+      if (sws) sws_freeContext(sws);
+      if (packet) av_packet_free(&packet);
+      if (frame) av_frame_free(&frame);
+      if (codec) avcodec_free_context(&codec);
+      avformat_close_input(fmt);
+    }
+  } c{&fmt};
+  rc = avformat_find_stream_info(fmt, nullptr);
+  if (rc < 0) throw bad("no stream information", rc);
+  const AVCodec* decoder = nullptr;
+  const int index = av_find_best_stream(fmt, AVMEDIA_TYPE_VIDEO, -1, -1, &decoder, 0);
+  if (index < 0 || decoder == nullptr) throw bad("no video stream", index);
+  AVStream* stream = fmt->streams[index];
+  c.codec = avcodec_alloc_context3(decoder);
+  avcodec_parameters_to_context(c.codec, stream->codecpar);
+  rc = avcodec_open2(c.codec, decoder, nullptr);
+  if (rc < 0) throw bad("cannot open the decoder", rc);
+  DecodedVideo out;
+  out.codec = decoder->name;
+  const AVRational rate =
+      stream->avg_frame_rate.num != 0 ? stream->avg_frame_rate : stream->r_frame_rate;
+  out.fps = rate.den != 0 ? av_q2d(rate) : 0.0;
+  c.frame = av_frame_alloc();
+  c.packet = av_packet_alloc();
+  auto receive = [&]() {
+    while (avcodec_receive_frame(c.codec, c.frame) == 0) {
+      Image image(c.frame->width, c.frame->height);
+      c.sws = sws_getCachedContext(c.sws, c.frame->width, c.frame->height,
+                                   static_cast<AVPixelFormat>(c.frame->format), c.frame->width,
+                                   c.frame->height, AV_PIX_FMT_RGBA, SWS_BICUBIC | SWS_ACCURATE_RND,
+                                   nullptr, nullptr, nullptr);
+      std::uint8_t* dst[1] = {image.bytes().data()};
+      const int stride[1] = {4 * image.width()};
+      sws_scale(c.sws, c.frame->data, c.frame->linesize, 0, c.frame->height, dst, stride);
+      for (std::size_t i = 3; i < image.bytes().size(); i += 4) image.bytes()[i] = 255;
+      out.frames.push_back(std::move(image));
+    }
+  };
+  while (av_read_frame(fmt, c.packet) >= 0) {
+    if (c.packet->stream_index == index) {
+      rc = avcodec_send_packet(c.codec, c.packet);
+      if (rc < 0 && rc != AVERROR(EAGAIN)) {
+        av_packet_unref(c.packet);
+        throw bad("corrupt packet", rc);
+      }
+      receive();
+    }
+    av_packet_unref(c.packet);
+  }
+  avcodec_send_packet(c.codec, nullptr);
+  receive();
+  return out;
+}
+
+}  // namespace shakebox::render
