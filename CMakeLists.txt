@@ -14,6 +14,24 @@ option(SHAKEBOX_SANITIZE "Build every target with -fsanitize=address,undefined" 
 option(SHAKEBOX_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(SHAKEBOX_BUILD_BENCH "Build the Google Benchmark micro-benchmarks" ON)
 option(SHAKEBOX_BUILD_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only; scripts/fuzz)" OFF)
+option(SHAKEBOX_BUILD_PYTHON "Build the Python module (python/, pybind11) and its pytest suite" ON)
+# A module built with ASan cannot be loaded by an interpreter built without
+# it (the ASan runtime must come first in the process): under the sanitizers
+# the Python module and its tests are left out, and the configure step says so.
+if(SHAKEBOX_BUILD_PYTHON AND (SHAKEBOX_SANITIZE OR SHAKEBOX_BUILD_FUZZ))
+  message(NOTICE "shakebox: the Python module (python/) and its pytest suite are SKIPPED in this "
+                 "sanitizer build: an ASan module cannot be imported by Debian's unsanitized "
+                 "/usr/bin/python3. The plain build runs them.")
+  set(SHAKEBOX_BUILD_PYTHON OFF)
+endif()
+if(SHAKEBOX_BUILD_PYTHON)
+  # The static libraries are linked into the module too. Without semantic
+  # interposition GCC inlines and calls within a library as it does without -fPIC.
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    add_compile_options(-fno-semantic-interposition)
+  endif()
+endif()
 
 # Warnings are set per target through this function, never globally, so that
 # third-party headers pulled in as SYSTEM stay quiet.
@@ -85,6 +103,12 @@ add_subdirectory(analysis)
 add_subdirectory(render)
 add_subdirectory(figures)
 add_subdirectory(app)
+if(SHAKEBOX_BUILD_PYTHON)
+  if(SHAKEBOX_BUILD_TESTS)
+    enable_testing()
+  endif()
+  add_subdirectory(python)
+endif()
 
 if(SHAKEBOX_BUILD_TESTS)
   enable_testing()
