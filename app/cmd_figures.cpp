@@ -12,6 +12,7 @@
 
 #include "app/commands.h"
 #include "app/compare_files.h"
+#include "app/json.h"
 #include "figures/claims.h"
 #include "figures/draw.h"
 #include "figures/pipeline.h"
@@ -31,6 +32,7 @@ struct FiguresArgs {
   std::string recipes_dir = SHAKEBOX_FIGURES_DIR;
   std::string check_dir;  // expected figures and analysis files, when --check
   compare::Options compare;
+  bool json = false;
 };
 
 // The runs each figure needs; --only also takes recipe names themselves.
@@ -100,9 +102,6 @@ void execute(const FiguresArgs& args) {
   const figures::Study study = figures::analysePlan(plan, outcomes, args.output + "/analysis", log);
   log("drawing...");
   const auto drawn = figures::drawFigures(study, args.output);
-  for (const auto& f : drawn)
-    log(f.drawn ? "  " + args.output + "/" + f.file
-                : "  not drawn: " + f.file + " (" + f.why_not + ")");
   figures::ReportContext ctx;
   ctx.figures_dir = args.recipes_dir;
   ctx.command = "shakebox figures --profile " + args.profile + " -o " + args.output + " --jobs " +
@@ -113,13 +112,43 @@ void execute(const FiguresArgs& args) {
   figures::writeReport(args.output + "/report.md", study, drawn, ctx);
   std::size_t failed = 0;
   for (const auto& o : outcomes) failed += !o.ok;
-  for (const auto& c : figures::evaluateClaims(study))
-    log("  claim " + std::to_string(c.number) + ": " + figures::verdictName(c.verdict) + " (" +
-        c.why + ")");
-  std::fprintf(
-      stderr, "shakebox figures: %s/report.md written in %.0f s%s\n", args.output.c_str(),
-      ctx.total_wall_s,
-      failed ? (", " + std::to_string(failed) + " job(s) failed: see the report").c_str() : "");
+  const auto claims = figures::evaluateClaims(study);
+  // The summary, on stdout as every command's: the figures, the claims'
+  // verdicts and the report.
+  if (args.json) {
+    Json j;
+    j.begin('{').field("output", args.output).field("report", args.output + "/report.md");
+    j.field("profile", args.profile).field("jobs", plan.jobs.size()).field("workers", workers);
+    j.field("failed_jobs", failed).field("wall_seconds", ctx.total_wall_s);
+    j.key("figures").begin('[');
+    for (const auto& f : drawn) {
+      j.begin('{').field("file", f.file).field("drawn", f.drawn);
+      if (!f.drawn) j.field("why_not", f.why_not);
+      j.end('}');
+    }
+    j.end(']').key("claims").begin('[');
+    for (const auto& c : claims)
+      j.begin('{')
+          .field("number", c.number)
+          .field("verdict", figures::verdictName(c.verdict))
+          .field("why", c.why)
+          .end('}');
+    j.end(']').end('}');
+    std::printf("%s\n", j.str().c_str());
+  } else {
+    for (const auto& f : drawn)
+      std::printf("%s\n", (f.drawn ? "  " + args.output + "/" + f.file
+                                   : "  not drawn: " + f.file + " (" + f.why_not + ")")
+                              .c_str());
+    for (const auto& c : claims)
+      std::printf("  claim %d: %s (%s)\n", c.number, figures::verdictName(c.verdict),
+                  c.why.c_str());
+    std::printf(
+        "shakebox figures: %s/report.md written in %.0f s%s\n", args.output.c_str(),
+        ctx.total_wall_s,
+        failed ? (", " + std::to_string(failed) + " job(s) failed: see the report").c_str() : "");
+  }
+  std::fflush(stdout);
   const int code = args.check_dir.empty()
                        ? 0
                        : compare::runCheck("shakebox figures --check", args.check_dir, args.output,
@@ -144,6 +173,8 @@ void addFiguresCommand(CLI::App& app) {
                   "comma-separated");
   cmd->add_option("--recipes", args->recipes_dir, "Folder with recipes/ and profiles/");
   addCheckOptions(*cmd, args->check_dir, args->compare);
+  cmd->add_flag("--json", args->json,
+                "The summary (figures, claims' verdicts, report) as one JSON object on stdout");
   cmd->callback([args] { execute(*args); });
 }
 

@@ -20,13 +20,13 @@
 #include <vector>
 
 #include "analysis/error.h"
-#include "analysis/load.h"
 #include "app/commands.h"
 #include "app/json.h"
 #include "app/progress.h"
 #include "render/movie.h"
 #include "render/renderer.h"
 #include "render/video.h"
+#include "traj/box_frame.h"
 #include "traj/reader.h"
 
 namespace shakebox::app {
@@ -257,11 +257,17 @@ void runMovie(const MovieArgs& a) {
   checkMovieOutput(a.input, a.output);
   const traj::Reader reader(a.input);
   MovieSource src{reader, movieFrames(a, reader.frameCount()), {}, {}, {}};
-  const analysis::DriveSamples drive = analysis::frameDrive(reader);
-  src.offset_cm = drive.box_offset_cm;
-  src.box_velocity_cm_per_s = drive.box_velocity_cm_per_s;
-  src.frequency_hz = drive.frequency_hz;
+  // The box frame's one policy (traj/box_frame.h); the box velocity only for
+  // speeds, the frequency only for the title (absent: not shown).
+  src.offset_cm = traj::boxOffsets(reader);
   const render::SnapshotColor color = movieColor(a.color);
+  if (color == render::SnapshotColor::Speed)
+    src.box_velocity_cm_per_s = traj::observableAtFrames(reader, traj::path::kBoxVelocity);
+  try {
+    src.frequency_hz = traj::observableAtFrames(reader, traj::path::kDriveFrequency);
+  } catch (const traj::MissingData&) {
+    src.frequency_hz.clear();
+  }
   if (color == render::SnapshotColor::Spin &&
       !reader.has(std::string(traj::path::kOmega) + "/value"))
     throw std::invalid_argument("'" + a.input + "' has no " + traj::path::kOmega);

@@ -24,6 +24,7 @@ add_library(shakebox_render
   ticks.cpp
   text.cpp
   movie.cpp
+  palette.cpp
   video.cpp
 )
 add_library(shakebox::render ALIAS shakebox_render)

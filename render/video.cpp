@@ -1,5 +1,7 @@
 #include "render/video.h"
 
+#include "render/palette.h"
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -14,7 +16,6 @@ extern "C" {
 #include <libavutil/opt.h>
 #include <libswscale/swscale.h>
 }
-#include <libimagequant.h>
 
 namespace shakebox::render {
 
@@ -35,16 +36,6 @@ std::string lower(std::string s) {
   std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
   return s;
 }
-
-// libimagequant's objects, freed in any order of failure.
-struct Quantizer {
-  liq_attr* attr = nullptr;
-  liq_result* result = nullptr;
-  ~Quantizer() {
-    if (result) liq_result_destroy(result);
-    if (attr) liq_attr_destroy(attr);
-  }
-};
 
 }  // namespace
 
@@ -67,8 +58,7 @@ struct VideoWriter::Impl {
   AVFrame* frame = nullptr;
   AVPacket* packet = nullptr;
   SwsContext* sws = nullptr;
-  Quantizer quantizer;
-  std::vector<unsigned char> indices;
+  std::unique_ptr<MoviePalette> palette;
   std::size_t frames = 0;
   bool header_written = false, finished = false;
 
@@ -151,38 +141,12 @@ struct VideoWriter::Impl {
     if (rc != AVERROR(EAGAIN) && rc != AVERROR_EOF) fail(path, "the encoder failed", rc);
   }
 
-  // One palette for the movie, from the first frame (its colour bar holds
-  // every colour of the scale).
-  void quantize(const Image& image) {
-    if (quantizer.result != nullptr) return;
-    quantizer.attr = liq_attr_create();
-    liq_set_max_colors(quantizer.attr, 256);
-    liq_image* liq = liq_image_create_rgba(quantizer.attr, image.bytes().data(), width, height, 0);
-    const liq_error e = liq_image_quantize(liq, quantizer.attr, &quantizer.result);
-    liq_image_destroy(liq);
-    if (e != LIQ_OK)
-      fail(path, "libimagequant could not make a palette (error " +
-                     std::to_string(static_cast<int>(e)) + ")");
-    liq_set_dithering_level(quantizer.result, options.gif_dithering);
-  }
-
+  // One palette for the movie, from the first frame (render/palette.h).
   void toPalette(const Image& image) {
-    quantize(image);
-    liq_image* liq = liq_image_create_rgba(quantizer.attr, image.bytes().data(), width, height, 0);
-    indices.resize(static_cast<std::size_t>(width) * height);
-    const liq_error e =
-        liq_write_remapped_image(quantizer.result, liq, indices.data(), indices.size());
-    liq_image_destroy(liq);
-    if (e != LIQ_OK) fail(path, "libimagequant could not remap a frame");
-    for (int y = 0; y < height; ++y)
-      std::copy_n(indices.data() + static_cast<std::size_t>(y) * width, width,
-                  frame->data[0] + static_cast<std::ptrdiff_t>(y) * frame->linesize[0]);
-    const liq_palette* palette = liq_get_palette(quantizer.result);
-    auto* argb = reinterpret_cast<std::uint32_t*>(frame->data[1]);
-    for (unsigned i = 0; i < 256; ++i) {
-      const liq_color c = i < palette->count ? palette->entries[i] : liq_color{0, 0, 0, 255};
-      argb[i] = 0xFF000000u | (std::uint32_t(c.r) << 16) | (std::uint32_t(c.g) << 8) | c.b;
-    }
+    if (!palette) palette = std::make_unique<MoviePalette>(image);
+    palette->map(image, options.gif_dithering, frame->data[0], frame->linesize[0]);
+    std::copy(palette->argb().begin(), palette->argb().end(),
+              reinterpret_cast<std::uint32_t*>(frame->data[1]));
   }
 };
 

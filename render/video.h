@@ -1,7 +1,8 @@
 #pragma once
 // Movies from rendered frames: MP4 (H.264, yuv420p, through FFmpeg's
 // libavcodec/libavformat/libswscale) and GIF (one palette for the whole movie,
-// computed by libimagequant from the first frame, encoded by libavcodec).
+// chosen by libimagequant from the first frame, render/palette.h; encoded by
+// libavcodec).
 // The libraries, not the ffmpeg program: no binary to find on PATH, errors
 // with their reasons in-process, and the tests decode the files back with
 // the same code.
@@ -23,7 +24,7 @@ struct VideoOptions {
   double fps = 24.0;
   // MP4: x264's constant rate factor (0 lossless .. 51; 18 is visually clean).
   int crf = 18;
-  // GIF: Floyd–Steinberg dithering strength, 0 (none) .. 1.
+  // GIF: Floyd–Steinberg dithering onto the movie's palette, 0 (none) .. 1.
   float gif_dithering = 1.0f;
 };
 

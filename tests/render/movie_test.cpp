@@ -3,14 +3,14 @@
 // `shakebox render movie` end to end on a small trajectory.
 //
 // Tolerances of the round trips (decoded pixels against the rendered frame,
-// 8-bit levels): GIF holds 256 colours chosen by libimagequant and dithered,
-// so every pixel is near but not at its colour (measured: RMS 1.1): RMS at
-// most kGifRms. MP4 is
-// yuv420p, which halves the colour resolution: on this small frame of
-// saturated disks with one- and two-pixel edges the conversion alone costs an
-// RMS of 4.8-5.1 levels (measured with lossless H.264, crf 0), crf 18 adds
-// 0.5-0.8: RMS at most kMp4Rms. The next frame of the same movie differs from
-// a frame by more than twice either tolerance
+// 8-bit levels): GIF holds the movie's 256 colours (render/palette.h) with
+// Floyd–Steinberg dithering, so every pixel is near but not at its colour
+// (measured: RMS 1.4-1.6): RMS at most kGifRms. MP4 is yuv420p, which halves
+// the colour resolution: on this small frame of saturated disks with one- and
+// two-pixel edges the conversion alone costs an RMS of 5.1-5.4 levels
+// (measured with lossless H.264, crf 0), crf 18 adds 0.6-0.8 (measured
+// 5.8-6.1): RMS at most kMp4Rms. The next frame of the same movie differs
+// from a frame by an RMS of 31, more than twice either tolerance
 // (MovieRoundTripScale.ADifferentFrameIsFarOff), and each decoded frame must
 // lie nearer its own rendered frame than the next one.
 #include <gtest/gtest.h>
