@@ -51,7 +51,7 @@ TEST(CliHabits, MistypedSubcommandsGetASuggestion) {
   const auto far = runCommand(shakebox() + " xyzzy");
   EXPECT_EQ(far.exit_code, 2);
   EXPECT_EQ(far.output.find("did you mean"), std::string::npos) << far.output;
-  EXPECT_NE(far.output.find("(commands: run, bench, analyze, inspect, render, figures"),
+  EXPECT_NE(far.output.find("(commands: run, analyze, inspect, render, figures"),
             std::string::npos)
       << far.output;
   // Right words pass through to the command's own checks.
