@@ -116,13 +116,21 @@ ContinuumFields continuumFields(const traj::Reader& reader, const std::vector<st
   for (std::size_t f : frames) {
     loaded.push_back(
         loadCgFrame(reader, f, drive.box_offset_cm[f], drive.box_velocity_cm_per_s[f]));
+    // The bed's top in this frame: the 99th percentile of the grains' tops
+    // (the few flying far above it would stretch the grid for nothing).
+    std::vector<double> tops;
     std::size_t k = 0;
     for (std::size_t id = 0; id < species.size(); ++id)
-      if (isMaterial(species[id]))
-        top = std::max(top, loaded.back().particles.y_cm[k++] + radius[id]);
+      if (isMaterial(species[id])) tops.push_back(loaded.back().particles.y_cm[k++] + radius[id]);
+    if (tops.empty()) continue;
+    std::sort(tops.begin(), tops.end());
+    top =
+        std::max(top, tops[static_cast<std::size_t>(0.99 * static_cast<double>(tops.size() - 1))]);
   }
-  const double height =
-      o.height_cm > 0.0 ? o.height_cm : o.cell_cm * std::ceil(top / o.cell_cm - 1e-9);
+  // The kernel's reach above it, so that the smoothed surface is whole.
+  const double height = o.height_cm > 0.0
+                            ? o.height_cm
+                            : o.cell_cm * std::ceil((top + kernel.cutoff_cm()) / o.cell_cm - 1e-9);
   const CgGrid grid = makeGrid(0.0, width, 0.0, height, o.cell_cm);
 
   ContinuumFields out;

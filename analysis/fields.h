@@ -19,8 +19,9 @@ struct FieldsOptions {
   KernelShape kernel = KernelShape::Gaussian;
   double width_cm = 1.0;  // the kernel's standard deviation per axis
   double cell_cm = 1.0;
-  // Grid: [0, W] × [0, height]; height 0 = the highest grain's top over the
-  // frames, rounded up to a whole cell.
+  // Grid: [0, W] × [0, height]; height 0 = the bed's top (over the frames,
+  // the highest 99th percentile of the grains' tops) and the kernel's reach
+  // above it, rounded up to a whole cell.
   double height_cm = 0.0;
   double min_density_fraction = 0.05;
   bool per_frame = true;  // keep each frame's density, velocity, contact stress

@@ -230,7 +230,15 @@ void addContacts(Axes& axes, const traj::Reader& reader, std::size_t frame, cons
     y2.push_back(f.y[j]);
   }
   render::ForceNetworkOptions o;
-  o.max_width_px *= scale;
+  // The strongest line 0.4 of a mean grain's diameter wide.
+  double radius_sum = 0.0;
+  std::size_t grains = 0;
+  for (std::size_t i = 0; i < f.species.size(); ++i)
+    if (f.species[i] == render::kSpeciesGrain) {
+      radius_sum += f.radius[i];
+      ++grains;
+    }
+  if (grains > 0) o.max_width_cm = 0.8 * radius_sum / static_cast<double>(grains);
   o.text_scale = scale;
   render::addForceNetwork(axes, {x1, y1, x2, y2, c.normal_dyn}, o);
 }

@@ -35,6 +35,8 @@ void addForceNetwork(Axes& axes, const ForceNetworkData& d, const ForceNetworkOp
                    " values but normal_dyn has " + std::to_string(n));
   if (!(o.max_width_px > 0.0) || !std::isfinite(o.max_width_px))
     networkError("largest width " + std::to_string(o.max_width_px) + " px must be > 0");
+  if (o.max_width_cm && !(*o.max_width_cm > 0.0 && std::isfinite(*o.max_width_cm)))
+    networkError("largest width " + std::to_string(*o.max_width_cm) + " cm must be > 0");
   auto lines = std::make_shared<Lines>();
   double largest = 0.0;
   for (std::size_t k = 0; k < n; ++k) {
@@ -50,12 +52,14 @@ void addForceNetwork(Axes& axes, const ForceNetworkData& d, const ForceNetworkOp
   lines->y2.assign(d.y2_cm.begin(), d.y2_cm.end());
   lines->force.assign(d.normal_dyn.begin(), d.normal_dyn.end());
   if (!(largest > 0.0)) return;  // nothing pushes: nothing to draw
-  const double px_per_dyn = o.max_width_px / largest;
   if (o.key_dyn && !(*o.key_dyn > 0.0 && std::isfinite(*o.key_dyn)))
     networkError("key force " + std::to_string(*o.key_dyn) + " dyn must be > 0");
   const double key = o.key ? o.key_dyn.value_or(niceFloor(largest)) : 0.0;
   const ForceNetworkOptions opt = o;
-  axes.addLayer([lines, px_per_dyn, key, opt](Canvas& canvas, const WorldToPixel& map) {
+  axes.addLayer([lines, largest, key, opt](Canvas& canvas, const WorldToPixel& map) {
+    const double max_px =
+        opt.max_width_cm ? *opt.max_width_cm * map.pixelsPerUnitX() : opt.max_width_px;
+    const double px_per_dyn = max_px / largest;
     // Thin lines first, so that the strong chains lie on top.
     std::vector<std::size_t> order(lines->force.size());
     for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;

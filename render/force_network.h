@@ -21,6 +21,8 @@ struct ForceNetworkOptions {
   // pair pulling (F_N < 0, the damping at a contact's end) is drawn as
   // pushing, thin as it is, in another colour.
   double max_width_px = 7.0;
+  // Or in the world's units (cm), to scale with the particles as drawn.
+  std::optional<double> max_width_cm;
   // Force of the key's line; default the largest 1-2-5 value not above the
   // largest force.
   std::optional<double> key_dyn;

@@ -30,9 +30,10 @@ void checkCentres(std::span<const double> c, double cell, const char* name) {
 
 struct Copy {
   std::vector<double> x, y, values, stress, angle;
-  std::vector<std::uint8_t> masked;
+  std::vector<std::uint8_t> masked, covered;  // covered: under the intruder
   double cell = 1.0;
   bool shown(std::size_t c) const { return masked.empty() || masked[c] == 0; }
+  bool open(std::size_t c) const { return shown(c) && covered[c] == 0; }
 };
 
 double percentile(std::vector<double> v, double q) {
@@ -63,12 +64,18 @@ void addScalarField(Axes& axes, const ScalarFieldData& field, const ScalarFieldO
   c->values.assign(field.values.begin(), field.values.end());
   c->masked.assign(field.masked.begin(), field.masked.end());
   c->cell = field.cell_cm;
+  c->covered.assign(cells, 0);
+  if (o.intruder)
+    for (std::size_t k = 0; k < cells; ++k)
+      c->covered[k] = std::hypot(c->x[k % nx] - o.intruder->x_cm, c->y[k / nx] - o.intruder->y_cm) <
+                      o.intruder->radius_cm;
   double lo = INFINITY, hi = -INFINITY;
   for (std::size_t k = 0; k < cells; ++k) {
     if (!c->shown(k)) continue;
     if (!std::isfinite(c->values[k]))
       fieldError("value of cell (ix " + std::to_string(k % nx) + ", iy " + std::to_string(k / nx) +
                  ") is not finite and the cell is not masked");
+    if (c->covered[k]) continue;
     lo = std::min(lo, c->values[k]);
     hi = std::max(hi, c->values[k]);
   }
@@ -101,7 +108,7 @@ void addScalarField(Axes& axes, const ScalarFieldData& field, const ScalarFieldO
     every = o.crosses->every;
     std::vector<double> largest;
     for (std::size_t k = 0; k < cells; ++k)
-      if (c->shown(k)) largest.push_back(std::fabs(c->stress[2 * k]));
+      if (c->open(k)) largest.push_back(std::fabs(c->stress[2 * k]));
     cross_scale = o.crosses->scale.value_or(percentile(largest, 0.95));
     if (o.crosses->scale && !(cross_scale > 0.0 && std::isfinite(cross_scale)))
       fieldError("cross scale " + std::to_string(cross_scale) + " must be > 0");
@@ -141,7 +148,7 @@ void addScalarField(Axes& axes, const ScalarFieldData& field, const ScalarFieldO
           for (std::size_t j = start; j < ny; j += static_cast<std::size_t>(every))
             for (std::size_t i = start; i < nx; i += static_cast<std::size_t>(every)) {
               const std::size_t k = j * nx + i;
-              if (!c->shown(k)) continue;
+              if (!c->open(k)) continue;
               for (int axis = 0; axis < 2; ++axis) {
                 const double s = c->stress[2 * k + axis];
                 const double arm = std::min(1.0, std::fabs(s) / cross_scale) * 0.9 * half_spacing;
@@ -158,14 +165,8 @@ void addScalarField(Axes& axes, const ScalarFieldData& field, const ScalarFieldO
     const CircleCm in = *o.intruder;
     axes.addLayer([in, line](Canvas& canvas, const WorldToPixel& map) {
       const double r = in.radius_cm * map.pixelsPerUnitX();
-      const Point centre = map({in.x_cm, in.y_cm});
-      std::vector<Point> ring;
-      for (int k = 0; k <= 96; ++k) {
-        const double a = 2.0 * M_PI * k / 96.0;
-        ring.push_back({centre.x + r * std::cos(a), centre.y + r * std::sin(a)});
-      }
-      canvas.polyline(ring, {colors::kWhite, 2.2 * line, Dash::none(), LineCap::Round});
-      canvas.polyline(ring, {colors::kBlack, 1.0 * line, Dash::dashed(line), LineCap::Butt});
+      canvas.disk(map({in.x_cm, in.y_cm}), r, Color::rgb8(225, 225, 225), colors::kBlack,
+                  std::clamp(0.05 * r, 1.0, 2.0) * line);
     });
   }
 }

@@ -3,7 +3,7 @@
 // (density, pressure, shear stress, temperature), masked cells left pale;
 // optionally crosses of the principal stresses (each arm along a principal
 // axis, its length proportional to that principal stress: black in
-// compression, red in tension) and the intruder's outline.
+// compression, red in tension) and the intruder.
 #include <cstdint>
 #include <optional>
 #include <span>
@@ -37,7 +37,11 @@ struct ScalarFieldOptions {
   std::optional<double> vmin, vmax;  // colour range; default the unmasked cells' range
   const Colormap* map = &Colormap::viridis();
   std::optional<PrincipalCrosses> crosses;
-  std::optional<CircleCm> intruder;  // outlined
+  // Drawn as a pale disk over the field, the cells under it left out of the
+  // automatic colour range and without crosses: the intruder's own stress
+  // (its contacts' long branches meet at its centre) would swamp the field
+  // around it.
+  std::optional<CircleCm> intruder;
   double line_scale = 1.0;           // widths of the crosses and the outline (dpi / 100)
 };
 

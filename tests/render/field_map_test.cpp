@@ -63,6 +63,17 @@ TEST(ScalarField, EachCellHasItsValuesColour) {
   }
 }
 
+TEST(ScalarField, CellsUnderTheIntruderStayOutOfTheColourRange) {
+  // The intruder over cell 11 (the largest value): the range ends at 10.
+  Grid g;
+  ScalarFieldOptions o;
+  o.intruder = CircleCm{7.0, 5.0, 0.5};
+  Axes axes;
+  addScalarField(axes, g.data(), o);
+  EXPECT_EQ(axes.colorbar->scale.lo, 0.0);
+  EXPECT_EQ(axes.colorbar->scale.hi, 10.0);
+}
+
 TEST(ScalarField, CrossArmsLieAlongThePrincipalAxesWithLengthsByStress) {
   // One 10 cm cell, a compression of 4 along x and 1 along y: the cross's
   // arms are horizontal and vertical, 0.9 of half the spacing for σ₁ (the
