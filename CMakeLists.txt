@@ -99,6 +99,7 @@ add_dependencies(shakebox_version shakebox_git_version)
 
 add_subdirectory(traj)
 add_subdirectory(core)
+add_subdirectory(lammps)
 add_subdirectory(analysis)
 add_subdirectory(render)
 add_subdirectory(figures)

@@ -9,12 +9,13 @@ add_executable(shakebox
   cmd_render.cpp
   cmd_figures.cpp
   cmd_compare.cpp
+  cmd_export.cpp
   compare_files.cpp
   compare_report.cpp
 )
 target_include_directories(shakebox PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(shakebox PRIVATE shakebox::core shakebox::traj shakebox::analysis
-                      shakebox::render shakebox::figures shakebox::version CLI11::CLI11
+                      shakebox::render shakebox::figures shakebox::lammps shakebox::version CLI11::CLI11
                       nlohmann_json::nlohmann_json)
 shakebox_warnings(shakebox)
 # CLI11 2.1 (Debian 12) is header-only: every file that includes it compiles

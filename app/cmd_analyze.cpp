@@ -3,7 +3,11 @@
 //                  [--fields [--kernel gauss|lucy] [--width-cm W]] ...
 // Runs the measurements of SPEC §5 (analysis/analyze.h) and writes the
 // analysis file (analysis/results_io.h). Notes and warnings go to stderr.
+#include <stdlib.h>
+#include <unistd.h>
+
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <set>
 #include <sstream>
@@ -16,6 +20,10 @@
 #include "analysis/summary.h"
 #include "app/commands.h"
 #include "app/json.h"
+#include "core/config.h"
+#include "lammps/dump.h"
+#include "lammps/error.h"
+#include "lammps/import.h"
 #include "traj/error.h"
 
 namespace shakebox::app {
@@ -30,8 +38,92 @@ struct AnalyzeArgs {
   std::string kernel = "gauss";
   bool quiet = false;
   bool json = false;
+  // LAMMPS dumps: the run's config, the data file (dump h5md), the group.
+  std::string config_path, lammps_data, lammps_group;
   analysis::AnalysisOptions options;
 };
+
+// A LAMMPS dump, analysed through a shakebox trajectory made from it in the
+// temporary folder and removed afterwards.
+class ImportedDump {
+ public:
+  explicit ImportedDump(const AnalyzeArgs& args) {
+    namespace fs = std::filesystem;
+    const fs::path folder = fs::path(args.input).parent_path();
+    lammps::ImportRequest request;
+    request.dump_path = args.input;
+    request.config_path =
+        args.config_path.empty() ? (folder / "config.toml").string() : args.config_path;
+    if (args.config_path.empty() && !fs::exists(request.config_path))
+      throw lammps::Error(args.input +
+                          " is a LAMMPS dump: give the run's shakebox config with --config (a "
+                          "dump does not say how the box moved; `shakebox export lammps` writes "
+                          "config.toml beside the deck)");
+    try {
+      request.config = loadConfig(request.config_path);
+    } catch (const ConfigError& e) {
+      throw lammps::Error(std::string("--config: ") + e.what());
+    }
+    request.data_path = args.lammps_data;
+    if (request.data_path.empty() && fs::exists(folder / "data.lammps"))
+      request.data_path = (folder / "data.lammps").string();
+    request.group = args.lammps_group;
+    std::string name = (fs::temp_directory_path() / "shakebox-lammps-XXXXXX.h5").string();
+    const int fd = ::mkstemps(name.data(), 3);
+    if (fd < 0) throw lammps::Error("cannot create a temporary file in " + name);
+    ::close(fd);
+    path_ = name;
+    request.output_path = path_;
+    summary_ = lammps::importLammps(request);
+  }
+  ~ImportedDump() {
+    std::error_code ignored;
+    if (!path_.empty()) std::filesystem::remove(path_, ignored);
+    std::filesystem::path xmf(path_);
+    xmf.replace_extension(".xmf");
+    std::filesystem::remove(xmf, ignored);
+  }
+  ImportedDump(const ImportedDump&) = delete;
+  ImportedDump& operator=(const ImportedDump&) = delete;
+  const std::string& path() const { return path_; }
+  const lammps::ImportSummary& summary() const { return summary_; }
+
+ private:
+  std::string path_;
+  lammps::ImportSummary summary_;
+};
+
+// Messages about the temporary trajectory name the dump instead.
+void renameSource(std::vector<std::string>& lines, const std::string& from, const std::string& to) {
+  for (std::string& line : lines)
+    for (std::size_t at = line.find(from); at != std::string::npos; at = line.find(from, at))
+      line.replace(at, from.size(), to), at += to.size();
+}
+
+analysis::AnalysisResults analyzeInput(const AnalyzeArgs& args) {
+  if (lammps::detectFormat(args.input) == lammps::Format::NotLammps) {
+    if (!args.config_path.empty() || !args.lammps_data.empty() || !args.lammps_group.empty())
+      throw analysis::Error(args.input +
+                            " is not a LAMMPS dump: --config, --lammps-data and --lammps-group "
+                            "are for LAMMPS dumps");
+    return analysis::analyzeTrajectory(args.input, args.options);
+  }
+  const ImportedDump dump(args);
+  analysis::AnalysisResults r = analysis::analyzeTrajectory(dump.path(), args.options);
+  r.source = args.input;
+  renameSource(r.notes, dump.path(), args.input);
+  renameSource(r.warnings, dump.path(), args.input);
+  const lammps::ImportSummary& s = dump.summary();
+  r.notes.insert(
+      r.notes.begin(),
+      "LAMMPS " + std::string(s.format == lammps::Format::H5md ? "dump h5md" : "text dump") + ": " +
+          std::to_string(s.frames) + " frames of " + std::to_string(s.particles) + " atoms, " +
+          (s.frames_per_period > 0 ? std::to_string(s.frames_per_period) + " a period"
+                                   : std::string("not phase-locked")));
+  for (const auto& n : s.notes) r.notes.push_back(n);
+  for (const auto& w : s.warnings) r.warnings.push_back(w);
+  return r;
+}
 
 std::set<analysis::Measurement> parseOnly(const std::string& list) {
   std::set<analysis::Measurement> out;
@@ -51,13 +143,16 @@ void execute(AnalyzeArgs& args) {
   try {
     args.options.only = parseOnly(args.only);
     args.options.fields_options.kernel = analysis::parseKernelShape(args.kernel);
-    r = analysis::analyzeTrajectory(args.input, args.options);
+    r = analyzeInput(args);
     analysis::writeAnalysis(args.output, r);
     if (!args.csv_dir.empty()) csv = analysis::writeCsv(args.csv_dir, r);
   } catch (const analysis::Error& e) {
     std::fprintf(stderr, "shakebox analyze: error: %s\n", e.what());
     throw CommandExit{2};
   } catch (const traj::Error& e) {
+    std::fprintf(stderr, "shakebox analyze: error: %s\n", e.what());
+    throw CommandExit{2};
+  } catch (const lammps::Error& e) {
     std::fprintf(stderr, "shakebox analyze: error: %s\n", e.what());
     throw CommandExit{2};
   }
@@ -93,7 +188,9 @@ void addAnalyzeCommand(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "analyze", "Measure velocity field, flux profile, intruder rise, force ring and ramp");
   // No CLI::ExistingFile: the reader names a missing file and exits with 2.
-  cmd->add_option("trajectory", args->input, "Trajectory (H5MD) written by 'shakebox run'")
+  cmd->add_option("trajectory", args->input,
+                  "Trajectory (H5MD) written by 'shakebox run', or a LAMMPS dump (text custom, "
+                  "gzip too, or dump h5md)")
       ->required();
   cmd->add_option("-o,--output", args->output, "Analysis file to write (HDF5)")->required();
   cmd->add_option("--pair", o.pair_path,
@@ -162,6 +259,14 @@ void addAnalyzeCommand(CLI::App& app) {
   cmd->add_option("--ramp-reference", o.ramp.reference_fraction,
                   "Lowest-f fraction of a branch that sets the fluctuation level")
       ->capture_default_str();
+  cmd->add_option("--config", args->config_path,
+                  "LAMMPS dumps: the run's shakebox config (default: config.toml beside the dump, "
+                  "as 'shakebox export lammps' writes it)");
+  cmd->add_option("--lammps-data", args->lammps_data,
+                  "dump h5md: the data file with radii and masses (default: data.lammps beside "
+                  "the dump)");
+  cmd->add_option("--lammps-group", args->lammps_group,
+                  "dump h5md: the particles group (default: the only one)");
   cmd->add_flag("-q,--quiet", args->quiet, "Print notes and warnings only");
   cmd->add_flag("--json", args->json,
                 "The summary as one JSON object on stdout (notes and warnings in it too)");

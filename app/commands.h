@@ -21,6 +21,7 @@ void addInspectCommand(CLI::App& app);
 void addRenderCommand(CLI::App& app);
 void addFiguresCommand(CLI::App& app);
 void addCompareCommand(CLI::App& app);
+void addExportCommand(CLI::App& app);
 // The tolerance options of `compare`; --check DIR and those options, for a
 // command that recomputes (figures, study; app/compare_files.h runCheck).
 void addCompareOptions(CLI::App& cmd, compare::Options& options);

@@ -32,6 +32,8 @@
 #include <string>
 #include <vector>
 
+#include "lammps/data_file.h"
+#include "lammps/dump.h"
 #include "traj/box_frame.h"
 #include "traj/error.h"
 #include "traj/layout.h"
@@ -55,11 +57,6 @@ struct Snapshot {
   double box_offset_cm = 0.0, box_velocity_cm_per_s = 0.0, time_s = 0.0;
   std::size_t size() const { return x.size(); }
 };
-
-// LAMMPS type of a shakebox species: 1 grain, 2 intruder, 3 wall.
-int lammpsType(int species) {
-  return species + 1;
-}
 
 std::size_t frameIndex(const shakebox::traj::Reader& r, long requested) {
   const std::size_t n = r.frameCount();
@@ -103,50 +100,36 @@ Snapshot readSnapshot(const std::string& path, long frame_arg) {
 
 // --- data ------------------------------------------------------------------
 
-// A LAMMPS data file for `atom_style sphere`, 2d: "id type diameter density x
-// y z". LAMMPS turns the density into a mass with the sphere's volume
-// 4/3 π r³ even in 2d (atom_vec_sphere.cpp, data_atom_post), so the density
-// written is m / (4/3 π r³): the mass LAMMPS ends up with is shakebox's mass,
-// whatever shakebox's mass rule. Atom ids are shakebox's particle index + 1.
+// The product's LAMMPS data file (lammps/data_file.h: atom_style sphere,
+// density m / (4/3 π r³) so that LAMMPS's mass is shakebox's), from one
+// frame in the box frame; the velocities as the frame has them (lab frame).
 void writeData(const Snapshot& s, const std::string& out_path, double margin_cm,
                const std::string& source) {
-  double xlo = INFINITY, xhi = -INFINITY, ylo = INFINITY, yhi = -INFINITY;
   std::size_t counts[3] = {0, 0, 0};
   double dynamic_mass = 0.0;
+  shakebox::lammps::DataParticles particles;
   for (std::size_t p = 0; p < s.size(); ++p) {
-    xlo = std::min(xlo, s.x[p] - s.radius[p]);
-    xhi = std::max(xhi, s.x[p] + s.radius[p]);
-    ylo = std::min(ylo, s.y[p] - s.radius[p]);
-    yhi = std::max(yhi, s.y[p] + s.radius[p]);
     if (s.species[p] < 0 || s.species[p] > 2)
       throw std::runtime_error("unknown species " + std::to_string(s.species[p]));
     ++counts[s.species[p]];
     if (s.species[p] != kWall) dynamic_mass += s.mass[p];
+    particles.species.push_back(s.species[p]);
   }
-  std::ofstream out(out_path);
-  if (!out) throw std::runtime_error("cannot write " + out_path);
-  out.precision(17);
-  out << "LAMMPS data file from shakebox frame at t = " << s.time_s << " s of " << source
-      << " (box frame; box offset " << s.box_offset_cm << " cm subtracted)\n\n";
-  out << s.size() << " atoms\n3 atom types\n\n";
+  particles.radius_cm = s.radius;
+  particles.mass_g = s.mass;
+  particles.x_cm = s.x;
+  particles.y_cm = s.y;
+  particles.vx_cm_per_s = s.vx;
+  particles.vy_cm_per_s = s.vy;
+  particles.omega_rad_per_s = s.omega;
+  char title[512];
+  std::snprintf(title, sizeof title,
+                "LAMMPS data file from shakebox frame at t = %.17g s of %s (box frame; box offset "
+                "%.17g cm subtracted)",
+                s.time_s, source.c_str(), s.box_offset_cm);
   // The box moves by ±A and grains may be thrown up: the margin keeps every
-  // particle inside LAMMPS's fixed boundaries.
-  out << xlo - margin_cm << " " << xhi + margin_cm << " xlo xhi\n";
-  out << ylo - margin_cm << " " << yhi + margin_cm << " ylo yhi\n";
-  out << "-0.5 0.5 zlo zhi\n\n";
-  out << "Atoms # sphere\n\n";
-  for (std::size_t p = 0; p < s.size(); ++p) {
-    const double r = s.radius[p];
-    const double density = s.mass[p] / (4.0 / 3.0 * M_PI * r * r * r);
-    out << p + 1 << " " << lammpsType(s.species[p]) << " " << 2.0 * r << " " << density << " "
-        << s.x[p] << " " << s.y[p] << " 0\n";
-  }
-  // Walls get the box's velocity from fix move at the first step; grains keep
-  // theirs (lab frame).
-  out << "\nVelocities\n\n";
-  for (std::size_t p = 0; p < s.size(); ++p)
-    out << p + 1 << " " << s.vx[p] << " " << s.vy[p] << " 0 0 0 " << s.omega[p] << "\n";
-  if (!out) throw std::runtime_error("write failed: " + out_path);
+  // particle inside the bench deck's fixed boundaries.
+  shakebox::lammps::writeDataFile(out_path, particles, title, margin_cm);
   std::printf("particles %zu\ngrains %zu\nintruders %zu\nwalls %zu\n", s.size(), counts[kGrain],
               counts[kIntruder], counts[kWall]);
   std::printf("dynamic %zu\ndynamic_mass_g %.17g\nwidth_cm %.17g\n", counts[0] + counts[1],
@@ -191,40 +174,25 @@ void printHeights(const Snapshot& s, double width_cm) {
               sum_y / static_cast<double>(grains), sum_top / static_cast<double>(filled), max_top);
 }
 
-// A LAMMPS text dump (`dump custom ... id type x y radius`), the last
-// snapshot in the file. y is the lab frame; the deck dumps with the box at
-// rest (offset 0).
+// The last snapshot of a LAMMPS text dump (the product's reader,
+// lammps/dump.h: id type radius x y vx vy). y is the lab frame; the deck
+// dumps with the box at rest (offset 0).
 Snapshot readDump(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("cannot read " + path);
-  Snapshot s;
-  std::string line;
+  const auto dump = shakebox::lammps::openTextDump(path);
+  shakebox::lammps::Snapshot last, next;
   bool any = false;
-  while (std::getline(in, line)) {
-    if (line.rfind("ITEM: ATOMS", 0) != 0) continue;
-    std::istringstream head(line.substr(11));
-    std::vector<std::string> cols;
-    for (std::string c; head >> c;) cols.push_back(c);
-    auto col = [&](const char* name) {
-      const auto it = std::find(cols.begin(), cols.end(), name);
-      if (it == cols.end()) throw std::runtime_error(path + ": dump lacks column " + name);
-      return static_cast<std::size_t>(it - cols.begin());
-    };
-    const std::size_t ct = col("type"), cx = col("x"), cy = col("y"), cr = col("radius");
-    s = Snapshot{};
+  while (dump->next(next)) {
+    last = std::move(next);
     any = true;
-    while (in.peek() != 'I' && std::getline(in, line)) {
-      std::istringstream row(line);
-      std::vector<double> v;
-      for (double d; row >> d;) v.push_back(d);
-      if (v.size() < cols.size()) continue;
-      s.species.push_back(static_cast<int>(v[ct]) - 1);
-      s.x.push_back(v[cx]);
-      s.y.push_back(v[cy]);
-      s.radius.push_back(v[cr]);
-    }
   }
-  if (!any) throw std::runtime_error(path + ": no ITEM: ATOMS block");
+  if (!any) throw std::runtime_error(path + ": no complete snapshot");
+  Snapshot s;
+  for (std::size_t p = 0; p < last.size(); ++p) {
+    s.species.push_back(last.type[p] - 1);
+    s.x.push_back(last.position_cm[2 * p]);
+    s.y.push_back(last.position_cm[2 * p + 1]);
+    s.radius.push_back(last.radius_cm[p]);
+  }
   return s;
 }
 
