@@ -10,6 +10,7 @@ add_executable(shakebox
   cmd_figures.cpp
   cmd_compare.cpp
   cmd_export.cpp
+  cmd_repair.cpp
   compare_files.cpp
   compare_report.cpp
 )

@@ -12,6 +12,7 @@
 #include "core/drive.h"
 #include "core/frame_contacts.h"
 #include "core/packing.h"
+#include "traj/copy.h"
 #include "traj/reader.h"
 #include "traj/writer.h"
 
@@ -259,74 +260,7 @@ void copyPrefix(const std::string& from, traj::Writer& to, const traj::WriterSet
                            ? " (the file is cut short; frames the checkpoint counted were synced "
                              "to disk, so it was cut after the run; start again without --resume)"
                            : " (was the trajectory replaced?)"));
-  const traj::Series offset = in.observable(traj::path::kBoxOffset);
-  const traj::Series velocity = in.observable(traj::path::kBoxVelocity);
-  const traj::Series phase = in.observable(traj::path::kDrivePhase);
-  const traj::Series frequency = in.observable(traj::path::kDriveFrequency);
-  for (const traj::Series* s : {&offset, &velocity, &phase, &frequency})
-    if (s->size() < frames) throw ConfigError(from + ": frame observables are cut short");
-  std::vector<double> buffers[5];
-  traj::Contacts contacts;
-  if (setup.contacts && frames > 0 && !in.hasContacts())
-    throw ConfigError(from + ": holds no " + std::string(traj::path::kContacts) +
-                      " for its checkpoint's run with output.contacts = true");
-  for (std::size_t f = 0; f < frames; ++f) {
-    in.position_cm(f, buffers[0]);
-    in.velocity_cm_per_s(f, buffers[1]);
-    in.angle_rad(f, buffers[2]);
-    in.omega_rad_per_s(f, buffers[3]);
-    traj::Frame frame;
-    frame.step = in.frameStep()[f];
-    frame.time_s = in.frameTime_s()[f];
-    frame.position_cm = buffers[0];
-    frame.velocity_cm_per_s = buffers[1];
-    frame.angle_rad = buffers[2];
-    frame.omega_rad_per_s = buffers[3];
-    if (setup.forces) {
-      in.force_dyn(f, buffers[4]);
-      frame.force_dyn = buffers[4];
-    }
-    if (setup.contacts) {
-      in.contacts(f, contacts);
-      frame.contacts = contacts.rows();
-    }
-    frame.box_offset_cm = offset.value[f];
-    frame.box_velocity_cm_per_s = velocity.value[f];
-    frame.drive_phase_rad = phase.value[f];
-    frame.drive_frequency_hz = frequency.value[f];
-    to.appendFrame(frame);
-  }
-  const traj::Series kinetic = in.observable(traj::path::kKineticEnergy);
-  const traj::Series potential = in.observable(traj::path::kPotentialEnergy);
-  const traj::Series audit = in.observable(traj::path::kEnergyAudit);
-  traj::Series position, speed;
-  if (setup.intruder_track) {
-    position = in.observable(traj::path::kIntruderPosition);
-    speed = in.observable(traj::path::kIntruderVelocity);
-  }
-  for (const traj::Series* s : {&kinetic, &potential, &audit})
-    if (s->size() < samples) throw ConfigError(from + ": track samples are cut short");
-  if (setup.intruder_track && (position.size() < samples || speed.size() < samples))
-    throw ConfigError(from + ": the intruder track is cut short");
-  for (std::size_t k = 0; k < samples; ++k) {
-    traj::TrackSample s;
-    s.step = kinetic.step[k];
-    s.time_s = kinetic.time_s[k];
-    if (setup.intruder_track)
-      for (int d = 0; d < 2; ++d) {
-        s.intruder_position_cm[d] = position.value[2 * k + d];
-        s.intruder_velocity_cm_per_s[d] = speed.value[2 * k + d];
-      }
-    s.kinetic_translational_erg = kinetic.value[2 * k];
-    s.kinetic_rotational_erg = kinetic.value[2 * k + 1];
-    s.potential_gravitational_erg = potential.value[2 * k];
-    s.potential_elastic_erg = potential.value[2 * k + 1];
-    s.wall_work_erg = audit.value[4 * k];
-    s.dissipated_normal_erg = audit.value[4 * k + 1];
-    s.dissipated_shear_erg = audit.value[4 * k + 2];
-    s.balance_error_erg = audit.value[4 * k + 3];
-    to.appendTrack(s);
-  }
+  traj::copyFrames(in, to, setup, frames, samples);
 }
 
 // What the whole run will write: frames (position, velocity, angle, omega,

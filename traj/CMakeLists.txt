@@ -1,4 +1,5 @@
-add_library(shakebox_traj box_frame.cpp contact_series.cpp cut_file_driver.cpp reader.cpp record.cpp sync_to_disk.cpp writer.cpp xdmf.cpp hdf5_util.cpp)
+add_library(shakebox_traj box_frame.cpp contact_series.cpp copy.cpp cut_file_driver.cpp reader.cpp record.cpp
+            repair.cpp sync_to_disk.cpp writer.cpp xdmf.cpp hdf5_util.cpp)
 add_library(shakebox::traj ALIAS shakebox_traj)
 target_include_directories(shakebox_traj PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(shakebox_traj SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})

@@ -639,6 +639,31 @@ double Reader::dt_s() const {
   return readScalar<double>(impl_->file.get(), object, H5T_NATIVE_DOUBLE, absent);
 }
 
+double Reader::frameInterval_s() const {
+  h5::QuietErrors quiet;
+  const std::string object = std::string(path::kParameters) + "/frame_interval_s";
+  const double absent = std::numeric_limits<double>::quiet_NaN();
+  if (!impl_->readableScalar(object)) return absent;
+  return readScalar<double>(impl_->file.get(), object, H5T_NATIVE_DOUBLE, absent);
+}
+
+std::string Reader::author() const {
+  h5::QuietErrors quiet;
+  if (!impl_->exists("/h5md/author")) return {};
+  Handle group(H5Gopen2(impl_->file.get(), "/h5md/author", H5P_DEFAULT));
+  return group.valid() ? h5::readStringAttribute(group.get(), "name") : std::string();
+}
+
+std::string Reader::creator() const {
+  h5::QuietErrors quiet;
+  if (!impl_->exists("/h5md/creator")) return {};
+  Handle group(H5Gopen2(impl_->file.get(), "/h5md/creator", H5P_DEFAULT));
+  if (!group.valid()) return {};
+  const std::string name = h5::readStringAttribute(group.get(), "name");
+  const std::string version = h5::readStringAttribute(group.get(), "version");
+  return version.empty() ? name : name + " " + version;
+}
+
 std::string cutShortText(const FileState& state) {
   return "cut short: " + std::to_string(state.file_bytes) + " of " +
          (state.recorded_bytes ? std::to_string(state.recorded_bytes) : std::string("?")) +

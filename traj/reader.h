@@ -91,8 +91,12 @@ class Reader {
   std::string configToml() const;
   std::uint64_t seed() const;
   std::string buildFlags() const;
-  int framesPerPeriod() const;  // 0 when absent or when frames are not phase-locked
-  double dt_s() const;          // NaN when absent
+  int framesPerPeriod() const;     // 0 when absent or when frames are not phase-locked
+  double dt_s() const;             // NaN when absent
+  double frameInterval_s() const;  // /parameters/frame_interval_s; NaN when absent
+  // /h5md/author name and "/h5md/creator name version"; "" when absent.
+  std::string author() const;
+  std::string creator() const;
 
  private:
   struct Impl;

@@ -312,8 +312,7 @@ TEST(BoxFrame, AMissingOrMisplacedOffsetIsRefusedNamingTheDataset) {
     boxFrame(Reader(shifted), 0);
     FAIL() << "box offsets at other times than the frames";
   } catch (const FrameMismatch& e) {
-    EXPECT_NE(std::string(e.what()).find("sample 1 is at t = 0.06"), std::string::npos)
-        << e.what();
+    EXPECT_NE(std::string(e.what()).find("sample 1 is at t = 0.06"), std::string::npos) << e.what();
   }
 }
 
