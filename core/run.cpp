@@ -407,6 +407,7 @@ RunSummary runSimulation(const RunRequest& request) {
     writer->flush();
     if (std::rename(rebuilt.c_str(), request.output_path.c_str()) != 0)
       throw ConfigError(request.output_path + ": cannot replace it with " + rebuilt);
+    writer->renamedTo(request.output_path);
     summary.resumed_at_step = sim.stepCount();
   } else {
     // A checkpoint left by an earlier run of this output would not match

@@ -110,9 +110,7 @@ std::vector<JobOutcome> runPlan(const Plan& plan, int workers,
           if (s.failure.empty()) {
             fs::remove(checkpointPath(partial));
             fs::rename(partial, job.trajectory);
-            const traj::Reader done(job.trajectory);
-            traj::writeXdmfSidecar(job.trajectory, done.particleCount(), done.frameCount(),
-                                   done.frameTime_s());
+            traj::writeXdmfSidecarOf(job.trajectory);
             result.ok = true;
           } else {
             result.failure = s.failure;

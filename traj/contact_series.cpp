@@ -39,6 +39,19 @@ ContactSeries::ContactSeries(hid_t file, const std::string& file_path) : file_pa
   shear_ = create("shear_force", H5T_NATIVE_DOUBLE, 1, kRowsPerChunk, "dyn");
   branch_ = create("branch", H5T_NATIVE_DOUBLE, 2, kRowsPerChunk, "cm");
   overlap_ = create("overlap", H5T_NATIVE_DOUBLE, 1, kRowsPerChunk, "cm");
+  const std::pair<const Handle*, const char*> descriptions[] = {
+      {&step_, "integration step of each frame"},
+      {&time_, "simulated time of each frame"},
+      {&count_, "touching pairs in each frame"},
+      {&pair_, "particle ids of each pair, first < second"},
+      {&normal_, "normal force F_N of each pair"},
+      {&shear_, "shear force F_S of each pair"},
+      {&branch_, "r_first - r_second, lab frame"},
+      {&overlap_, "overlap R_first + R_second - |branch|"}};
+  for (const auto& [set, text] : descriptions)
+    h5::writeStringAttribute(set->get(), "description", text);
+  h5::writeStringArrayAttribute(pair_.get(), "columns", {"first", "second"});
+  h5::writeStringArrayAttribute(branch_.get(), "columns", {"x", "y"});
 }
 
 Handle ContactSeries::create(const char* name, hid_t type, hsize_t width, hsize_t chunk_rows,

@@ -19,6 +19,7 @@ WriterSetup setupLike(const Reader& in) {
   s.contacts = in.hasContacts();
   s.intruder_track = in.has(std::string(path::kIntruderPosition) + "/value");
   s.config_toml = in.configToml();
+  s.author = in.author();
   s.seed = in.seed();
   s.frames_per_period = in.framesPerPeriod();
   const double interval = in.frameInterval_s(), dt = in.dt_s();

@@ -1,5 +1,7 @@
 #include "traj/hdf5_util.h"
 
+#include <algorithm>
+
 #include "traj/error.h"
 
 namespace shakebox::traj::h5 {
@@ -107,26 +109,56 @@ Handle stringType(std::size_t length) {
 }
 }  // namespace
 
+namespace {
+
+// H5MD's strings: variable length, ASCII where the text is (h5py reads them
+// as str, not bytes), UTF-8 otherwise.
+Handle variableStringType(bool ascii) {
+  Handle type(H5Tcopy(H5T_C_S1));
+  H5Tset_size(type.get(), H5T_VARIABLE);
+  H5Tset_cset(type.get(), ascii ? H5T_CSET_ASCII : H5T_CSET_UTF8);
+  return type;
+}
+
+bool isAscii(const std::string& text) {
+  return std::all_of(text.begin(), text.end(),
+                     [](char c) { return static_cast<unsigned char>(c) < 0x80; });
+}
+
+}  // namespace
+
 void writeStringAttribute(hid_t object, const char* name, const std::string& value) {
-  Handle type = stringType(value.size() + 1);
+  Handle type = variableStringType(isAscii(value));
   Handle space(H5Screate(H5S_SCALAR));
   Handle attr(H5Acreate2(object, name, type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT));
   if (!attr.valid()) throw Error(std::string("cannot create attribute ") + name);
-  H5Awrite(attr.get(), type.get(), value.c_str());
+  const char* text = value.c_str();
+  H5Awrite(attr.get(), type.get(), &text);
 }
 
 void writeStringArrayAttribute(hid_t object, const char* name,
                                const std::vector<std::string>& values) {
-  std::size_t width = 1;
-  for (const auto& v : values) width = std::max(width, v.size() + 1);
-  std::vector<char> buffer(width * values.size(), '\0');
-  for (std::size_t i = 0; i < values.size(); ++i) values[i].copy(&buffer[i * width], width - 1);
-  Handle type = stringType(width);
+  std::vector<const char*> texts;
+  bool ascii = true;
+  for (const auto& v : values) {
+    texts.push_back(v.c_str());
+    ascii = ascii && isAscii(v);
+  }
+  Handle type = variableStringType(ascii);
   hsize_t n = values.size();
   Handle space(H5Screate_simple(1, &n, nullptr));
   Handle attr(H5Acreate2(object, name, type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT));
   if (!attr.valid()) throw Error(std::string("cannot create attribute ") + name);
-  H5Awrite(attr.get(), type.get(), buffer.data());
+  H5Awrite(attr.get(), type.get(), texts.data());
+}
+
+Handle enumType(hid_t base, const std::vector<std::string>& names) {
+  Handle type(H5Tenum_create(base));
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    const std::int32_t value = static_cast<std::int32_t>(i);
+    H5Tenum_insert(type.get(), names[i].c_str(), &value);
+  }
+  return type;
 }
 
 void writeIntArrayAttribute(hid_t object, const char* name, const std::vector<int>& values) {

@@ -72,6 +72,8 @@ Handle groupProps();
 Handle fileProps();
 Handle createGroup(hid_t parent, const char* name);
 
+// Strings as H5MD writes them: variable length, ASCII (UTF-8 when the text
+// is not ASCII), scalar or [n].
 void writeStringAttribute(hid_t object, const char* name, const std::string& value);
 void writeStringArrayAttribute(hid_t object, const char* name,
                                const std::vector<std::string>& values);
@@ -79,6 +81,10 @@ void writeIntArrayAttribute(hid_t object, const char* name, const std::vector<in
 void writeIntAttribute(hid_t object, const char* name, int value);
 // One string; "" when absent, not a string, or not exactly one value.
 std::string readStringAttribute(hid_t object, const char* name);
+// An HDF5 enumeration over the 32-bit integer `base`: names[k] is value k.
+// HDF5 converts it to integers on reading, not from them on writing: write
+// with the enumeration itself as the memory type.
+Handle enumType(hid_t base, const std::vector<std::string>& names);
 
 void writeScalarString(hid_t parent, const char* name, const std::string& value);
 // A scalar string dataset (fixed or variable length); "" when absent, not a

@@ -82,8 +82,7 @@ RepairSummary repairInPlace(const std::string& path) {
   std::error_code ignored;
   fs::remove(temporary_xmf, ignored);
   // The sidecar names the file it describes: written again for its name.
-  const Reader repaired(path);
-  writeXdmfSidecar(path, repaired.particleCount(), repaired.frameCount(), repaired.frameTime_s());
+  writeXdmfSidecarOf(path);
   return summary;
 }
 

@@ -1,9 +1,12 @@
 #include "traj/writer.h"
 
+#include <pwd.h>
 #include <unistd.h>
 
 #include <array>
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 #include <vector>
 
 #include "shakebox/version.h"
@@ -47,6 +50,15 @@ class TimeSeries {
   }
 
   std::size_t perSample() const { return per_sample_; }
+
+  // What the value is, in one line, and the names of its columns when one
+  // sample holds several quantities (H5MD leaves both to the writer).
+  void describe(const std::string& description, const std::vector<std::string>& columns = {}) {
+    h5::writeStringAttribute(value_.get(), "description", description);
+    if (!columns.empty()) h5::writeStringArrayAttribute(value_.get(), "columns", columns);
+    h5::writeStringAttribute(step_.get(), "description", "integration step of each sample");
+    h5::writeStringAttribute(time_.get(), "description", "simulated time of each sample");
+  }
 
  private:
   Handle create(const char* name, hid_t type, const std::vector<hsize_t>& sample_shape,
@@ -99,7 +111,7 @@ int descriptorOf(hid_t file, const std::string& path) {
 
 template <typename T>
 void writeArray(hid_t parent, const char* name, hid_t type, std::span<const T> values,
-                const char* unit, const std::string& file_path) {
+                const char* unit, const char* description, const std::string& file_path) {
   hsize_t n = values.size();
   Handle space(H5Screate_simple(1, &n, nullptr));
   Handle set(h5::check(H5Dcreate2(parent, name, type, space.get(), H5P_DEFAULT,
@@ -107,6 +119,42 @@ void writeArray(hid_t parent, const char* name, hid_t type, std::span<const T> v
                        file_path, std::string("cannot create dataset ") + name));
   if (n > 0) H5Dwrite(set.get(), type, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data());
   if (unit != nullptr) h5::writeStringAttribute(set.get(), "unit", unit);
+  h5::writeStringAttribute(set.get(), "description", description);
+}
+
+// H5MD's author when the setup names none: the user's login name.
+std::string loginName() {
+  if (const passwd* entry = ::getpwuid(::geteuid()); entry != nullptr && entry->pw_name != nullptr)
+    return entry->pw_name;
+  for (const char* variable : {"LOGNAME", "USER"})
+    if (const char* name = std::getenv(variable); name != nullptr && name[0] != '\0') return name;
+  return "unknown";
+}
+
+// /h5md: the H5MD version, author, creator and the units module (every
+// unit string is one of its "SI" system's: cm, g, s, dyn, erg, rad, Hz).
+void writeH5mdGroup(hid_t file, const std::string& author) {
+  Handle h5md = h5::createGroup(file, "/h5md");
+  h5::writeIntArrayAttribute(h5md.get(), "version", {1, 1});
+  Handle author_group = h5::createGroup(h5md.get(), "author");
+  h5::writeStringAttribute(author_group.get(), "name", author);
+  Handle creator = h5::createGroup(h5md.get(), "creator");
+  h5::writeStringAttribute(creator.get(), "name", "shakebox");
+  h5::writeStringAttribute(creator.get(), "version",
+                           std::string(kVersion) + " (" + kGitVersion + ")");
+  Handle modules = h5::createGroup(h5md.get(), "modules");
+  Handle units = h5::createGroup(modules.get(), "units");
+  h5::writeIntArrayAttribute(units.get(), "version", {1, 0});
+  h5::writeStringAttribute(units.get(), "system", "SI");
+}
+
+// /particles/all/species as H5MD's Enumeration, so that the file names the
+// species (traj::Species's values).
+void writeSpecies(hid_t particles, std::span<const std::int32_t> species,
+                  const std::string& file_path) {
+  Handle type = h5::enumType(H5T_NATIVE_INT32, {"grain", "intruder", "wall"});
+  writeArray<std::int32_t>(particles, "species", type.get(), species, nullptr,
+                           "species of each particle", file_path);
 }
 
 }  // namespace
@@ -120,9 +168,19 @@ struct Writer::Impl {
   TimeSeries box_offset, box_velocity, drive_phase, drive_frequency;
   TimeSeries intruder_position, intruder_velocity, kinetic, potential, audit;
   ContactSeries contacts;
-  std::vector<double> frame_times;
+  std::vector<double> frame_times, frame_box_offset, frame_box_velocity;
   std::size_t frames = 0, track_samples = 0;
   bool closed = false;
+
+  void writeSidecar() const {
+    XdmfFrames f;
+    f.particles = particles;
+    f.time_s = frame_times;
+    f.box_offset_cm = frame_box_offset;
+    f.box_velocity_cm_per_s = frame_box_velocity;
+    f.forces = setup.forces;
+    writeXdmfSidecar(path, f);
+  }
 };
 
 Writer::Writer(const std::string& path, const WriterSetup& setup) : impl_(new Impl) {
@@ -145,16 +203,7 @@ Writer::Writer(const std::string& path, const WriterSetup& setup) : impl_(new Im
   syncFolderOf(path);
   const hid_t f = w.file.get();
 
-  {
-    Handle h5md = h5::createGroup(f, "/h5md");
-    h5::writeIntArrayAttribute(h5md.get(), "version", {1, 1});
-    Handle author = h5::createGroup(h5md.get(), "author");
-    h5::writeStringAttribute(author.get(), "name", setup.author);
-    Handle creator = h5::createGroup(h5md.get(), "creator");
-    h5::writeStringAttribute(creator.get(), "name", "shakebox");
-    h5::writeStringAttribute(creator.get(), "version",
-                             std::string(kVersion) + " (" + kGitVersion + ")");
-  }
+  writeH5mdGroup(f, setup.author.empty() ? loginName() : setup.author);
   // Parents first, explicitly: intermediate groups made on the fly would
   // carry creation times.
   h5::createGroup(f, "/particles");
@@ -168,14 +217,17 @@ Writer::Writer(const std::string& path, const WriterSetup& setup) : impl_(new Im
     h5::writeIntAttribute(box.get(), "dimension", 2);
     h5::writeStringArrayAttribute(box.get(), "boundary", {"none", "none"});
     const std::array<double, 2> edges{setup.box_width_cm, setup.wall_height_cm};
-    writeArray<double>(box.get(), "edges", H5T_NATIVE_DOUBLE, edges, "cm", path);
-    writeArray<double>(particles.get(), "radius", H5T_NATIVE_DOUBLE, setup.radius_cm, "cm", path);
-    writeArray<double>(particles.get(), "mass", H5T_NATIVE_DOUBLE, setup.mass_g, "g", path);
-    writeArray<std::int32_t>(particles.get(), "species", H5T_NATIVE_INT32, setup.species, nullptr,
-                             path);
+    writeArray<double>(box.get(), "edges", H5T_NATIVE_DOUBLE, edges, "cm",
+                       "inner width of the box and height of its walls", path);
+    writeArray<double>(particles.get(), "radius", H5T_NATIVE_DOUBLE, setup.radius_cm, "cm",
+                       "radius of each particle", path);
+    writeArray<double>(particles.get(), "mass", H5T_NATIVE_DOUBLE, setup.mass_g, "g",
+                       "mass of each particle", path);
+    writeSpecies(particles.get(), setup.species, path);
     std::vector<std::int64_t> ids(w.particles);
     for (std::size_t i = 0; i < ids.size(); ++i) ids[i] = static_cast<std::int64_t>(i);
-    writeArray<std::int64_t>(particles.get(), "id", H5T_NATIVE_INT64, ids, nullptr, path);
+    writeArray<std::int64_t>(particles.get(), "id", H5T_NATIVE_INT64, ids, nullptr,
+                             "stable particle id (the row index)", path);
   }
   w.velocity = TimeSeries(f, path, path::kVelocity, vec, "cm s-1");
   w.angle = TimeSeries(f, path, path::kAngle, scal, "rad");
@@ -192,6 +244,25 @@ Writer::Writer(const std::string& path, const WriterSetup& setup) : impl_(new Im
   w.kinetic = TimeSeries(f, path, path::kKineticEnergy, {2}, "erg");
   w.potential = TimeSeries(f, path, path::kPotentialEnergy, {2}, "erg");
   w.audit = TimeSeries(f, path, path::kEnergyAudit, {4}, "erg");
+  w.position.describe("particle centres, lab frame", {"x", "y"});
+  w.velocity.describe("particle velocities, lab frame", {"x", "y"});
+  w.angle.describe("rotation angle of each particle, counter-clockwise");
+  w.omega.describe("angular velocity of each particle, counter-clockwise");
+  if (setup.forces) w.force.describe("total contact force on each particle", {"x", "y"});
+  w.box_offset.describe("vertical offset of the box from its rest position, at each frame");
+  w.box_velocity.describe("vertical velocity of the box, at each frame");
+  w.drive_phase.describe("drive phase (unwrapped), at each frame");
+  w.drive_frequency.describe("drive frequency, at each frame");
+  if (setup.intruder_track) {
+    w.intruder_position.describe("intruder centre, lab frame", {"x", "y"});
+    w.intruder_velocity.describe("intruder velocity, lab frame", {"x", "y"});
+  }
+  w.kinetic.describe("kinetic energy", {"translational", "rotational"});
+  w.potential.describe("potential energy", {"gravitational", "elastic"});
+  w.audit.describe(
+      "energy audit since shaking began; balance_error = change of energy - (wall_work - "
+      "dissipated)",
+      {"wall_work", "dissipated_normal", "dissipated_shear", "balance_error"});
   if (setup.contacts) w.contacts = ContactSeries(f, path);
   {
     Handle params = h5::createGroup(f, path::kParameters);
@@ -201,8 +272,20 @@ Writer::Writer(const std::string& path, const WriterSetup& setup) : impl_(new Im
     h5::writeScalarInt64(params.get(), "frames_per_period", setup.frames_per_period);
     h5::writeScalarDouble(params.get(), "frame_interval_s", setup.frame_interval_s, "s");
     h5::writeScalarDouble(params.get(), "dt_s", setup.dt_s, "s");
+    const std::pair<const char*, const char*> descriptions[] = {
+        {"config", "the run's resolved config, TOML"},
+        {"seed", "the run's random seed"},
+        {"build_flags", "how the shakebox that wrote this file was built"},
+        {"frames_per_period", "phase-locked frames per drive period (0: not phase-locked)"},
+        {"frame_interval_s", "time between frames when not phase-locked (0: phase-locked)"},
+        {"dt_s", "integration time step"}};
+    for (const auto& [name, text] : descriptions) {
+      Handle set(H5Dopen2(params.get(), name, H5P_DEFAULT));
+      h5::writeStringAttribute(set.get(), "description", text);
+    }
   }
   h5::check(H5Fstart_swmr_write(f), path, "cannot switch the file to SWMR mode");
+  w.writeSidecar();
 }
 
 Writer::~Writer() {
@@ -235,6 +318,8 @@ void Writer::appendFrame(const Frame& frame) {
   if (w.setup.contacts) w.contacts.append(s, t, frame.contacts);
   h5::check(H5Fflush(w.file.get(), H5F_SCOPE_GLOBAL), w.path, "cannot flush a frame");
   w.frame_times.push_back(t);
+  w.frame_box_offset.push_back(frame.box_offset_cm);
+  w.frame_box_velocity.push_back(frame.box_velocity_cm_per_s);
   ++w.frames;
 }
 
@@ -270,6 +355,15 @@ void Writer::flush() {
   // H5Fflush only hands the bytes to the kernel; a power cut keeps what
   // was synced. A checkpoint must never count frames the disk lacks.
   syncDescriptor(descriptorOf(w.file.get(), w.path), w.path);
+  w.writeSidecar();
+}
+
+void Writer::renamedTo(const std::string& path) {
+  Impl& w = *impl_;
+  std::error_code ignored;
+  std::filesystem::remove(sidecarPath(w.path), ignored);
+  w.path = path;
+  if (!w.closed) w.writeSidecar();
 }
 
 void Writer::close() {
@@ -307,7 +401,7 @@ void Writer::close() {
   if (fd >= 0) ::close(fd);
   if (status < 0) throw Error(w.path + ": cannot close the trajectory file");
   if (!synced) throw Error(w.path + ": cannot sync the trajectory to disk");
-  writeXdmfSidecar(w.path, w.particles, w.frames, w.frame_times);
+  w.writeSidecar();
 }
 
 }  // namespace shakebox::traj

@@ -30,7 +30,7 @@ struct WriterSetup {
   int frames_per_period = 0;  // 0 = fixed interval frames
   double frame_interval_s = 0.0;
   double dt_s = 0.0;
-  std::string author = "shakebox user";
+  std::string author;  // /h5md/author/name; "" = the login name of the user running it
 };
 
 struct Frame {
@@ -81,8 +81,10 @@ class Writer {
   // (frames are flushed to the kernel as they are appended, track samples
   // only with the next frame or here; neither is synced until this call).
   void flush();
-  // Flushes, closes and syncs the file and writes the XDMF sidecar (path
-  // with .xmf).
+  // The file was renamed to `path` (a resumed run's rebuilt file): the
+  // sidecar follows it, the one of the old name is removed.
+  void renamedTo(const std::string& path);
+  // Flushes, closes and syncs the file and writes the XDMF sidecar again.
   void close();
 
  private:
@@ -90,8 +92,27 @@ class Writer {
   std::unique_ptr<Impl> impl_;
 };
 
-// Writes `<trajectory without .h5>.xmf`, describing the frames for ParaView.
+// `<trajectory without its extension>.xmf`.
+std::string sidecarPath(const std::string& h5_path);
+
+// What the XDMF sidecar describes: one entry of time_s per frame, and of
+// the box's offset and velocity when given (ParaView's field data).
+struct XdmfFrames {
+  std::size_t particles = 0;
+  std::span<const double> time_s, box_offset_cm, box_velocity_cm_per_s;
+  bool forces = false;  // /particles/all/force is written
+};
+
+// Writes the sidecar (sidecarPath) that ParaView opens: per frame the
+// position, velocity, omega, angle, force when written, radius, species and
+// the box's offset and velocity; written aside and renamed, so never
+// half-written. The writer writes it when the file is created, at each
+// flush() and at close(), so that it never describes another run's frames.
+void writeXdmfSidecar(const std::string& h5_path, const XdmfFrames& frames);
+// The same with frame times only.
 void writeXdmfSidecar(const std::string& h5_path, std::size_t particles, std::size_t frames,
                       std::span<const double> frame_times_s);
+// The sidecar of a finished file, from what traj::Reader reads in it.
+void writeXdmfSidecarOf(const std::string& h5_path);
 
 }  // namespace shakebox::traj

@@ -194,16 +194,21 @@ TEST(Trajectory, LayoutIsH5md) {
   // Units and H5MD attributes, read with the plain HDF5 API.
   hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   ASSERT_GE(f, 0);
+  // H5MD's units module: a scalar, variable-length ASCII string.
   auto unitOf = [&](const char* object) {
     hid_t d = H5Dopen2(f, object, H5P_DEFAULT);
     hid_t a = H5Aopen(d, "unit", H5P_DEFAULT);
     hid_t t = H5Aget_type(a);
-    std::string s(H5Tget_size(t), '\0');
-    H5Aread(a, t, s.data());
+    EXPECT_GT(H5Tis_variable_str(t), 0) << object;
+    EXPECT_EQ(H5Tget_cset(t), H5T_CSET_ASCII) << object;
+    char* text = nullptr;
+    H5Aread(a, t, &text);
+    const std::string s = text != nullptr ? text : "";
+    H5free_memory(text);
     H5Tclose(t);
     H5Aclose(a);
     H5Dclose(d);
-    return std::string(s.c_str());
+    return s;
   };
   EXPECT_EQ(unitOf("/particles/all/position/value"), "cm");
   EXPECT_EQ(unitOf("/particles/all/velocity/value"), "cm s-1");
