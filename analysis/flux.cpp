@@ -163,4 +163,20 @@ std::vector<double> planeFluxPerPeriod(const StrobeSeries& series, double plane_
   return flux;
 }
 
+FluxPeak fluxPeak(const FluxProfile& flux) {
+  FluxPeak p;
+  p.surface_cm = flux.surface.mean_cm;
+  const auto& phi = flux.phi_particles_per_period;
+  if (phi.empty()) return p;
+  const std::size_t k =
+      static_cast<std::size_t>(std::max_element(phi.begin(), phi.end()) - phi.begin());
+  p.phi = phi[k];
+  p.stderr_phi = flux.has_stderr ? flux.phi_stderr_particles_per_period[k] : 0.0;
+  p.height_cm = flux.height_cm[k];
+  std::size_t j = k;
+  while (j > 0 && phi[j - 1] >= 0.5 * p.phi) --j;
+  p.half_depth_cm = flux.height_cm[j];
+  return p;
+}
+
 }  // namespace shakebox::analysis

@@ -61,4 +61,18 @@ FluxProfile fluxProfile(const StrobeSeries& series, const Window& window,
 std::vector<double> planeFluxPerPeriod(const StrobeSeries& series, double plane_cm,
                                        double centre_half_width_cm, bool include_intruder);
 
+// The peak of a flux profile and how deep the rolls reach: the largest Φ,
+// its standard error and height, and the lowest line D down to which Φ stays
+// at or above half the peak, going down from the peak line (the issue's
+// "depth below the surface where Φ falls to half its peak" is
+// surface_cm - half_depth_cm).
+struct FluxPeak {
+  double phi = 0.0;         // particles per period
+  double stderr_phi = 0.0;  // 0 when the profile has no standard error
+  double height_cm = 0.0;   // D of the peak
+  double half_depth_cm = 0.0;
+  double surface_cm = 0.0;
+};
+FluxPeak fluxPeak(const FluxProfile& flux);
+
 }  // namespace shakebox::analysis

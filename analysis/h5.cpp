@@ -186,6 +186,36 @@ void writeScalarString(const Location& parent, const std::string& name, const st
         "cannot write dataset " + parent.child(name));
 }
 
+void writeStrings(const Location& parent, const std::string& name,
+                  const std::vector<std::string>& values) {
+  std::size_t longest = 1;
+  for (const auto& v : values) longest = std::max(longest, v.size());
+  Handle type = stringType(longest);
+  const hsize_t dims[1] = {values.size()};
+  Handle space(H5Screate_simple(1, dims, nullptr));
+  Handle set(check(H5Dcreate2(parent.id, name.c_str(), type.get(), space.get(), H5P_DEFAULT,
+                              H5P_DEFAULT, H5P_DEFAULT),
+                   parent.file, "cannot create dataset " + parent.child(name)));
+  std::vector<char> buffer(longest * std::max<std::size_t>(1, values.size()), '\0');
+  for (std::size_t i = 0; i < values.size(); ++i)
+    std::copy(values[i].begin(), values[i].end(), buffer.begin() + static_cast<long>(i * longest));
+  if (!values.empty())
+    check(H5Dwrite(set.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer.data()),
+          parent.file, "cannot write dataset " + parent.child(name));
+}
+
+std::vector<std::string> readStrings(const Location& parent, const std::string& name) {
+  QuietErrors quiet;
+  const std::size_t count = datasetSize(parent, name);
+  Handle set(check(H5Dopen2(parent.id, name.c_str(), H5P_DEFAULT), parent.file,
+                   "cannot open dataset " + parent.child(name)));
+  Handle type(H5Dget_type(set.get()));
+  auto read = [&](hid_t mem, void* buf) {
+    return H5Dread(set.get(), mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf);
+  };
+  return readStrings(type.get(), count, read, parent.file, "dataset " + parent.child(name));
+}
+
 std::string readScalarString(const Location& parent, const std::string& name) {
   QuietErrors quiet;
   if (!exists(parent, name)) {

@@ -1,7 +1,7 @@
 #pragma once
-// Small helpers over the HDF5 C API, private to the analysis target
-// (results_io.cpp). Every failure throws analysis::Error naming the file and
-// the object.
+// Small helpers over the HDF5 C API, for the analysis file (results_io.cpp)
+// and the files built on it (the study's summary.h5). Every failure throws
+// analysis::Error naming the file and the object.
 #include <hdf5.h>
 
 #include <cstdint>
@@ -73,6 +73,10 @@ std::vector<T> readDataset(const Location& parent, const std::string& name) {
 
 void writeScalarString(const Location& parent, const std::string& name, const std::string& value);
 std::string readScalarString(const Location& parent, const std::string& name);
+// A one-dimensional dataset of fixed-length UTF-8 strings.
+void writeStrings(const Location& parent, const std::string& name,
+                  const std::vector<std::string>& values);
+std::vector<std::string> readStrings(const Location& parent, const std::string& name);
 
 void setAttribute(const Location& object, const std::string& name, double value);
 void setAttribute(const Location& object, const std::string& name, std::int64_t value);

@@ -1,4 +1,5 @@
 // shakebox figures [--profile quick|paper] [-o DIR] [--jobs N] [--only fig3,...] [--check DIR]
+//                  [--plan]
 // The main job: recipes -> runs (cached) -> analyses -> figures -> report.md;
 // with --check, then compares the figures and analysis files with DIR's.
 #include <chrono>
@@ -15,10 +16,10 @@
 #include "app/json.h"
 #include "figures/claims.h"
 #include "figures/draw.h"
-#include "figures/pipeline.h"
 #include "figures/plan.h"
 #include "figures/report.h"
 #include "figures/study.h"
+#include "study/plan_text.h"
 
 namespace shakebox::app {
 
@@ -31,6 +32,7 @@ struct FiguresArgs {
   std::vector<std::string> only;
   std::string recipes_dir = SHAKEBOX_FIGURES_DIR;
   std::string check_dir;  // expected figures and analysis files, when --check
+  bool plan_only = false;
   compare::Options compare;
   bool json = false;
 };
@@ -84,9 +86,14 @@ void execute(const FiguresArgs& args) {
     std::fprintf(stderr, "shakebox figures: error: %s\n", e.what());
     throw CommandExit{2};
   }
+  if (args.plan_only) {
+    std::printf("figures, profile %s -> %s\n\n%s", args.profile.c_str(), args.output.c_str(),
+                study::planText(plan, workers).c_str());
+    return;
+  }
   std::filesystem::create_directories(args.output + "/cache");
   std::size_t runs = 0;
-  for (const auto& j : plan.jobs) runs += j.recipe->kind == "run";
+  for (const auto& j : plan.jobs) runs += j.kind == figures::Job::Kind::Run;
   std::fprintf(
       stderr,
       "shakebox figures: profile %s, %zu jobs (%zu packings, %zu runs), %d at a time -> %s\n",
@@ -97,7 +104,10 @@ void execute(const FiguresArgs& args) {
     std::lock_guard<std::mutex> lock(log_mutex);
     std::fprintf(stderr, "%s\n", line.c_str());
   };
-  const auto outcomes = figures::runPlan(plan, workers, log);
+  study::PoolOptions pool;
+  pool.workers = workers;
+  pool.log = log;
+  const auto outcomes = study::runPlan(plan, pool);
   log("analysing...");
   const figures::Study study = figures::analysePlan(plan, outcomes, args.output + "/analysis", log);
   log("drawing...");
@@ -175,6 +185,8 @@ void addFiguresCommand(CLI::App& app) {
   addCheckOptions(*cmd, args->check_dir, args->compare);
   cmd->add_flag("--json", args->json,
                 "The summary (figures, claims' verdicts, report) as one JSON object on stdout");
+  cmd->add_flag("--plan", args->plan_only,
+                "Print the runs, their cost and the estimated time, and exit without running");
   cmd->callback([args] { execute(*args); });
 }
 

@@ -23,6 +23,7 @@ void addFiguresCommand(CLI::App& app);
 void addCompareCommand(CLI::App& app);
 void addExportCommand(CLI::App& app);
 void addRepairCommand(CLI::App& app);
+void addStudyCommand(CLI::App& app);
 // The tolerance options of `compare`; --check DIR and those options, for a
 // command that recomputes (figures, study; app/compare_files.h runCheck).
 void addCompareOptions(CLI::App& cmd, compare::Options& options);

@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   shakebox::app::addCompareCommand(app);
   shakebox::app::addExportCommand(app);
   shakebox::app::addRepairCommand(app);
+  shakebox::app::addStudyCommand(app);
   // A mistyped subcommand gets a suggestion, not CLI11's "A subcommand is required".
   if (const std::string unknown =
           shakebox::app::unknownSubcommand(app, std::vector<std::string>(argv + 1, argv + argc));

@@ -358,7 +358,7 @@ std::vector<std::string_view> sections() {
 
 // Optimal string alignment distance (Levenshtein plus adjacent
 // transpositions), ignoring ASCII case.
-std::size_t editDistance(std::string_view a, std::string_view b) {
+std::size_t optimalAlignmentDistance(std::string_view a, std::string_view b) {
   const auto lower = [](char c) {
     return static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   };
@@ -405,7 +405,8 @@ bool containsIgnoringCase(std::string_view haystack, std::string_view needle) {
 // counts half an edit, a name that is part of the key ("height_cm" in
 // "wall_height_cm") one edit.
 std::size_t keyDistance(std::string_view name, std::string_view k) {
-  std::size_t d = std::min(2 * editDistance(name, k), 2 * editDistance(name, stem(k)) + 1);
+  std::size_t d = std::min(2 * optimalAlignmentDistance(name, k),
+                           2 * optimalAlignmentDistance(name, stem(k)) + 1);
   if (name.size() >= 3 && containsIgnoringCase(k, name)) d = std::min<std::size_t>(d, 2);
   return d;
 }
@@ -431,7 +432,7 @@ std::string closestQualified(std::string_view qualified) {
   std::string best;
   std::size_t best_d = std::numeric_limits<std::size_t>::max();
   for (const Key& k : kKeys) {
-    const std::size_t d = editDistance(qualified, k.qualified());
+    const std::size_t d = optimalAlignmentDistance(qualified, k.qualified());
     if (d < best_d) {
       best = k.qualified();
       best_d = d;
@@ -444,7 +445,7 @@ std::string closestSection(std::string_view name) {
   std::string_view best;
   std::size_t best_d = std::numeric_limits<std::size_t>::max();
   for (const std::string_view s : sections()) {
-    const std::size_t d = editDistance(name, s);
+    const std::size_t d = optimalAlignmentDistance(name, s);
     if (d < best_d) {
       best = s;
       best_d = d;
@@ -770,8 +771,8 @@ void applyFile(Parser& parser, const toml::table& root, const std::string& file,
   }
 }
 
-void applyOverride(Parser& parser, const std::string& spec) {
-  const std::string where = "--set " + spec;
+void applyOverride(Parser& parser, const std::string& spec, const std::string& where,
+                   const std::filesystem::path& base_dir) {
   const auto malformed = [&](const std::string& why) {
     return ConfigError(where + ": malformed override: " + why +
                        "; expected section.key=value, e.g. box.frequency_hz=3.0");
@@ -814,7 +815,7 @@ void applyOverride(Parser& parser, const std::string& spec) {
   }
   const toml::value<std::string> bare{std::string(rhs)};
   const toml::node& node = parsed ? *parsed->get("v") : static_cast<const toml::node&>(bare);
-  parser.apply(*key, node, where, std::filesystem::path(), rhs);
+  parser.apply(*key, node, where, base_dir, rhs);
 }
 
 // "" when text is fine, else the error. Reads a whole file.
@@ -830,8 +831,8 @@ std::string readFile(const std::string& path, std::string& text) {
 
 }  // namespace
 
-Config parseConfig(const std::string& toml_text, const std::string& path,
-                   const std::vector<std::string>& overrides) {
+Config parseConfigSettings(const std::string& toml_text, const std::string& path,
+                           const std::vector<ConfigSetting>& settings) {
   const std::string file = path.empty() ? "<config>" : path;
   toml::table root;
   try {
@@ -845,9 +846,34 @@ Config parseConfig(const std::string& toml_text, const std::string& path,
   config.source_path = path;
   Parser parser(config, file);
   applyFile(parser, root, file, std::filesystem::path(path).parent_path());
-  for (const std::string& spec : overrides) applyOverride(parser, spec);
+  for (const ConfigSetting& s : settings)
+    applyOverride(parser, s.spec, s.where, std::filesystem::path(s.base_dir));
   parser.checkCrossKeys();
   return config;
+}
+
+Config parseConfig(const std::string& toml_text, const std::string& path,
+                   const std::vector<std::string>& overrides) {
+  std::vector<ConfigSetting> settings;
+  for (const std::string& spec : overrides) settings.push_back({spec, "--set " + spec, ""});
+  return parseConfigSettings(toml_text, path, settings);
+}
+
+std::size_t editDistance(std::string_view a, std::string_view b) {
+  return optimalAlignmentDistance(a, b);
+}
+
+std::string closestName(std::string_view name, const std::vector<std::string>& candidates) {
+  std::string best;
+  std::size_t best_d = std::numeric_limits<std::size_t>::max();
+  for (const std::string& c : candidates) {
+    const std::size_t d = optimalAlignmentDistance(name, c);
+    if (d < best_d) {
+      best = c;
+      best_d = d;
+    }
+  }
+  return best;
 }
 
 Config loadConfig(const std::string& path, const std::vector<std::string>& overrides) {

@@ -6,6 +6,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace shakebox {
@@ -105,6 +106,25 @@ Config loadConfig(const std::string& path, const std::vector<std::string>& overr
 // The same from TOML text (path is used only in messages).
 Config parseConfig(const std::string& toml_text, const std::string& path,
                    const std::vector<std::string>& overrides = {});
+// One `section.key=value` setting written somewhere other than the command
+// line (a study file): `where` replaces "--set ..." in every message (e.g.
+// "study.toml:7"), and a relative path resolves against `base_dir` ("" = the
+// working directory). `spec` is checked exactly like a --set override.
+struct ConfigSetting {
+  std::string spec;
+  std::string where;
+  std::string base_dir;
+};
+// parseConfig with settings that say where they were written; applied in order.
+Config parseConfigSettings(const std::string& toml_text, const std::string& path,
+                           const std::vector<ConfigSetting>& settings);
+
+// Edit distance (Levenshtein plus adjacent transpositions, ASCII case
+// ignored), and the candidate closest to `name` by it ("" when none): the
+// "did you mean" of the config's messages, for other files' keys.
+std::size_t editDistance(std::string_view a, std::string_view b);
+std::string closestName(std::string_view name, const std::vector<std::string>& candidates);
+
 // The fully resolved config as TOML (every key, defaults included); parsing it
 // back gives the same Config.
 std::string toToml(const Config& config);

@@ -319,6 +319,10 @@ bool stopRequested(const RunRequest& r) {
 
 }  // namespace
 
+double estimatedTrajectoryBytes(const Config& config, std::size_t particles) {
+  return trajectoryBytes(config, particles);
+}
+
 RunSummary runSimulation(const RunRequest& request) {
   const Config& c = request.config;
   const auto wall_start = std::chrono::steady_clock::now();

@@ -89,6 +89,12 @@ SettleResult settle(Simulation& sim, const RunConfig& run,
                     const std::atomic<bool>* stop = nullptr,
                     std::vector<PairContact>* contacts = nullptr);
 
+// Bytes of frames and track samples the run of `config` writes for
+// `particles` particles (HDF5's own bookkeeping left out): what the disk check
+// before a run compares with the free space, for planners that check a whole
+// set of runs at once.
+double estimatedTrajectoryBytes(const Config& config, std::size_t particles);
+
 SimulationOptions simulationOptions(const Config& config, int threads);
 DriveSpec driveSpec(const Config& config);
 

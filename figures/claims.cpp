@@ -6,6 +6,8 @@
 #include <functional>
 #include <optional>
 
+#include "figures/ensemble.h"
+
 namespace shakebox::figures {
 
 const char* verdictName(Verdict v) {
@@ -21,55 +23,20 @@ const char* verdictName(Verdict v) {
 
 namespace {
 
-std::string num(double v, int digits = 3) {
-  char text[64];
-  std::snprintf(text, sizeof text, "%.*g", digits, v);
-  return text;
+// A verdict reached on fewer realisations than an ensemble needs is not
+// given: the claim is inconclusive, and says what the runs alone point to.
+void needEnsembles(Claim& c, std::size_t n, std::size_t needed) {
+  if (n >= needed || c.why == "runs missing") return;
+  if (c.verdict != Verdict::Inconclusive)
+    c.why =
+        tooFew(n, needed) + "; the runs alone point to '" + verdictName(c.verdict) + "': " + c.why;
+  else
+    c.why = tooFew(n, needed) + "; " + c.why;
+  c.verdict = Verdict::Inconclusive;
 }
 
-std::string pm(double v, double e) {
-  return num(v) + " ± " + num(e, 2);
-}
-
-// One measured value per seed of a recipe.
-struct Ensemble {
-  std::vector<double> values, errors;
-  bool empty() const { return values.empty(); }
-  double mean() const {
-    double s = 0;
-    for (double v : values) s += v;
-    return values.empty() ? 0.0 : s / static_cast<double>(values.size());
-  }
-  // Within-run error of the mean, combined over seeds.
-  double error() const {
-    double s = 0;
-    for (double e : errors) s += e * e;
-    return values.empty() ? 0.0 : std::sqrt(s) / static_cast<double>(values.size());
-  }
-  double spread() const {
-    if (values.size() < 2) return 0.0;
-    return *std::max_element(values.begin(), values.end()) -
-           *std::min_element(values.begin(), values.end());
-  }
-  std::string text() const {
-    if (values.empty()) return "not measured";
-    std::string t = pm(mean(), error());
-    if (values.size() > 1)
-      t += " (" + std::to_string(values.size()) + " seeds, spread " + num(spread(), 2) + ")";
-    return t;
-  }
-};
-
-using Measure = std::function<std::optional<std::pair<double, double>>(const RunResult&)>;
-
-Ensemble over(const Study& study, const std::string& recipe, const Measure& m) {
-  Ensemble e;
-  for (const RunResult* r : study.all(recipe))
-    if (auto v = m(*r)) {
-      e.values.push_back(v->first);
-      e.errors.push_back(v->second);
-    }
-  return e;
+std::size_t smallest(std::initializer_list<std::size_t> ns) {
+  return *std::min_element(ns.begin(), ns.end());
 }
 
 std::optional<std::pair<double, double>> peakOf(const RunResult& r) {
@@ -81,17 +48,11 @@ std::optional<std::pair<double, double>> peakOf(const RunResult& r) {
 std::optional<std::pair<double, double>> halfDepthOf(const RunResult& r) {
   if (!r.results.has_flux) return std::nullopt;
   const FluxPeak p = fluxPeak(r.results.flux);
-  // How far below the surface the rolls reach: surface − D(half).
+  // How far below the surface the rolls reach: surface − D(half), to a line's spacing.
   return std::make_pair(p.surface_cm - p.half_depth_cm,
                         r.results.flux.height_cm.size() > 1
                             ? r.results.flux.height_cm[1] - r.results.flux.height_cm[0]
                             : 0.0);
-}
-
-// Sigma-distance of two ensembles.
-double separation(const Ensemble& a, const Ensemble& b) {
-  const double e = std::hypot(a.error(), b.error());
-  return e > 0 ? (a.mean() - b.mean()) / e : 0.0;
 }
 
 Claim claim1(const Study& s) {
@@ -118,6 +79,7 @@ Claim claim1(const Study& s) {
   c.why =
       both ? "in both systems the 2.6 Hz peak is below 1/4 of the 3.0 Hz peak or within 3σ of zero"
            : "a directed flow at 2.6 Hz is as large as a quarter of the 3.0 Hz flow or more";
+  needEnsembles(c, smallest({n26.n(), i26.n(), n30.n(), i30.n()}), kMinRealisations);
   return c;
 }
 
@@ -135,18 +97,18 @@ Claim claim2(const Study& s) {
     c.why = "runs missing";
     return c;
   }
-  const double sep = separation(pi, pn);
-  const bool deeper = di.mean() > dn.mean();
-  if (sep > 2.0 && deeper) {
+  const double sep = separation(pi, pn), deeper = separation(di, dn);
+  if (sep > 2.0 && deeper > 2.0) {
     c.verdict = Verdict::Reproduced;
-    c.why = "stronger by " + num(sep, 2) + "σ and reaching deeper";
+    c.why = "stronger by " + num(sep, 2) + "σ and deeper by " + num(deeper, 2) + "σ";
   } else if (sep < -2.0) {
     c.verdict = Verdict::NotReproduced;
     c.why = "the rolls are weaker with the intruder (" + num(sep, 2) + "σ)";
   } else {
-    c.why = "difference " + num(sep, 2) + "σ" + (deeper ? ", deeper" : ", not deeper") +
-            ": not significant at 2σ";
+    c.why = "peak difference " + num(sep, 2) + "σ, depth difference " + num(deeper, 2) +
+            "σ: not both significant at 2σ";
   }
+  needEnsembles(c, std::min(pn.n(), pi.n()), kMinRealisations);
   return c;
 }
 
@@ -166,6 +128,7 @@ Claim claim3(const Study& s) {
   const bool alike = std::fabs(sep) < 2.0 || rel < 0.25;
   c.verdict = alike ? Verdict::Reproduced : Verdict::NotReproduced;
   c.why = "peaks differ by " + num(100 * rel, 2) + "% (" + num(sep, 2) + "σ)";
+  needEnsembles(c, std::min(pn.n(), pi.n()), kMinRealisations);
   return c;
 }
 
@@ -218,33 +181,8 @@ Claim claim4(const Study& s) {
              : !lower   ? "not strongest below"
                         : "the temperature differs");
   }
+  needEnsembles(c, std::min(w28.n(), w26.n()), kMinRealisations);
   return c;
-}
-
-struct Rise {
-  bool measured = false, rose = false;
-  double waiting_s = 0.0, run_s = 0.0, regularity = 0.0;
-  bool has_period = false;
-};
-
-Rise riseOf(const RunResult* r) {
-  Rise x;
-  if (r == nullptr || !r->results.has_intruder) return x;
-  const auto& in = r->results.intruder;
-  x.measured = true;
-  x.rose = in.rose;
-  x.waiting_s = in.rose ? in.waiting_time_s
-                        : (in.time_s.empty() ? 0.0 : in.time_s.back() - in.time_s.front());
-  x.run_s = in.time_s.empty() ? 0.0 : in.time_s.back() - in.time_s.front();
-  x.has_period = in.has_period;
-  x.regularity = in.top_regularity;
-  return x;
-}
-
-std::string riseText(const Rise& r) {
-  if (!r.measured) return "not measured";
-  return r.rose ? "rose after " + num(r.waiting_s, 3) + " s"
-                : "did not rise in " + num(r.run_s, 3) + " s";
 }
 
 Claim claim5(const Study& s) {
@@ -254,48 +192,64 @@ Claim claim5(const Study& s) {
       "f = 3.2 Hz: R1 = 4 rises at once; R1 = 2.0–3.5 wait ~30 s on the bottom, then rise quickly; "
       "the waiting time barely depends on R1.";
   const char* radii[] = {"2.0", "2.5", "3.0", "3.5", "4.0"};
-  std::vector<Rise> rises;
-  c.ours.clear();
+  std::vector<RiseEnsemble> rises;
+  std::size_t fewest = SIZE_MAX;
   for (const char* R : radii) {
-    rises.push_back(riseOf(s.first(std::string("rise_r") + R)));
-    c.ours += std::string(c.ours.empty() ? "" : "; ") + "R1 = " + R + ": " + riseText(rises.back());
+    rises.push_back(risesOf(s, std::string("rise_r") + R));
+    c.ours += std::string(c.ours.empty() ? "" : "; ") + "R1 = " + R + ": " + rises.back().text();
+    fewest = std::min(fewest, rises.back().n());
   }
   c.ours += ".";
-  const Rise& big = rises.back();
-  if (!big.measured) {
+  const RiseEnsemble& big = rises.back();
+  if (big.n() == 0) {
     c.why = "runs missing";
     return c;
   }
-  const bool at_once = big.rose && big.waiting_s < 5.0;
-  int small_rose = 0, small_measured = 0;
+  // "At once": the median waiting time of R1 = 4 within 5 s. Clearly not:
+  // even the interval's lower end lies beyond 5 s, or most never rose.
+  const bool at_once = big.km.reached && big.km.median < 5.0;
+  const bool clearly_not = !big.km.reached || big.km.ci_low > 5.0;
+  std::size_t small_reached = 0, small_measured = 0;
   double wmin = 1e300, wmax = 0;
   for (std::size_t k = 0; k + 1 < rises.size(); ++k) {
-    if (!rises[k].measured) continue;
+    if (rises[k].n() == 0) continue;
     ++small_measured;
-    if (rises[k].rose) {
-      ++small_rose;
-      wmin = std::min(wmin, rises[k].waiting_s);
-      wmax = std::max(wmax, rises[k].waiting_s);
-    }
+    if (!rises[k].km.reached) continue;
+    ++small_reached;
+    wmin = std::min(wmin, rises[k].km.median);
+    wmax = std::max(wmax, rises[k].km.median);
   }
-  if (!at_once) {
-    c.verdict = Verdict::NotReproduced;
-    c.why = "R1 = 4 does not rise at once (" + riseText(big) + ")";
-  } else if (small_rose == small_measured && small_measured > 0 && wmin > 5.0 &&
-             wmax < 3.0 * wmin) {
+  if (at_once && small_measured > 0 && small_reached == small_measured && wmin > 5.0 &&
+      wmax < 3.0 * wmin) {
     c.verdict = Verdict::Reproduced;
-    c.why = "R1 = 4 at once; the smaller ones wait " + num(wmin, 2) + "–" + num(wmax, 2) + " s";
-  } else if (small_rose < small_measured) {
-    c.why =
-        "R1 = 4 rises at once, but " + std::to_string(small_measured - small_rose) +
-        " of the smaller intruders did not rise within the run (waiting times ≥ the run length; "
-        "the paper profile runs longer)";
+    c.why = "R1 = 4 rises at once (median " + num(big.km.median, 2) +
+            " s); the smaller ones' medians lie within " + num(wmin, 2) + "–" + num(wmax, 2) + " s";
+  } else if (clearly_not && !at_once) {
+    c.verdict = Verdict::NotReproduced;
+    c.why = "R1 = 4 does not rise at once (" + big.text() + ")";
+  } else if (small_reached < small_measured) {
+    c.why = std::to_string(small_measured - small_reached) +
+            " of the smaller radii did not rise in half their runs or more within the run "
+            "(medians longer than the run)";
+  } else if (!at_once) {
+    c.why = "R1 = 4's median " + num(big.km.median, 2) + " s: at once or not cannot be told (" +
+            big.text() + ")";
   } else {
     c.verdict = Verdict::NotReproduced;
-    c.why = "waiting times " + num(wmin, 2) + "–" + num(wmax, 2) +
+    c.why = "the smaller radii's medians " + num(wmin, 2) + "–" + num(wmax, 2) +
             " s: not ~30 s, or strongly R1-dependent";
   }
+  needEnsembles(c, fewest, kMinRealisations);
   return c;
+}
+
+// The whale motion's period and regularity over the runs at the top with one.
+Ensemble whale(const Study& s, const char* recipe, bool regularity) {
+  return over(s, recipe, [=](const RunResult& r) -> std::optional<std::pair<double, double>> {
+    if (!r.results.has_intruder || !r.results.intruder.has_period) return std::nullopt;
+    const auto& in = r.results.intruder;
+    return std::make_pair(regularity ? in.top_regularity : in.top_period_s, 0.0);
+  });
 }
 
 Claim claim6(const Study& s) {
@@ -303,31 +257,41 @@ Claim claim6(const Study& s) {
   c.number = 6;
   c.paper =
       "At the top the intruder goes up and down (whale effect), more regularly for smaller R1.";
-  const RunResult* r2 = s.first("rise_r2.0");
-  const RunResult* r3 = s.first("rise_r3.0");
-  auto text = [](const RunResult* r) -> std::string {
-    if (r == nullptr || !r->results.has_intruder) return "not measured";
-    const auto& in = r->results.intruder;
-    if (!in.at_top) return "not at the top within the run";
-    std::string t = "amplitude " + num(in.top_amplitude_cm, 3) + " cm";
-    if (in.has_period)
-      t += ", period " + num(in.top_period_s, 3) + " s, regularity " + num(in.top_regularity, 2);
-    return t;
+  auto text = [&](const char* recipe) -> std::string {
+    const std::size_t runs = s.all(recipe).size();
+    const Ensemble period = whale(s, recipe, false), reg = whale(s, recipe, true);
+    if (runs == 0) return "not measured";
+    if (period.empty())
+      return "not at the top with an oscillation in any of " + std::to_string(runs) + " run(s)";
+    return std::to_string(period.n()) + " of " + std::to_string(runs) +
+           " run(s) at the top with an oscillation: period " + period.text() + " s, regularity " +
+           reg.text();
   };
-  c.ours = "R1 = 2.0: " + text(r2) + "; R1 = 3.0: " + text(r3) + ".";
-  if (r2 == nullptr || r3 == nullptr) {
+  c.ours = "R1 = 2.0: " + text("rise_r2.0") + "; R1 = 3.0: " + text("rise_r3.0") + ".";
+  if (s.all("rise_r2.0").empty() || s.all("rise_r3.0").empty()) {
     c.why = "runs missing";
     return c;
   }
-  const auto& a = r2->results.intruder;
-  const auto& b = r3->results.intruder;
-  if (!(a.has_period && b.has_period)) {
-    c.why = "an oscillation period needs both intruders at the top for a while; not both are";
+  const Ensemble a = whale(s, "rise_r2.0", true), b = whale(s, "rise_r3.0", true);
+  if (a.empty() || b.empty()) {
+    c.why = "an oscillation period needs intruders at the top for a while: none for R1 = " +
+            std::string(a.empty() ? "2.0" : "3.0");
     return c;
   }
-  c.verdict = a.top_regularity > b.top_regularity ? Verdict::Reproduced : Verdict::NotReproduced;
-  c.why = "regularity (autocorrelation at the period) " + num(a.top_regularity, 2) +
-          " for R1 = 2 vs " + num(b.top_regularity, 2) + " for R1 = 3";
+  const double sep = separation(a, b);
+  const bool ordered = a.mean() > b.mean();
+  if (a.n() >= 2 && b.n() >= 2) {
+    c.verdict = sep > 2.0    ? Verdict::Reproduced
+                : sep < -2.0 ? Verdict::NotReproduced
+                             : Verdict::Inconclusive;
+    c.why = "mean regularity " + num(a.mean(), 2) + " for R1 = 2 vs " + num(b.mean(), 2) +
+            " for R1 = 3 (" + num(sep, 2) + "σ)";
+  } else {
+    c.verdict = ordered ? Verdict::Reproduced : Verdict::NotReproduced;
+    c.why = "regularity (autocorrelation at the period) " + num(a.mean(), 2) + " for R1 = 2 vs " +
+            num(b.mean(), 2) + " for R1 = 3";
+  }
+  needEnsembles(c, std::min(a.n(), b.n()), kMinRealisations);
   return c;
 }
 
@@ -357,30 +321,43 @@ Claim claim7(const Study& s) {
           hyst.errors.push_back(std::hypot(ramp.rising.resolution_hz, ramp.falling.resolution_hz));
     resolution = std::max({resolution, ramp.rising.resolution_hz, ramp.falling.resolution_hz});
   }
+  const double range = up.n() > 1 ? *std::max_element(up.values.begin(), up.values.end()) -
+                                        *std::min_element(up.values.begin(), up.values.end())
+                                  : 0.0;
   c.ours = "transition rising " + up.text() + " Hz, falling " + down.text() + " Hz, hysteresis " +
-           hyst.text() + " Hz (flux through the plane at " +
-           num(runs.front()->results.ramp.plane_height_cm, 3) + " cm).";
+           hyst.text() + " Hz" +
+           (up.n() > 1 ? "; rising transitions span " + num(range, 2) + " Hz run to run" : "") +
+           " (flux through the plane at " + num(runs.front()->results.ramp.plane_height_cm, 3) +
+           " cm; the ramp resolves " + num(resolution, 2) + " Hz).";
   if (hyst.empty()) {
     c.why = "a transition was not found on both branches";
     return c;
   }
   // The paper's scale is 0.05 Hz: a measurement coarser than that can
-  // refute a large hysteresis but not confirm its absence.
+  // refute a large hysteresis or spread but not confirm their absence.
   const double sigma = hyst.error();
-  if (std::fabs(hyst.mean()) > 0.05 + 2.0 * sigma) {
+  const bool hysteresis = std::fabs(hyst.mean()) > 0.05 + 2.0 * sigma;
+  const bool spread = up.n() > 1 && range > 0.05 + 2.0 * resolution;
+  const bool sharp = up.n() > 1 && range <= 0.05;
+  if (hysteresis || spread) {
     c.verdict = Verdict::NotReproduced;
-    c.why = "hysteresis " + num(hyst.mean(), 2) +
-            " Hz exceeds 0.05 Hz by more than 2σ (σ = " + num(sigma, 2) + " Hz)";
-  } else if (sigma <= 0.05) {
+    c.why = hysteresis ? "hysteresis " + num(hyst.mean(), 2) +
+                             " Hz exceeds 0.05 Hz by more than 2σ (σ = " + num(sigma, 2) + " Hz)"
+                       : "the rising transition spans " + num(range, 2) +
+                             " Hz run to run, beyond 0.05 Hz and the ramp's resolution";
+  } else if (sigma <= 0.05 && sharp) {
     c.verdict = Verdict::Reproduced;
     c.why = "|hysteresis| " + num(std::fabs(hyst.mean()), 2) +
-            " Hz, within 0.05 Hz + 2σ (σ = " + num(sigma, 2) + " Hz)";
+            " Hz within 0.05 Hz + 2σ (σ = " + num(sigma, 2) +
+            " Hz); the rising transitions within " + num(range, 2) + " Hz";
   } else {
     c.why = "hysteresis " + num(hyst.mean(), 2) + " ± " + num(sigma, 2) +
-            " Hz: consistent with none, but the ramp resolves only " + num(resolution, 2) +
+            " Hz: consistent with none" +
+            (up.n() > 1 ? ", rising transitions within " + num(range, 2) + " Hz" : "") +
+            ", but the ramp resolves only " + num(resolution, 2) +
             " Hz (a slower ramp, as in the paper profile, resolves more)";
   }
-  if (runs.size() < 2) c.why += "; run-to-run spread needs several seeds";
+  needEnsembles(c, hyst.n(), kMinRealisations);
   return c;
 }
 
@@ -389,134 +366,40 @@ Claim claim8(const Study& s) {
   c.number = 8;
   c.paper =
       "Lowering the intruder's start by one row can suppress its rise near the onset frequency.";
-  // Over every seed: how many of the usual and of the lowered starts rose.
-  auto tally = [&](const char* recipe, int& rose, int& runs, std::string& text) {
-    for (const RunResult* r : s.all(recipe)) {
-      const Rise x = riseOf(r);
-      if (!x.measured) continue;
-      ++runs;
-      rose += x.rose;
-      text += std::string(text.empty() ? "" : ", ") + "seed " + std::to_string(r->seed) + " " +
-              riseText(x);
-    }
-  };
-  int normal_rose = 0, normal_runs = 0, low_rose = 0, low_runs = 0;
-  std::string normal_text, low_text;
-  tally("onset_r4.0", normal_rose, normal_runs, normal_text);
-  tally("onset_r4.0_low", low_rose, low_runs, low_text);
-  c.ours =
-      "R1 = 4 at 2.8 Hz, usual start (on a row of grains): " +
-      (normal_runs ? normal_text : std::string("not measured")) +
-      "; one row lower (on the floor): " + (low_runs ? low_text : std::string("not measured")) +
-      ".";
-  if (normal_runs == 0 || low_runs == 0) {
+  const RiseEnsemble normal = risesOf(s, "onset_r4.0"), low = risesOf(s, "onset_r4.0_low");
+  c.ours = "R1 = 4 at 2.8 Hz, usual start (on a row of grains): " + normal.text() +
+           "; one row lower (on the floor): " + low.text() + ".";
+  if (normal.n() == 0 || low.n() == 0) {
     c.why = "runs missing";
     return c;
   }
-  const double fn = double(normal_rose) / normal_runs, fl = double(low_rose) / low_runs;
-  const std::string counts = std::to_string(normal_rose) + "/" + std::to_string(normal_runs) +
-                             " usual starts rose, " + std::to_string(low_rose) + "/" +
-                             std::to_string(low_runs) + " lowered ones";
-  if (normal_rose == 0) {
+  const std::size_t nr = normal.km.events, nn = normal.n(), lr = low.km.events, ln = low.n();
+  const std::string counts = std::to_string(nr) + "/" + std::to_string(nn) +
+                             " usual starts rose, " + std::to_string(lr) + "/" +
+                             std::to_string(ln) + " lowered ones";
+  // One-sided Fisher exact test: are the lowered starts' rises fewer than
+  // chance would make them, with the totals fixed?
+  const double p = study::fisherFewerEvents(lr, ln, nr, nn);
+  const double fn = double(nr) / double(nn), fl = double(lr) / double(ln);
+  if (nr == 0) {
     c.why = counts + ": 2.8 Hz is below this system's onset for this run length";
-  } else if (fl < fn) {
+  } else if (p < 0.05) {
     c.verdict = Verdict::Reproduced;
-    c.why = counts;
-  } else {
+    c.why = counts + " (one-sided Fisher p = " + num(p, 2) + ")";
+  } else if (fl >= fn) {
     c.verdict = Verdict::NotReproduced;
     c.why = counts + ": lowering does not suppress the rise";
+  } else {
+    c.why = counts + ": fewer, but not significantly (one-sided Fisher p = " + num(p, 2) + ")";
   }
+  needEnsembles(c, std::min(nn, ln), kMinRealisations);
   return c;
 }
 
 }  // namespace
 
-FluxPeak fluxPeak(const analysis::FluxProfile& flux) {
-  FluxPeak p;
-  p.surface_cm = flux.surface.mean_cm;
-  const auto& phi = flux.phi_particles_per_period;
-  if (phi.empty()) return p;
-  const std::size_t k =
-      static_cast<std::size_t>(std::max_element(phi.begin(), phi.end()) - phi.begin());
-  p.phi = phi[k];
-  p.stderr_phi = flux.has_stderr ? flux.phi_stderr_particles_per_period[k] : 0.0;
-  p.height_cm = flux.height_cm[k];
-  std::size_t j = k;
-  while (j > 0 && phi[j - 1] >= 0.5 * p.phi) --j;
-  p.half_depth_cm = flux.height_cm[j];
-  return p;
-}
-
-MassRuleComparison compareMassRules(const Study& s) {
-  MassRuleComparison m;
-  auto onset = [&](const char* recipe, bool& found, double& f) {
-    const RunResult* r = s.first(recipe);
-    if (r == nullptr || !r->results.has_ramp || !r->results.ramp.rising.found) return;
-    found = true;
-    f = r->results.ramp.rising.frequency_hz;
-    m.resolution_hz = std::max(m.resolution_hz, r->results.ramp.rising.resolution_hz);
-  };
-  onset("ramp_none", m.paper_found, m.paper_onset_hz);
-  onset("ramp_none_disk", m.disk_found, m.disk_onset_hz);
-  if (!m.paper_found || !m.disk_found) {
-    m.verdict = "not decided: the onset was not found with both rules";
-    return m;
-  }
-  // Distance from the paper's interval [2.6, 2.8] Hz.
-  auto distance = [](double f) { return f < 2.6 ? 2.6 - f : f > 2.8 ? f - 2.8 : 0.0; };
-  const double dp = distance(m.paper_onset_hz), dd = distance(m.disk_onset_hz);
-  if (std::fabs(dp - dd) <= m.resolution_hz) {
-    m.verdict =
-        "both rules put the onset equally near the paper's, within the ramp's resolution of " +
-        num(m.resolution_hz, 2) + " Hz";
-  } else {
-    m.verdict = std::string("the ") + (dp < dd ? "printed rule m = 2πR²ρ" : "disk rule m = πR²ρ") +
-                " puts the onset nearer the paper's (2.6–2.8 Hz)";
-  }
-  return m;
-}
-
 std::vector<Claim> evaluateClaims(const Study& s) {
   return {claim1(s), claim2(s), claim3(s), claim4(s), claim5(s), claim6(s), claim7(s), claim8(s)};
-}
-
-WidthScan evaluateWidthScan(const Study& s) {
-  WidthScan scan;
-  const std::pair<double, const char*> cases[] = {
-      {40.0, "scan_w40"}, {60.0, "rise_r4.0"}, {80.0, "scan_w80"}};
-  double best_score = -1e300;
-  for (const auto& [width, recipe] : cases) {
-    WidthScan::Row row;
-    row.width_cm = width;
-    const RunResult* r = s.first(recipe);
-    const Rise rise = riseOf(r);
-    if (rise.measured) {
-      row.measured = true;
-      row.rose = rise.rose;
-      row.waiting_s = rise.waiting_s;
-      if (r->results.has_flux) {
-        const FluxPeak p = fluxPeak(r->results.flux);
-        row.peak_phi = p.phi;
-        row.surface_cm = p.surface_cm;
-      }
-      // The paper: at 3.2 Hz R1 = 4 rises at once, carried by convection.
-      const double score = row.rose ? 1000.0 - row.waiting_s + row.peak_phi * 1e-3 : -1.0;
-      if (row.rose && score > best_score) {
-        best_score = score;
-        scan.best_width_cm = width;
-      }
-    }
-    scan.rows.push_back(row);
-  }
-  bool measured = false;
-  for (const auto& row : scan.rows) measured = measured || row.measured;
-  scan.why =
-      scan.best_width_cm > 0 ? "the width at which R1 = 4 rises soonest at 3.2 Hz (the paper: at "
-                               "once), ties broken by the stronger flux"
-      : measured
-          ? "at no width did R1 = 4 rise within the run, so none reproduces the paper's prompt rise"
-          : "no width measured";
-  return scan;
 }
 
 }  // namespace shakebox::figures

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <memory>
 
+#include "figures/ensemble.h"
 #include "render/field.h"
 #include "render/figure.h"
 #include "render/plot.h"
@@ -271,6 +272,28 @@ DrawnFigure waitingTimes(const Study& s, const std::string& dir) {
     b.line = false;
     b.marker = render::Marker::Square;
     b.color = render::seriesColor(3);
+  }
+  // With several seeds per radius: the Kaplan-Meier median and its 95 %
+  // interval (an end beyond every run drawn to the longest run).
+  std::vector<double> km_r, km_median, km_up, km_down;
+  for (const char* R : {"2.0", "2.5", "3.0", "3.5", "4.0"}) {
+    const RiseEnsemble e = risesOf(s, std::string("rise_r") + R);
+    if (e.n() < 2 || !e.km.reached) continue;
+    km_r.push_back(std::stod(R) + 0.08);
+    km_median.push_back(e.km.median);
+    km_up.push_back((std::isinf(e.km.ci_high) ? e.longest_s : e.km.ci_high) - e.km.median);
+    km_down.push_back(e.km.median - e.km.ci_low);
+  }
+  if (!km_r.empty()) {
+    out.title += "; bars: Kaplan–Meier median with its 95 % interval";
+    render::Series& m = ax.plot(km_r, km_median, "Kaplan–Meier median");
+    m.line = false;
+    m.marker = render::Marker::Diamond;
+    m.marker_size_px = 8.0;
+    m.y_err = km_up;
+    m.y_err_low = km_down;
+    m.error_style = render::ErrorStyle::Bars;
+    m.color = render::seriesColor(1);
   }
   return finish(fig, 800, 560, dir, out);
 }

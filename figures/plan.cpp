@@ -40,19 +40,40 @@ std::string leadingComment(const std::string& path) {
   return text;
 }
 
-std::vector<std::uint64_t> seedList(const toml::table& t, const char* key,
-                                    const std::string& path) {
+std::vector<std::uint64_t> seedArray(const toml::node* node, const std::string& key,
+                                     const std::string& path) {
   std::vector<std::uint64_t> seeds;
-  const toml::array* a = t[key].as_array();
+  const toml::array* a = node ? node->as_array() : nullptr;
   if (a == nullptr || a->empty())
     throw ConfigError(path + ": '" + key + "' must be a non-empty array of seeds, e.g. [1, 2, 3]");
   for (const auto& v : *a) {
     const auto s = v.value<std::int64_t>();
     if (!s || *s < 0)
       throw ConfigError(path + ": '" + key + "' holds a value that is not a seed >= 0");
+    if (std::count(seeds.begin(), seeds.end(), static_cast<std::uint64_t>(*s)))
+      throw ConfigError(path + ": '" + key + "' holds the seed " + std::to_string(*s) + " twice");
     seeds.push_back(static_cast<std::uint64_t>(*s));
   }
   return seeds;
+}
+
+std::vector<std::uint64_t> seedList(const toml::table& t, const char* key,
+                                    const std::string& path) {
+  return seedArray(t.get(key), key, path);
+}
+
+// A table's keys must be among `allowed`.
+void onlyKeys(const toml::table* t, const std::string& where,
+              const std::vector<std::string>& allowed, const std::string& path) {
+  if (t == nullptr) return;
+  for (const auto& [key, value] : *t) {
+    const std::string k(key.str());
+    if (std::find(allowed.begin(), allowed.end(), k) != allowed.end()) continue;
+    std::string list;
+    for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+    throw ConfigError(path + ": unknown key " + where + "." + k + "; did you mean '" +
+                      closestName(k, allowed) + "'? (allowed: " + list + ")");
+  }
 }
 
 template <typename T>
@@ -141,33 +162,7 @@ std::string readText(const std::string& path) {
   return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
-double estimateCost(const Config& c, bool packing, std::size_t particles) {
-  const double seconds = packing ? 0.3 * c.run.settle_s : c.run.duration_s;
-  return seconds / c.run.dt_s * static_cast<double>(particles);
-}
-
-// The config without comment lines: toToml notes where the file was read
-// from, which must not change the cache key of a checkout moved elsewhere.
-std::string hashableConfig(const std::string& toml) {
-  std::string out, line;
-  std::istringstream in(toml);
-  while (std::getline(in, line))
-    if (line.rfind("#", 0) != 0) out += line + "\n";
-  return out;
-}
-
 }  // namespace
-
-std::string hashText(const std::string& text) {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  for (unsigned char ch : text) {
-    h ^= ch;
-    h *= 0x100000001b3ULL;
-  }
-  char out[17];
-  std::snprintf(out, sizeof out, "%016llx", static_cast<unsigned long long>(h));
-  return out;
-}
 
 Profile loadProfile(const std::string& figures_dir, const std::string& name) {
   const std::string path = figures_dir + "/profiles/" + name + ".toml";
@@ -182,13 +177,27 @@ Profile loadProfile(const std::string& figures_dir, const std::string& name) {
   Profile p;
   p.name = name;
   p.seeds = seedList(t, "seeds", path);
-  p.onset_seeds = seedList(t, "onset_seeds", path);
+  p.onset_seeds = t.contains("onset_seeds") ? seedList(t, "onset_seeds", path) : p.seeds;
   p.skip_periods =
       static_cast<int>(number<std::int64_t>(t, "window", "skip_periods", 0, 100000, path));
   p.average_periods =
       static_cast<int>(number<std::int64_t>(t, "window", "average_periods", 1, 100000, path));
   p.rise_s = number<double>(t, "rise", "duration_s", 0.1, 1e6, path);
   p.ramp_s = number<double>(t, "ramp", "ramp_s", 0.1, 1e6, path);
+  onlyKeys(t["window"].as_table(), "window", {"skip_periods", "average_periods", "seeds"}, path);
+  onlyKeys(t["rise"].as_table(), "rise", {"duration_s", "seeds"}, path);
+  onlyKeys(t["ramp"].as_table(), "ramp", {"ramp_s", "seeds"}, path);
+  for (const char* length : {"window", "rise", "ramp"})
+    if (const toml::node* seeds = t[length]["seeds"].node())
+      p.length_seeds[length] = seedArray(seeds, std::string(length) + ".seeds", path);
+  if (const toml::table* r = t["recipe_seeds"].as_table())
+    for (const auto& [key, value] : *r) {
+      if (value.is_table())
+        throw ConfigError(path + ": recipe_seeds." + std::string(key.str()) +
+                          " is a table: quote a recipe name with a dot, \"onset_r4.0\" = [...]");
+      p.recipe_seeds[std::string(key.str())] =
+          seedArray(&value, "recipe_seeds." + std::string(key.str()), path);
+    }
   if (const toml::table* o = t["override"].as_table())
     for (const auto& [key, value] : *o)
       p.overrides.push_back(std::string(key.str()) + "=" +
@@ -196,18 +205,18 @@ Profile loadProfile(const std::string& figures_dir, const std::string& name) {
   for (const auto& [key, value] : t) {
     const std::string k(key.str());
     if (k != "seeds" && k != "onset_seeds" && k != "window" && k != "rise" && k != "ramp" &&
-        k != "override")
+        k != "override" && k != "recipe_seeds")
       throw ConfigError(path + ": unknown key '" + k +
-                        "' (allowed: seeds, onset_seeds, [window], [rise], [ramp], [override])");
+                        "' (allowed: seeds, onset_seeds, [window], [rise], [ramp], [override], "
+                        "[recipe_seeds])");
   }
   return p;
 }
 
-std::vector<const Job*> Plan::jobsOf(const std::string& recipe) const {
-  std::vector<const Job*> out;
-  for (const Job& j : jobs)
-    if (j.recipe->name == recipe) out.push_back(&j);
-  return out;
+const std::vector<std::uint64_t>& seedsFor(const Profile& p, const Recipe& r) {
+  if (auto it = p.recipe_seeds.find(r.name); it != p.recipe_seeds.end()) return it->second;
+  if (auto it = p.length_seeds.find(r.length); it != p.length_seeds.end()) return it->second;
+  return r.onset ? p.onset_seeds : p.seeds;
 }
 
 Plan makePlan(const std::string& figures_dir, const std::string& profile_name,
@@ -244,85 +253,60 @@ Plan makePlan(const std::string& figures_dir, const std::string& profile_name,
     }
   for (const auto& name : only)
     if (!plan.recipes.count(name)) throw ConfigError("--only: no recipe named '" + name + "'");
+  for (const auto& [name, seeds] : plan.profile.recipe_seeds)
+    if (!plan.recipes.count(name))
+      throw ConfigError(figures_dir + "/profiles/" + profile_name + ".toml: recipe_seeds names '" +
+                        name + "', which is not a recipe");
 
   const Profile& prof = plan.profile;
-  std::map<std::string, int> index;  // job name -> index
   // A run carries its packing's keys too, so that its config describes the
   // particles it starts from.
   auto resolve = [&](const Recipe& r, std::uint64_t seed, std::vector<std::string> extra) {
-    std::vector<std::string> overrides;
-    if (r.kind == "run") overrides = plan.recipes.at(r.packing).overrides;
+    std::vector<std::string> overrides = plan.recipes.at(r.packing).overrides;
     overrides.insert(overrides.end(), r.overrides.begin(), r.overrides.end());
     overrides.insert(overrides.end(), prof.overrides.begin(), prof.overrides.end());
     overrides.push_back("run.seed=" + std::to_string(seed));
     for (auto& e : extra) overrides.push_back(std::move(e));
     return parseConfig(base_text, base_path, overrides);
   };
-  auto addPacking = [&](const std::string& recipe, std::uint64_t seed) -> int {
-    const std::string name = recipe + "@s" + std::to_string(seed);
-    if (auto it = index.find(name); it != index.end()) return it->second;
-    Job j;
-    j.name = name;
-    j.recipe = &plan.recipes.at(recipe);
-    j.seed = seed;
-    j.config = resolve(*j.recipe, seed, {"run.duration_s=0"});
-    j.config_toml = toToml(j.config);
-    j.hash = hashText(std::to_string(kEngineRevision) + "\n" + hashableConfig(j.config_toml));
-    j.cost_particle_steps = estimateCost(j.config, true, j.config.grains.count + 200);
-    plan.jobs.push_back(std::move(j));
-    return index[name] = static_cast<int>(plan.jobs.size() - 1);
-  };
-  std::vector<std::pair<std::string, std::uint64_t>> runs;
+  std::vector<study::WantedRun> runs;
   for (const auto& name : wanted) {
     const Recipe& r = plan.recipes.at(name);
-    for (std::uint64_t seed : r.onset ? prof.onset_seeds : prof.seeds)
-      runs.emplace_back(name, seed);
-  }
-  // Packings first, in the order the runs need them; then the runs.
-  std::vector<int> packing_of;
-  for (const auto& [name, seed] : runs)
-    packing_of.push_back(addPacking(plan.recipes.at(name).packing, seed));
-  for (std::size_t k = 0; k < runs.size(); ++k) {
-    const auto& [name, seed] = runs[k];
-    const Recipe& r = plan.recipes.at(name);
-    const int packing = packing_of[k];
-    Job j;
-    j.name = name + "@s" + std::to_string(seed);
-    j.recipe = &r;
-    j.seed = seed;
-    j.packing_job = packing;
-    std::vector<std::string> extra;
-    // Lengths come from the profile, so that one recipe serves both.
-    Config probe = resolve(r, seed, {});
-    if (r.length == "window") {
-      const double f = probe.box.frequency_hz;
-      const int periods = prof.skip_periods + prof.average_periods + 1;
-      // A few steps beyond the last strobe frame so that it is written.
-      extra.push_back("run.duration_s=" + std::to_string(periods / f + 0.01));
-    } else if (r.length == "rise") {
-      extra.push_back("run.duration_s=" + std::to_string(prof.rise_s));
-    } else {
-      extra.push_back("box.ramp_s=" + std::to_string(prof.ramp_s));
-      extra.push_back("run.duration_s=" +
-                      std::to_string(prof.ramp_s * (probe.box.ramp_back ? 2.0 : 1.0)));
-    }
-    j.config = resolve(r, seed, extra);
-    j.config_toml = toToml(j.config);
-    j.cost_particle_steps = estimateCost(j.config, false, j.config.grains.count + 200);
-    plan.jobs.push_back(std::move(j));
-    index[plan.jobs.back().name] = static_cast<int>(plan.jobs.size() - 1);
-  }
-  // Hashes chain through the packing: a new packing invalidates its runs.
-  for (Job& j : plan.jobs) {
-    if (j.packing_job >= 0)
-      j.hash = hashText(std::to_string(kEngineRevision) + "\n" + hashableConfig(j.config_toml) +
-                        "\nfrom " + plan.jobs[j.packing_job].hash);
-    j.trajectory = cache_dir + "/" + j.name + "-" + j.hash + ".h5";
-    if (j.recipe->kind == "run" && !j.recipe->pair.empty()) {
-      const std::string pair = j.recipe->pair + "@s" + std::to_string(j.seed);
-      if (auto it = index.find(pair); it != index.end()) j.pair_job = it->second;
+    for (std::uint64_t seed : seedsFor(prof, r)) {
+      study::WantedRun w;
+      w.name = name + "@s" + std::to_string(seed);
+      w.group = name;
+      w.packing_name = r.packing + "@s" + std::to_string(seed);
+      w.packing_group = r.packing;
+      w.description = r.comment;
+      // Lengths come from the profile, so that one recipe serves both.
+      const Config probe = resolve(r, seed, {});
+      std::vector<std::string> extra;
+      if (r.length == "window") {
+        const double f = probe.box.frequency_hz;
+        const int periods = prof.skip_periods + prof.average_periods + 1;
+        // A few steps beyond the last strobe frame so that it is written.
+        extra.push_back("run.duration_s=" + std::to_string(periods / f + 0.01));
+      } else if (r.length == "rise") {
+        extra.push_back("run.duration_s=" + std::to_string(prof.rise_s));
+      } else {
+        extra.push_back("box.ramp_s=" + std::to_string(prof.ramp_s));
+        extra.push_back("run.duration_s=" +
+                        std::to_string(prof.ramp_s * (probe.box.ramp_back ? 2.0 : 1.0)));
+      }
+      w.config = resolve(r, seed, extra);
+      if (!r.pair.empty()) {
+        const auto& pair_seeds = seedsFor(prof, plan.recipes.at(r.pair));
+        if (std::count(pair_seeds.begin(), pair_seeds.end(), seed))
+          w.pair = r.pair + "@s" + std::to_string(seed);
+      }
+      runs.push_back(std::move(w));
     }
   }
+  // The packing recipes' descriptions, for the progress lines.
+  static_cast<study::Plan&>(plan) = study::planRuns(runs, cache_dir);
+  for (Job& j : plan.jobs)
+    if (j.kind == Job::Kind::Packing) j.description = plan.recipes.at(j.group).comment;
   return plan;
 }
 

@@ -2,24 +2,31 @@
 // The figures pipeline's plan: recipes (figures/recipes/*.toml, one per
 // scenario, each a set of config overrides on recipes/base.toml) and a profile
 // (figures/profiles/<name>.toml: window lengths, rise and ramp durations,
-// seeds) become a list of jobs, each with its fully resolved engine config.
+// seeds) become the wanted runs of the shared planner (study/plan.h), each
+// with its fully resolved engine config.
 #include <cstdint>
 #include <map>
 #include <string>
 #include <vector>
 
 #include "core/config.h"
+#include "study/plan.h"
 
 namespace shakebox::figures {
 
 struct Profile {
   std::string name;
-  std::vector<std::uint64_t> seeds;        // every case
+  std::vector<std::uint64_t> seeds;        // every case, unless a rule below gives others
   std::vector<std::uint64_t> onset_seeds;  // cases near the onset (recipe onset = true)
-  int skip_periods = 20;                   // window runs: transient skipped
-  int average_periods = 50;                // window runs: periods averaged
-  double rise_s = 90.0;                    // rise runs
-  double ramp_s = 120.0;                   // each branch of the ramp
+  // Seeds by the run's length ([window], [rise], [ramp] seeds = [...]) and
+  // by recipe ([recipe_seeds] name = [...]); the most specific rule wins:
+  // recipe, then length, then onset, then `seeds`.
+  std::map<std::string, std::vector<std::uint64_t>> length_seeds;
+  std::map<std::string, std::vector<std::uint64_t>> recipe_seeds;
+  int skip_periods = 20;     // window runs: transient skipped
+  int average_periods = 50;  // window runs: periods averaged
+  double rise_s = 90.0;      // rise runs
+  double ramp_s = 120.0;     // each branch of the ramp
   // [override] "section.key" = value: applied to every recipe after its own
   // keys (the CI fixture profile shrinks the box this way).
   std::vector<std::string> overrides;
@@ -37,26 +44,17 @@ struct Recipe {
   std::vector<std::string> overrides;  // section.key=value, in file order
 };
 
-struct Job {
-  std::string name;  // recipe@s<seed>
-  const Recipe* recipe = nullptr;
-  std::uint64_t seed = 0;
-  Config config;
-  std::string config_toml;           // toToml(config)
-  int packing_job = -1;              // run: index of the job whose last frame it starts from
-  int pair_job = -1;                 // run: the paired run (force ring)
-  std::string hash;                  // 16 hex digits: engine revision, config, packing's hash
-  std::string trajectory;            // cache file of the finished job
-  double cost_particle_steps = 0.0;  // estimate, for the ETA
-};
+// The seeds `profile` gives the runs of `recipe`.
+const std::vector<std::uint64_t>& seedsFor(const Profile& profile, const Recipe& recipe);
 
-struct Plan {
+// The paper's recipes as a study: every run of every recipe and seed,
+// planned by the shared planner (study/plan.h). A job's group is its
+// recipe's name; packing jobs are named after their packing recipe.
+struct Plan : study::Plan {
   Profile profile;
   std::map<std::string, Recipe> recipes;
-  std::vector<Job> jobs;  // packings before the runs that use them
   std::string figures_dir;
-  // Jobs of a recipe, one per seed, by name.
-  std::vector<const Job*> jobsOf(const std::string& recipe) const;
+  const Recipe& recipeOf(const study::Job& job) const { return recipes.at(job.group); }
 };
 
 // Throws ConfigError naming the file, key and value on any bad recipe or
@@ -66,7 +64,7 @@ Profile loadProfile(const std::string& figures_dir, const std::string& name);
 Plan makePlan(const std::string& figures_dir, const std::string& profile,
               const std::string& cache_dir, const std::vector<std::string>& only_recipes = {});
 
-// FNV-1a, 64 bits, as 16 hex digits.
-std::string hashText(const std::string& text);
+using study::hashText;
+using study::Job;
 
 }  // namespace shakebox::figures

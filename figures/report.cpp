@@ -8,6 +8,7 @@
 #include <sstream>
 #include <thread>
 
+#include "figures/ensemble.h"
 #include "shakebox/version.h"
 
 namespace shakebox::figures {
@@ -19,12 +20,6 @@ std::string cpuModel() {
   for (std::string line; std::getline(in, line);)
     if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
   return "unknown CPU";
-}
-
-std::string num(double v, int digits = 3) {
-  char text[64];
-  std::snprintf(text, sizeof text, "%.*g", digits, v);
-  return text;
 }
 
 // Table cells: pipes escaped, one line.
@@ -39,6 +34,22 @@ std::string cell(const std::string& text) {
   return out;
 }
 
+// "window runs 5 seeds, rise runs 8, ramp runs 3; scan_w40 3 ...": the
+// profile's seed rules as they apply.
+std::string seedsText(const Profile& p) {
+  std::string t;
+  const bool uniform = p.length_seeds.empty() && p.recipe_seeds.empty() && p.onset_seeds == p.seeds;
+  if (uniform) return std::to_string(p.seeds.size()) + " seed(s) per case";
+  t = std::to_string(p.seeds.size()) + " seed(s) per case";
+  if (p.onset_seeds != p.seeds)
+    t += ", " + std::to_string(p.onset_seeds.size()) + " near the onset";
+  for (const auto& [length, seeds] : p.length_seeds)
+    t += ", " + length + " runs " + std::to_string(seeds.size());
+  for (const auto& [recipe, seeds] : p.recipe_seeds)
+    t += ", " + recipe + " " + std::to_string(seeds.size());
+  return t;
+}
+
 }  // namespace
 
 void writeReport(const std::string& path, const Study& study,
@@ -50,9 +61,8 @@ void writeReport(const std::string& path, const Study& study,
   md << "# shakebox: Pöschel & Herrmann (1995) recomputed\n\n"
      << "Profile **" << study.profile.name << "** (window: skip " << study.profile.skip_periods
      << " periods, average " << study.profile.average_periods << "; rise runs "
-     << num(study.profile.rise_s) << " s; ramp branches " << num(study.profile.ramp_s)
-     << " s; seeds " << study.profile.seeds.size() << ", near the onset "
-     << study.profile.onset_seeds.size() << "), made " << date << ".\n\n";
+     << num(study.profile.rise_s) << " s; ramp branches " << num(study.profile.ramp_s) << " s; "
+     << seedsText(study.profile) << "), made " << date << ".\n\n";
   if (study.profile.name == "quick")
     md << "The quick profile runs every case briefly and with one packing seed: its numbers show "
           "that the pipeline works and where the physics is heading, not the paper's statistics. "
@@ -63,8 +73,15 @@ void writeReport(const std::string& path, const Study& study,
   for (const Claim& c : evaluateClaims(study))
     md << "| " << c.number << " | " << cell(c.paper) << " | " << cell(c.ours) << " | **"
        << verdictName(c.verdict) << "** | " << cell(c.why) << " |\n";
-  md << "\nUncertainties are standard errors over blocks of periods within a run (± after the "
-        "value); with several seeds, the spread between realisations is given beside them.\n\n";
+  md << "\nClaims are judged on ensembles (SPEC §6): with several packing seeds a value is the "
+        "mean over them ± its standard error between realisations (sd/√n), with n, the standard "
+        "deviation between realisations and the 95 % bootstrap interval of the mean; waiting "
+        "times are Kaplan–Meier medians over the seeds, a run in which the intruder did not rise "
+        "being censored at its length. One run's ± is its error within the run (over blocks of "
+        "periods). A claim with fewer than "
+     << kMinRealisations
+     << " realisations per case is not decided: its verdict is inconclusive, and its why says "
+        "what the runs alone point to.\n\n";
 
   const WidthScan scan = evaluateWidthScan(study);
   md << "## Box width (SPEC §4)\n\nR₁ = 4 cm at f = 3.2 Hz, 950 grains:\n\n"
@@ -72,13 +89,11 @@ void writeReport(const std::string& path, const Study& study,
         "|\n|---|---|---|---|\n";
   for (const auto& row : scan.rows) {
     md << "| " << num(row.width_cm) << " | ";
-    if (!row.measured) {
+    if (row.runs == 0) {
       md << "not measured | | |\n";
       continue;
     }
-    md << (row.rose ? "rose after " + num(row.waiting_s) + " s"
-                    : "did not rise in " + num(row.waiting_s) + " s")
-       << " | " << num(row.peak_phi) << " | " << num(row.surface_cm) << " |\n";
+    md << cell(row.text) << " | " << num(row.peak_phi) << " | " << num(row.surface_cm) << " |\n";
   }
   if (scan.best_width_cm > 0) {
     md << "\nBest match to the paper: **W = " << num(scan.best_width_cm) << " cm** (" << scan.why
@@ -93,9 +108,13 @@ void writeReport(const std::string& path, const Study& study,
   const MassRuleComparison mass = compareMassRules(study);
   md << "## Mass rule (SPEC §1)\n\nOnset = rising transition of the frequency ramp: printed rule "
         "m = 2πR²ρ "
-     << (mass.paper_found ? num(mass.paper_onset_hz) + " Hz" : std::string("not found"))
+     << (mass.paper_found ? num(mass.paper_onset_hz) + " Hz (mean of " +
+                                std::to_string(mass.paper_runs) + " run(s))"
+                          : std::string("not found"))
      << ", disk rule m = πR²ρ "
-     << (mass.disk_found ? num(mass.disk_onset_hz) + " Hz" : std::string("not found"))
+     << (mass.disk_found ? num(mass.disk_onset_hz) + " Hz (mean of " +
+                               std::to_string(mass.disk_runs) + " run(s))"
+                         : std::string("not found"))
      << "; the paper's onset lies between 2.6 and 2.8 Hz. Verdict: " << mass.verdict << ".\n\n";
 
   md << "## Figures\n\n";
@@ -123,9 +142,12 @@ void writeReport(const std::string& path, const Study& study,
       md << "- " << r.recipe << "@s" << r.seed << ": " << w << "\n";
     }
 
-  md << "\n## Not measured yet\n\n"
-     << "- Run-to-run spread of the onset from several ramp runs (one seed per profile so "
-        "far).\n\n";
+  if (study.all("ramp_none").size() < kMinRealisations)
+    md << "\n## Not measured yet\n\n"
+       << "- Run-to-run spread of the onset: " << study.all("ramp_none").size()
+       << " ramp run(s) in this profile, " << kMinRealisations
+       << " needed (`--profile paper` runs them).\n";
+  md << "\n";
 
   {
     std::ifstream decisions(ctx.figures_dir + "/decisions.md");

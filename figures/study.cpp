@@ -40,18 +40,22 @@ void describeRun(RunResult& r, const Config& c) {
 
 }  // namespace
 
-Study analysePlan(const Plan& plan, const std::vector<JobOutcome>& outcomes,
+Study analysePlan(const Plan& plan, const std::vector<study::JobOutcome>& outcomes,
                   const std::string& analysis_dir,
                   const std::function<void(const std::string&)>& log) {
   Study study;
   study.profile = plan.profile;
   fs::create_directories(analysis_dir);
-  for (std::size_t k = 0; k < plan.jobs.size(); ++k) {
+  // Per wanted run, not per job: two recipes that come out the same (the
+  // width scan in a profile that fixes the width) share one simulation.
+  for (std::size_t w = 0; w < plan.wanted.size(); ++w) {
+    const study::WantedRun& wanted = plan.wanted[w];
+    const std::size_t k = static_cast<std::size_t>(plan.job_of_wanted[w]);
     const Job& job = plan.jobs[k];
-    if (job.recipe->kind != "run") continue;
+    const Recipe& recipe = plan.recipes.at(wanted.group);
     RunResult r;
-    r.recipe = job.recipe->name;
-    r.comment = job.recipe->comment;
+    r.recipe = recipe.name;
+    r.comment = recipe.comment;
     r.seed = job.seed;
     r.trajectory = job.trajectory;
     r.packing = plan.jobs[job.packing_job].trajectory;
@@ -66,7 +70,7 @@ Study analysePlan(const Plan& plan, const std::vector<JobOutcome>& outcomes,
     }
     analysis::AnalysisOptions options;
     const double periods_in_run = job.config.run.duration_s * job.config.box.frequency_hz;
-    if (job.recipe->length == "window") {
+    if (recipe.length == "window") {
       options.first_period = static_cast<std::size_t>(plan.profile.skip_periods);
       options.periods = static_cast<std::size_t>(plan.profile.average_periods);
     } else {
@@ -74,15 +78,17 @@ Study analysePlan(const Plan& plan, const std::vector<JobOutcome>& outcomes,
       options.first_period = 0;
       options.periods = static_cast<std::size_t>(std::floor(periods_in_run));
     }
-    if (job.pair_job >= 0 && outcomes[job.pair_job].ok)
-      options.pair_path = plan.jobs[job.pair_job].trajectory;
+    if (const int pair = plan.findWanted(wanted.pair); pair >= 0) {
+      const std::size_t pj = static_cast<std::size_t>(plan.job_of_wanted[pair]);
+      if (outcomes[pj].ok) options.pair_path = plan.jobs[pj].trajectory;
+    }
     try {
       r.results = analysis::analyzeTrajectory(job.trajectory, options);
-      analysis::writeAnalysis(analysis_dir + "/" + job.name + ".h5", r.results);
+      analysis::writeAnalysis(analysis_dir + "/" + wanted.name + ".h5", r.results);
       r.ok = true;
     } catch (const std::exception& e) {
       r.failure = std::string("analysis failed: ") + e.what();
-      if (log) log("analysis of " + job.name + " failed: " + e.what());
+      if (log) log("analysis of " + wanted.name + " failed: " + e.what());
     }
     study.runs.push_back(std::move(r));
   }

@@ -1,12 +1,13 @@
 #pragma once
 // What the figures are drawn from: every run of the plan with its analysis.
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
 #include "analysis/results.h"
-#include "figures/pipeline.h"
 #include "figures/plan.h"
+#include "study/pool.h"
 
 namespace shakebox::figures {
 
@@ -41,7 +42,7 @@ struct Study {
 // Analyses every finished run of the plan (writing <analysis_dir>/<job>.h5),
 // with the window the profile sets for its length, and the force ring paired
 // with the run the recipe names.
-Study analysePlan(const Plan& plan, const std::vector<JobOutcome>& outcomes,
+Study analysePlan(const Plan& plan, const std::vector<study::JobOutcome>& outcomes,
                   const std::string& analysis_dir,
                   const std::function<void(const std::string&)>& log);
 

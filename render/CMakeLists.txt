@@ -8,6 +8,7 @@ add_library(shakebox_render
   field.cpp
   scalar_field.cpp
   force_network.cpp
+  heatmap.cpp
   figure.cpp
   geometry.cpp
   gl_api.cpp

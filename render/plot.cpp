@@ -59,6 +59,11 @@ void checkAxis(const Axis& a, const char* name) {
   if (a.max_ticks < 2) {
     throw std::invalid_argument(std::string(name) + " axis max_ticks must be at least 2");
   }
+  if (!a.tick_texts.empty() && a.tick_texts.size() != a.ticks.size()) {
+    throw std::invalid_argument(std::string(name) + " axis has " +
+                                std::to_string(a.tick_texts.size()) + " tick labels for " +
+                                std::to_string(a.ticks.size()) + " explicit ticks");
+  }
   for (const double t : a.ticks) {
     if (!std::isfinite(t))
       throw std::invalid_argument(std::string(name) + " axis has a tick that is not finite");
@@ -83,10 +88,19 @@ Dash dashOf(const Series& s, std::size_t index) {
   }
 }
 
-// Decimals that explicit ticks need, as a TickSet for formatTick.
-TickSet explicitTicks(std::vector<double> values) {
-  std::sort(values.begin(), values.end());
+// Decimals that explicit ticks need, as a TickSet for formatTick; `labels`
+// (empty, or one per value) follow their values into ascending order.
+TickSet explicitTicks(const Axis& axis) {
+  std::vector<std::size_t> order(axis.ticks.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return axis.ticks[a] < axis.ticks[b]; });
+  std::vector<double> values;
   TickSet t;
+  for (std::size_t i : order) {
+    values.push_back(axis.ticks[i]);
+    if (i < axis.tick_texts.size()) t.labels.push_back(axis.tick_texts[i]);
+  }
   t.values = values;
   for (int d = 0; d <= 6; ++d) {
     bool exact = true;
@@ -136,10 +150,12 @@ Limits computeLimits(const Axes& axes) {
   for (const Series& s : axes.series) {
     for (std::size_t i = 0; i < s.x.size(); ++i) {
       const double e = s.y_err.empty() || std::isnan(s.y_err[i]) ? 0.0 : s.y_err[i];
+      const double e_low =
+          s.y_err_low.empty() ? e : (std::isnan(s.y_err_low[i]) ? 0.0 : s.y_err_low[i]);
       if (std::isnan(s.y[i])) continue;
       x0 = std::min(x0, s.x[i]);
       x1 = std::max(x1, s.x[i]);
-      y0 = std::min(y0, s.y[i] - e);
+      y0 = std::min(y0, s.y[i] - e_low);
       y1 = std::max(y1, s.y[i] + e);
     }
   }
@@ -160,9 +176,9 @@ Limits computeLimits(const Axes& axes) {
   resolve(axes.x, have_x ? x0 : 0.0, have_x ? x1 : 0.0, l.world.x0, l.world.x1);
   resolve(axes.y, have_y ? y0 : 0.0, have_y ? y1 : 0.0, l.world.y0, l.world.y1);
   l.x_ticks = axes.x.ticks.empty() ? niceTicks(l.world.x0, l.world.x1, axes.x.max_ticks)
-                                   : explicitTicks(axes.x.ticks);
+                                   : explicitTicks(axes.x);
   l.y_ticks = axes.y.ticks.empty() ? niceTicks(l.world.y0, l.world.y1, axes.y.max_ticks)
-                                   : explicitTicks(axes.y.ticks);
+                                   : explicitTicks(axes.y);
   return l;
 }
 
@@ -179,7 +195,7 @@ struct TickLabelSize {
 TickLabelSize tickLabelSize(const Canvas& canvas, const TickSet& ticks, double size_px) {
   TickLabelSize out;
   for (std::size_t i = 0; i < ticks.values.size(); ++i) {
-    const double w = canvas.measureText(formatTick(ticks.values[i], ticks), size_px).width_px;
+    const double w = canvas.measureText(tickLabel(ticks, i), size_px).width_px;
     out.width = std::max(out.width, w);
     if (i == 0) out.first = w;
     out.last = w;
@@ -265,7 +281,13 @@ void drawMarker(Canvas& c, Marker marker, Point p, double size, const Color& col
 }
 
 bool valid(const Series& s, std::size_t i) {
-  return std::isfinite(s.y[i]) && (s.y_err.empty() || std::isfinite(s.y_err[i]));
+  return std::isfinite(s.y[i]) && (s.y_err.empty() || std::isfinite(s.y_err[i])) &&
+         (s.y_err_low.empty() || std::isfinite(s.y_err_low[i]));
+}
+
+// The error below point i.
+double errLow(const Series& s, std::size_t i) {
+  return s.y_err_low.empty() ? s.y_err[i] : s.y_err_low[i];
 }
 
 void drawSeries(Canvas& c, const WorldToPixel& map, const Series& s, std::size_t index) {
@@ -276,7 +298,7 @@ void drawSeries(Canvas& c, const WorldToPixel& map, const Series& s, std::size_t
     for (std::size_t i = 0; i + 1 < n; ++i) {
       if (!valid(s, i) || !valid(s, i + 1)) continue;
       const std::array<Point, 4> q{
-          map({s.x[i], s.y[i] - s.y_err[i]}), map({s.x[i + 1], s.y[i + 1] - s.y_err[i + 1]}),
+          map({s.x[i], s.y[i] - errLow(s, i)}), map({s.x[i + 1], s.y[i + 1] - errLow(s, i + 1)}),
           map({s.x[i + 1], s.y[i + 1] + s.y_err[i + 1]}), map({s.x[i], s.y[i] + s.y_err[i]})};
       c.fillConvex(q, band);
     }
@@ -285,7 +307,8 @@ void drawSeries(Canvas& c, const WorldToPixel& map, const Series& s, std::size_t
     const Stroke bar{color, std::max(1.0, 0.7 * s.line_width_px), Dash::none(), LineCap::Butt};
     for (std::size_t i = 0; i < n; ++i) {
       if (!valid(s, i)) continue;
-      const Point lo = map({s.x[i], s.y[i] - s.y_err[i]}), hi = map({s.x[i], s.y[i] + s.y_err[i]});
+      const Point lo = map({s.x[i], s.y[i] - errLow(s, i)}),
+                  hi = map({s.x[i], s.y[i] + s.y_err[i]});
       c.line(lo, hi, bar);
       const double cap = 0.5 * std::max(4.0, s.marker_size_px);
       c.line({lo.x - cap, lo.y}, {lo.x + cap, lo.y}, bar);
@@ -423,12 +446,13 @@ void drawFrameAndTicks(Canvas& c, const Axes& axes, const WorldToPixel& map, con
                {colors::kBlack, st.frame_px, Dash::none(), LineCap::Butt});
   const double tl = st.tick_length_px;
   double x_labels_bottom = d.bottom() + tl + st.pad_px;
-  for (const double v : l.x_ticks.values) {
+  for (std::size_t i = 0; i < l.x_ticks.values.size(); ++i) {
+    const double v = l.x_ticks.values[i];
     if (!inRange(v, l.world.x0, l.world.x1)) continue;
     const double x = snap(map.px(v), d.x, d.right());
     c.line({x, d.bottom()}, {x, d.bottom() + tl}, line);
     if (axes.x.tick_labels) {
-      const Rect t = c.text({x, d.bottom() + tl + st.pad_px}, formatTick(v, l.x_ticks),
+      const Rect t = c.text({x, d.bottom() + tl + st.pad_px}, tickLabel(l.x_ticks, i),
                             {st.tick_px, colors::kBlack, HAlign::Center, VAlign::Top});
       x_labels_bottom = std::max(x_labels_bottom, t.bottom());
     }
@@ -437,12 +461,13 @@ void drawFrameAndTicks(Canvas& c, const Axes& axes, const WorldToPixel& map, con
   x_labels_bottom = std::max(x_labels_bottom, d.bottom() + tl + st.pad_px + 1.3 * cap);
   double y_labels_left = d.x - tl - st.pad_px;
   const double y_label_w = tickLabelSize(c, l.y_ticks, st.tick_px).width;
-  for (const double v : l.y_ticks.values) {
+  for (std::size_t i = 0; i < l.y_ticks.values.size(); ++i) {
+    const double v = l.y_ticks.values[i];
     if (!inRange(v, l.world.y0, l.world.y1)) continue;
     const double y = snap(map.py(v), d.y, d.bottom());
     c.line({d.x - tl, y}, {d.x, y}, line);
     if (axes.y.tick_labels) {
-      c.text({d.x - tl - st.pad_px, y}, formatTick(v, l.y_ticks),
+      c.text({d.x - tl - st.pad_px, y}, tickLabel(l.y_ticks, i),
              {st.tick_px, colors::kBlack, HAlign::Right, VAlign::Middle});
     }
   }
@@ -506,19 +531,28 @@ void Axes::validate() const {
                   "y_err has " + std::to_string(s.y_err.size()) + " values but y has " +
                       std::to_string(s.y.size()));
     }
+    if (!s.y_err_low.empty() && (s.y_err.empty() || s.y_err_low.size() != s.y.size())) {
+      seriesError(s, k,
+                  "y_err_low has " + std::to_string(s.y_err_low.size()) + " values, y has " +
+                      std::to_string(s.y.size()) + " and y_err " + std::to_string(s.y_err.size()) +
+                      ": give y_err_low with y_err, one each");
+    }
     if (!(s.line_width_px >= 0.0) || !(s.marker_size_px >= 0.0)) {
       seriesError(s, k, "line width and marker size must be >= 0");
     }
     checkValues(s, k, s.x, "x", false);
     checkValues(s, k, s.y, "y", s.gaps_at_nan);
     checkValues(s, k, s.y_err, "y_err", s.gaps_at_nan);
-    for (std::size_t i = 0; i < s.y_err.size(); ++i) {
-      if (s.y_err[i] < 0.0) {
-        std::ostringstream msg;
-        msg << "y_err[" << i << "] is " << s.y_err[i] << "; errors must be >= 0";
-        seriesError(s, k, msg.str());
+    checkValues(s, k, s.y_err_low, "y_err_low", s.gaps_at_nan);
+    for (const auto* errors : {&s.y_err, &s.y_err_low})
+      for (std::size_t i = 0; i < errors->size(); ++i) {
+        if ((*errors)[i] < 0.0) {
+          std::ostringstream msg;
+          msg << (errors == &s.y_err ? "y_err[" : "y_err_low[") << i << "] is " << (*errors)[i]
+              << "; errors must be >= 0";
+          seriesError(s, k, msg.str());
+        }
       }
-    }
   }
   if (colorbar && !(colorbar->scale.hi > colorbar->scale.lo)) {
     std::ostringstream msg;

@@ -23,6 +23,9 @@ struct Series {
   std::vector<double> x;
   std::vector<double> y;
   std::vector<double> y_err;  // empty, or one symmetric error (>= 0) per point
+  // Empty, or the error below each point (>= 0), y_err then being the error
+  // above: an asymmetric interval such as a bootstrap's.
+  std::vector<double> y_err_low;
   ErrorStyle error_style = ErrorStyle::Band;
   std::optional<Color> color;  // default: seriesColor(index of the series)
   std::optional<Dash> dash;    // default by index: solid, dashed, dotted, dash-dot
@@ -40,6 +43,9 @@ struct Axis {
   std::optional<double> max;
   bool nice_limits = true;    // autoscaled limits widen to the nearest ticks
   std::vector<double> ticks;  // explicit ticks; otherwise niceTicks
+  // With explicit ticks: one text per tick shown instead of its number (a
+  // categorical axis: the values of a study's axis at 0, 1, 2, ...).
+  std::vector<std::string> tick_texts;
   int max_ticks = 7;
   bool tick_labels = true;
 };

@@ -101,6 +101,10 @@ std::pair<double, double> niceRange(double lo, double hi, int max_ticks) {
   return {decimal(first * s.mantissa, s.exponent), decimal(last * s.mantissa, s.exponent)};
 }
 
+std::string tickLabel(const TickSet& ticks, std::size_t i) {
+  return i < ticks.labels.size() ? ticks.labels[i] : formatTick(ticks.values[i], ticks);
+}
+
 std::string formatTick(double value, const TickSet& ticks) {
   const int shown_exponent = ticks.exponent - ticks.scale_exponent;
   const int decimals = shown_exponent < 0 ? -shown_exponent : 0;

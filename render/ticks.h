@@ -13,6 +13,9 @@ struct TickSet {
   // Labels show value / 10^scale_exponent; non-zero for very large or very
   // small numbers, the axis then says "×10^n".
   int scale_exponent = 0;
+  // Texts shown instead of the numbers, one per value (explicit ticks of a
+  // categorical axis); empty: formatTick.
+  std::vector<std::string> labels;
   double step() const;
 };
 
@@ -27,6 +30,9 @@ std::pair<double, double> niceRange(double lo, double hi, int max_ticks = 7);
 
 // Fixed decimals from the step (0.05 → two), a true minus sign (U+2212), no "−0".
 std::string formatTick(double value, const TickSet& ticks);
+
+// The label of tick i: labels[i] when given, else formatTick.
+std::string tickLabel(const TickSet& ticks, std::size_t i);
 
 // The largest 1-2-5 number not above `value` (> 0), e.g. 0.37 → 0.2, 7 → 5.
 double niceFloor(double value);

@@ -359,6 +359,17 @@ TEST(BadInputCatalogue, MissingInputFilesAreNamed) {
         "compare /nonexistent/t.h5 /nonexistent/t.h5 -o " + dir() + "/never_diff"}) {
     expectRefused(shakebox(args), {"/nonexistent/t.h5"}, args);
   }
+  expectRefused(shakebox("study /nonexistent/s.toml -o " + dir() + "/never_study"),
+                {"/nonexistent/s.toml"}, "missing study file");
+  expectRefused(shakebox("study " + dir() + " -o " + dir() + "/never_study"), {dir(), "directory"},
+                "study file is a directory");
+  const std::string study =
+      writeFile("catalogue_study.toml",
+                "seeds = 1\nmeasure = [\"surface_cm\"]\n[window]\nskip_periods = 0\n"
+                "[base]\n\"initial.csv\" = \"/nonexistent/p.csv\"\n");
+  expectRefused(shakebox("study " + study + " -o " + dir() + "/never_study"),
+                {"/nonexistent/p.csv"}, "study naming a missing csv");
+  EXPECT_FALSE(std::filesystem::exists(dir() + "/never_study"));
 }
 
 // A small trajectory and its analysis file, made once.
@@ -403,6 +414,13 @@ TEST(BadInputCatalogue, UnwritableOutputsAreNamed) {
   expectRefused(shakebox("analyze " + made().trajectory + " -o " + dir() + "/csv_ok.h5 -q --csv " +
                          plain_file + "/csv"),
                 {plain_file}, "analyze --csv under a file");
+  const std::string study =
+      writeFile("catalogue_unwritable_study.toml",
+                "seeds = 1\nmeasure = [\"surface_cm\"]\n[window]\nskip_periods = 0\n[base]\n"
+                "\"grains.count\" = 3\n\"box.width_cm\" = 10.0\n\"run.settle_s\" = 0.0\n"
+                "\"run.duration_s\" = 0.5\n");
+  for (const std::string& o : {plain_file + "/out", std::string("/proc/shakebox_out"), plain_file})
+    expectRefused(shakebox("study " + study + " -o " + o), {o}, "study -o " + o);
 }
 
 // HDF5 files of other programs.
@@ -471,6 +489,8 @@ TEST(BadInputCatalogue, FilesOfAnotherProgramAreRefusedByEverySubcommand) {
     expectRefused(
         shakebox("compare " + made().analysis + " " + f.path + " -o " + dir() + "/never_diff"),
         {f.path}, "compare with " + f.path);
+    expectRefused(shakebox("study " + f.path + " -o " + dir() + "/never_study"), {f.path},
+                  "study " + f.path);
   }
   // Each of shakebox's own files where the other kind belongs.
   expectRefused(shakebox("run " + config + " -o " + dir() + "/never.h5" + kTinyRun + " --from " +

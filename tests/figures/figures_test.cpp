@@ -16,6 +16,7 @@
 
 #include "../common/command.h"
 #include "analysis/results_io.h"
+#include "core/run.h"
 #include "figures/claims.h"
 #include "figures/draw.h"
 #include "figures/plan.h"
@@ -143,16 +144,53 @@ TEST(FiguresPlan, CacheKeysFollowConfigAndPacking) {
   EXPECT_NE(qa->hash, pb->hash);
   // A packing is the same under both profiles (no length applies to it).
   EXPECT_EQ(a.jobsOf("packing_r4.0").front()->hash, b.jobsOf("packing_r4.0").front()->hash);
-  // Paper: three seeds near the onset, one elsewhere.
-  EXPECT_EQ(b.jobsOf("window_f2.8_r4.0").size(), 3u);
-  EXPECT_EQ(b.jobsOf("rise_r2.0").size(), 1u);
+  // Paper, on ensembles: five seeds per window case, eight per rise radius,
+  // three ramp runs; fewer where the profile cuts.
+  EXPECT_EQ(b.jobsOf("window_f2.6_none").size(), 5u);
+  EXPECT_EQ(b.jobsOf("window_f2.8_r4.0").size(), 5u);
+  EXPECT_EQ(b.jobsOf("rise_r2.0").size(), 8u);
+  EXPECT_EQ(b.jobsOf("ramp_none").size(), 3u);
+  EXPECT_EQ(b.jobsOf("scan_w40").size(), 3u);
+  EXPECT_EQ(a.jobsOf("rise_r2.0").size(), 1u);
   // Every run starts from a packing of its own seed, listed before it.
   for (std::size_t k = 0; k < b.jobs.size(); ++k) {
     const Job& j = b.jobs[k];
-    if (j.recipe->kind != "run") continue;
+    if (j.kind != Job::Kind::Run) continue;
     ASSERT_GE(j.packing_job, 0);
     EXPECT_LT(static_cast<std::size_t>(j.packing_job), k);
     EXPECT_EQ(b.jobs[j.packing_job].seed, j.seed);
+  }
+}
+
+// The shared planner derives a run's packing from the run's config (every
+// key that acts after settling at its default). For the paper's recipes that
+// must be exactly the packing recipe's own config, so that the cache keys
+// are the ones the figures pipeline always had: a run recipe may not change
+// a key that acts before settling.
+TEST(FiguresPlan, DerivedPackingsAreThePackingRecipes) {
+  for (const char* profile : {"quick", "paper", "fixture"}) {
+    const Plan plan = makePlan(kFigures, profile, "/tmp/cache");
+    const std::string base = kFigures + "/recipes/base.toml";
+    for (const Job& j : plan.jobs) {
+      if (j.kind != Job::Kind::Packing) continue;
+      const Recipe& r = plan.recipes.at(j.group);
+      std::vector<std::string> overrides = r.overrides;
+      overrides.insert(overrides.end(), plan.profile.overrides.begin(),
+                       plan.profile.overrides.end());
+      overrides.push_back("run.seed=" + std::to_string(j.seed));
+      overrides.push_back("run.duration_s=0");
+      const Config explicit_packing = loadConfig(base, overrides);
+      EXPECT_EQ(hashText(std::to_string(kEngineRevision) + "\n" +
+                         [&] {
+                           std::string out, line;
+                           std::istringstream in(toToml(explicit_packing));
+                           while (std::getline(in, line))
+                             if (line.rfind("#", 0) != 0) out += line + "\n";
+                           return out;
+                         }()),
+                j.hash)
+          << profile << " " << j.name;
+    }
   }
 }
 

@@ -1,0 +1,55 @@
+#pragma once
+// A study's cases (every combination of its axes' values) and runs (every
+// case with every seed, and the paired runs without the intruder that the
+// force ring needs), resolved and checked, and planned by the shared
+// planner (study/plan.h).
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "study/plan.h"
+#include "study/spec.h"
+
+namespace shakebox::study {
+
+struct Case {
+  std::string name;                     // "frequency_hz=2.6,width_cm=40"; "base" without axes
+  std::vector<std::size_t> value;       // index into each axis's values
+  std::vector<ConfigSetting> settings;  // the axes' settings of this case
+};
+
+// One wanted run of the study, in plan.wanted's order.
+struct StudyRun {
+  std::size_t case_index = 0;
+  std::uint64_t seed = 0;
+  bool pair = false;  // the run without the intruder, for ring_excess
+  int pair_run = -1;  // the run's pair among the study's runs
+};
+
+struct StudyPlan {
+  StudySpec spec;
+  std::vector<Case> cases;
+  std::vector<StudyRun> runs;  // runs[k] is plan.wanted[k]
+  Plan plan;
+  std::string out_dir;
+  // The runs of one case (not the pairs), by seed order.
+  std::vector<std::size_t> runsOf(std::size_t case_index) const;
+  // "box.frequency_hz=2.6 box.width_cm=40": the case's differences from the base.
+  std::string differences(std::size_t case_index) const;
+};
+
+// Every combination of the axes, the first axis varying slowest.
+std::vector<Case> makeCases(const StudySpec& spec);
+
+// Resolves every case's config for every seed (each checked by
+// core/config), checks that each run can give each measurement, and plans
+// the jobs with their cache in out_dir/cache. Throws ConfigError naming the
+// file, line, key and value.
+StudyPlan makeStudyPlan(const StudySpec& spec, const std::string& out_dir);
+
+// The bytes the jobs not cached yet will write, and a ConfigError when the
+// disk holding out_dir has less free space.
+double bytesToWrite(const Plan& plan);
+void checkDiskSpace(const Plan& plan, const std::string& out_dir);
+
+}  // namespace shakebox::study

@@ -1,0 +1,53 @@
+#pragma once
+// The study file (docs/studies.md): a base configuration, a grid of axes
+// (every combination of their values is a case), the packing seeds of every
+// case, and the measurements each run gets. Every config key is checked by
+// the run config's own machinery (core/config.h), named with the study
+// file's line.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/config.h"
+#include "study/measure.h"
+
+namespace shakebox::study {
+
+struct AxisValue {
+  std::string toml;   // the value as TOML text, e.g. 2.6, "disk", true
+  std::string label;  // as it appears in names and tables: 2.6, disk, true
+  bool numeric = false;
+  double number = 0.0;  // when numeric
+  std::string where;    // "study.toml:12"
+};
+
+struct Axis {
+  std::string key;  // "box.frequency_hz"
+  std::vector<AxisValue> values;
+  std::string where;
+  bool numeric() const;  // every value is a number
+};
+
+struct StudySpec {
+  std::string path;  // the study file as given
+  std::string text;  // its contents, kept in the outputs
+  std::string name;  // `name`, or the file's stem
+  std::string description;
+  std::string config_path;  // `config`: a run config the base starts from ("" = defaults)
+  std::string config_text;
+  std::vector<ConfigSetting> base;  // [base], in file order
+  std::vector<Axis> axes;           // [axes], in file order
+  std::vector<std::uint64_t> seeds;
+  std::vector<Measure> measures;  // in the order written
+  WindowSpec window;
+  std::string measure_where;  // the line of `measure`, for messages
+};
+
+// Reads and checks a study file; throws ConfigError naming the file, line,
+// key and value. Config keys are checked here only for their names and
+// their values' types and ranges one by one; the cases' combinations are
+// checked when planned (study/cases.h).
+StudySpec loadStudySpec(const std::string& path);
+StudySpec parseStudySpec(const std::string& text, const std::string& path);
+
+}  // namespace shakebox::study
