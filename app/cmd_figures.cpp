@@ -49,6 +49,7 @@ const std::map<std::string, std::vector<std::string>>& figureRecipes() {
         "window_f3.0_none", "window_f3.0_r4.0"}},
       {"fig4", {"rise_r2.0", "rise_r3.0"}},
       {"ring", {"window_f2.6_r4.0", "window_f2.8_r4.0"}},
+      {"stress", {"window_f2.6_r4.0", "window_f2.8_r4.0"}},
       {"waiting", {"rise_r2.0", "rise_r2.5", "rise_r3.0", "rise_r3.5", "rise_r4.0"}},
       {"ramp", {"ramp_none", "ramp_none_disk"}},
       {"onset", {"onset_r4.0", "onset_r4.0_low"}},
@@ -178,9 +179,10 @@ void addFiguresCommand(CLI::App& app) {
                   "Output folder (figures, report.md, cache/, analysis/)");
   cmd->add_option("--jobs", args->jobs, "Runs in parallel (default: the core count)")
       ->check(CLI::Range(1, 256));
-  cmd->add_option("--only", args->only,
-                  "Only these figures (fig1..fig4, ring, waiting, ramp, onset, width) or recipes, "
-                  "comma-separated");
+  cmd->add_option(
+      "--only", args->only,
+      "Only these figures (fig1..fig4, ring, stress, waiting, ramp, onset, width) or recipes, "
+      "comma-separated");
   cmd->add_option("--recipes", args->recipes_dir, "Folder with recipes/ and profiles/");
   addCheckOptions(*cmd, args->check_dir, args->compare);
   cmd->add_flag("--json", args->json,

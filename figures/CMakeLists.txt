@@ -7,6 +7,7 @@ add_library(shakebox_figures STATIC
   plan.cpp
   report.cpp
   scan.cpp
+  stress_ring.cpp
   study.cpp
 )
 add_library(shakebox::figures ALIAS shakebox_figures)

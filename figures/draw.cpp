@@ -13,6 +13,7 @@
 #include "render/png_io.h"
 #include "render/renderer.h"
 #include "render/results_plot.h"
+#include "render/scalar_field.h"
 #include "render/schematic.h"
 #include "render/snapshot.h"
 #include "traj/box_frame.h"
@@ -236,6 +237,107 @@ DrawnFigure forceRing(const Study& s, const std::string& dir) {
   return finish(fig, 1100, 520, dir, out);
 }
 
+// The window of a stress panel: 16 cm around the intruder, floor upwards.
+render::Bounds aroundIntruder(const render::CircleCm& c, double width_cm) {
+  return {std::max(0.0, c.x_cm - 16.0), std::min(width_cm, c.x_cm + 16.0), 0.0, c.y_cm + 16.0};
+}
+
+DrawnFigure stressField(const Study& s, const std::string& dir) {
+  DrawnFigure out{"stress_field.png",
+                  "Stress around the intruder: pressure and principal stresses at the strobe "
+                  "phase, averaged over the window, without (left) and with (right) the intruder, "
+                  "f = 2.6 and 2.8 Hz",
+                  false,
+                  {}};
+  const double fs[] = {2.6, 2.8};
+  const RunResult* runs[2][2] = {};
+  render::CircleCm centre[2];
+  for (int row = 0; row < 2; ++row) {
+    for (int col = 0; col < 2; ++col) {
+      const RunResult* r = s.first(windowRecipe(fs[row], col == 1));
+      if (r == nullptr || !r->results.has_fields || !r->results.fields.has_contacts) {
+        out.why_not = "no fields with contacts for " + windowRecipe(fs[row], col == 1);
+        return out;
+      }
+      runs[row][col] = r;
+    }
+    const auto c = intruderDuringWindow(runs[row][1]->results);
+    if (!c) {
+      out.why_not = "no intruder track in " + windowRecipe(fs[row], true);
+      return out;
+    }
+    centre[row] = *c;
+  }
+  // One colour scale and one cross scale for the four panels: the cells in
+  // their windows, outside the intruder.
+  double hi = 0.0;
+  std::vector<double> sigma1;
+  for (int row = 0; row < 2; ++row)
+    for (int col = 0; col < 2; ++col) {
+      const analysis::ContinuumFields& f = runs[row][col]->results.fields;
+      const render::Bounds b = aroundIntruder(centre[row], f.x_cm.back() + 0.5 * f.cell_cm);
+      for (std::size_t j = 0; j < f.ny(); ++j)
+        for (std::size_t i = 0; i < f.nx(); ++i) {
+          const double x = f.x_cm[i], y = f.y_cm[j];
+          if (x < b.x0 || x > b.x1 || y > b.y1 ||
+              std::hypot(x - centre[row].x_cm, y - centre[row].y_cm) < centre[row].radius_cm)
+            continue;
+          const std::size_t c = f.index(i, j);
+          hi = std::max(hi, f.pressure_dyn_per_cm[c]);
+          sigma1.push_back(std::fabs(f.principal_stress_dyn_per_cm[2 * c]));
+        }
+    }
+  std::sort(sigma1.begin(), sigma1.end());
+  const double cross_scale =
+      sigma1.empty() ? 0.0 : sigma1[static_cast<std::size_t>(0.95 * double(sigma1.size() - 1))];
+  if (!(hi > 0.0) || !(cross_scale > 0.0)) {
+    out.why_not = "no stress around the intruder";
+    return out;
+  }
+  Figure fig(2, 2);
+  for (int row = 0; row < 2; ++row)
+    for (int col = 0; col < 2; ++col) {
+      const RunResult* r = runs[row][col];
+      const analysis::ContinuumFields& f = r->results.fields;
+      Axes& ax = fig.panel(row, col);
+      ax.title = "f = " + fixed(fs[row], 1) + " Hz, " + (col == 0 ? "no intruder" : "R_1 = 4 cm");
+      ax.x.label = row == 1 ? "x (cm)" : "";
+      ax.y.label = col == 0 ? "y (cm)" : "";
+      render::ScalarFieldOptions o;
+      o.label = "pressure (dyn cm^{-1})";
+      o.vmin = 0.0;
+      o.vmax = hi;
+      o.crosses = render::PrincipalCrosses{f.principal_stress_dyn_per_cm, f.principal_angle_rad, 2,
+                                           cross_scale};
+      if (col == 1) o.intruder = centre[row];
+      render::addScalarField(ax, {f.x_cm, f.y_cm, f.cell_cm, f.pressure_dyn_per_cm, {}}, o);
+      if (col == 0) {
+        // Where the intruder sits in the other run: the same ring's place.
+        const render::CircleCm c = centre[row];
+        ax.addLayer([c](render::Canvas& canvas, const render::WorldToPixel& map) {
+          const double rad = c.radius_cm * map.pixelsPerUnitX();
+          const render::Point p = map({c.x_cm, c.y_cm});
+          std::vector<render::Point> ring;
+          for (int k = 0; k <= 96; ++k)
+            ring.push_back({p.x + rad * std::cos(2 * M_PI * k / 96.0),
+                            p.y + rad * std::sin(2 * M_PI * k / 96.0)});
+          canvas.polyline(ring, {render::colors::kWhite, 1.5, render::Dash::dashed(1.5),
+                                 render::LineCap::Butt});
+        });
+      }
+      const render::Bounds b = aroundIntruder(centre[row], f.x_cm.back() + 0.5 * f.cell_cm);
+      ax.x.min = b.x0;
+      ax.x.max = b.x1;
+      ax.y.min = b.y0;
+      ax.y.max = b.y1;
+    }
+  fig.title = "Pressure and principal stresses around the intruder at the strobe phase, " +
+              std::to_string(runs[0][0]->results.fields.frame.size()) +
+              " strobe frames of one run each (seed " + std::to_string(runs[0][0]->seed) +
+              "; white dashes: the intruder's place in the run with it)";
+  return finish(fig, 1100, 820, dir, out, runs[1][1]->trajectory);
+}
+
 DrawnFigure waitingTimes(const Study& s, const std::string& dir) {
   DrawnFigure out{"waiting_time.png",
                   "Waiting time of the intruder at f = 3.2 Hz against its radius (open squares: "
@@ -445,7 +547,7 @@ DrawnFigure intruderPaths(const Study& s, const std::string& dir) {
 std::vector<DrawnFigure> drawFigures(const Study& study, const std::string& out_dir) {
   std::filesystem::create_directories(out_dir);
   using Draw = DrawnFigure (*)(const Study&, const std::string&);
-  const Draw all[] = {fig1,         fig2, fig3,     fig4,      forceRing,
+  const Draw all[] = {fig1,         fig2, fig3,     fig4,      forceRing,    stressField,
                       waitingTimes, ramp, packings, widthScan, intruderPaths};
   std::vector<DrawnFigure> out;
   for (Draw d : all) out.push_back(d(study, out_dir));

@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "figures/ensemble.h"
+#include "figures/stress_ring.h"
 #include "shakebox/version.h"
 
 namespace shakebox::figures {
@@ -82,6 +83,7 @@ void writeReport(const std::string& path, const Study& study,
      << kMinRealisations
      << " realisations per case is not decided: its verdict is inconclusive, and its why says "
         "what the runs alone point to.\n\n";
+  md << ringPressureDiscussion(study);
 
   const WidthScan scan = evaluateWidthScan(study);
   md << "## Box width (SPEC §4)\n\nR₁ = 4 cm at f = 3.2 Hz, 950 grains:\n\n"

@@ -82,6 +82,8 @@ Study analysePlan(const Plan& plan, const std::vector<study::JobOutcome>& outcom
       const std::size_t pj = static_cast<std::size_t>(plan.job_of_wanted[pair]);
       if (outcomes[pj].ok) options.pair_path = plan.jobs[pj].trajectory;
     }
+    // The stress field around the intruder (claim 4): runs that record contacts.
+    options.fields = job.config.output.contacts;
     try {
       r.results = analysis::analyzeTrajectory(job.trajectory, options);
       analysis::writeAnalysis(analysis_dir + "/" + wanted.name + ".h5", r.results);

@@ -43,7 +43,7 @@ TEST(FigureRegression, EveryFigureMatchesItsGolden) {
   const std::string out = testing::outputDir() + "/figures";
   fs::create_directories(out);
   const auto drawn = drawFigures(study, out);
-  ASSERT_EQ(drawn.size(), 10u);
+  ASSERT_EQ(drawn.size(), 11u);
   // The goldens' tolerance (render/image_compare.h says why): room for
   // another Mesa build rasterising an edge differently, while a moved line, a
   // missing series or new text fails.
