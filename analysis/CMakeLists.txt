@@ -16,6 +16,7 @@ add_library(shakebox_analysis
   force_ring.cpp
   ramp.cpp
   h5.cpp
+  descriptions.cpp
   results_io.cpp
   load.cpp
   analyze.cpp

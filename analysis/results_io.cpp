@@ -7,6 +7,7 @@
 #include <iomanip>
 #include <sstream>
 
+#include "analysis/descriptions.h"
 #include "analysis/h5.h"
 
 namespace shakebox::analysis {
@@ -540,6 +541,7 @@ void writeAnalysis(const std::string& path, const AnalysisResults& r) {
   if (r.has_force_ring) writeRing(root, r.force_ring);
   if (r.has_ramp) writeRamp(root, r.ramp);
   if (r.has_fields) writeFields(root, r.fields);
+  describeDatasets(file.get(), path);
   if (H5Fflush(file.get(), H5F_SCOPE_GLOBAL) < 0) throw Error(path + ": cannot flush");
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 // The analysis file: HDF5, one group per measurement, every dataset with a
-// "unit" attribute ("1" for counts and flags). Layout (format version 1):
+// "unit" attribute ("1" for counts and flags) and a "description"
+// (analysis/descriptions.cpp). Layout (format version 1):
 //
 //   /  attrs  format = "shakebox-analysis", format_version, creator, source,
 //             source_seed, box_width_cm, grains, has_intruder_particle,

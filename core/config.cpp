@@ -226,8 +226,13 @@ struct EnumKey {
 struct PathKey {
   std::string& (*ref)(Config&);
 };
+// Free text of one line (a name), at most kMaxTextBytes.
+struct TextKey {
+  std::string& (*ref)(Config&);
+};
+constexpr std::size_t kMaxTextBytes = 200;
 using KeyType =
-    std::variant<FloatKey, OptionalFloatKey, IntKey, SeedKey, BoolKey, EnumKey, PathKey>;
+    std::variant<FloatKey, OptionalFloatKey, IntKey, SeedKey, BoolKey, EnumKey, PathKey, TextKey>;
 
 struct Key {
   std::string_view section;
@@ -329,6 +334,7 @@ constexpr auto kKeys = std::to_array<Key>({
      FloatKey{&field<&C::output, &OutputConfig::track_interval_s>, aboveUpTo(0, kMaxTimeS)}},
     {"output", "checkpoint_interval_s",
      FloatKey{&field<&C::output, &OutputConfig::checkpoint_interval_s>, closed(0, kMaxTimeS)}},
+    {"output", "author", TextKey{&field<&C::output, &OutputConfig::author>}},
 
     {"initial", "csv", PathKey{&field<&C::initial, &InitialConfig::csv>}},
 });
@@ -507,6 +513,8 @@ std::string expectedType(const KeyType& type) {
         } else if constexpr (std::is_same_v<K, EnumKey>) {
           return "a string, \"" + std::string(k.names[0]) + "\" or \"" + std::string(k.names[1]) +
                  "\"";
+        } else if constexpr (std::is_same_v<K, TextKey>) {
+          return "a string";
         } else {
           return "a string (a file path)";
         }
@@ -664,6 +672,19 @@ class Parser {
     throw ConfigError(where + ": " + key.qualified() + " = " + tomlString(*s) +
                       " is not allowed: expected \"" + std::string(k.names[0]) + "\" or \"" +
                       std::string(k.names[1]) + "\"");
+  }
+  void set(const Key& key, const TextKey& k, const toml::node& node, const std::string& where,
+           const std::filesystem::path&, std::optional<std::string_view> raw) {
+    const std::optional<std::string> s = stringValue(node, raw);
+    if (!s) typeError(key, node, where);
+    const bool control = std::any_of(s->begin(), s->end(), [](char c) {
+      return static_cast<unsigned char>(c) < 0x20 || c == '\x7f';
+    });
+    if (!validUtf8(*s) || control || s->size() > kMaxTextBytes)
+      throw ConfigError(where + ": " + key.qualified() + " = " + tomlString(*s) +
+                        " is not allowed: expected one line of UTF-8 text, at most " +
+                        std::to_string(kMaxTextBytes) + " bytes");
+    k.ref(c_) = *s;
   }
   void set(const Key& key, const PathKey& k, const toml::node& node, const std::string& where,
            const std::filesystem::path& base_dir, std::optional<std::string_view> raw) {
@@ -956,6 +977,9 @@ std::vector<ConfigKeyInfo> configKeys() {
             info.type = ConfigKeyInfo::Type::Choice;
             for (const std::string_view n : k.names) info.choices.emplace_back(n);
             info.allowed = "\"" + info.choices[0] + "\" or \"" + info.choices[1] + "\"";
+          } else if constexpr (std::is_same_v<K, TextKey>) {
+            info.type = ConfigKeyInfo::Type::Text;
+            info.allowed = "one line of text, at most " + std::to_string(kMaxTextBytes) + " bytes";
           } else {
             info.type = ConfigKeyInfo::Type::Path;
             info.allowed = "a file path, or \"\"";

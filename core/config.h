@@ -81,6 +81,9 @@ struct OutputConfig {
   // Wall-clock seconds between checkpoints (`<output>.checkpoint`) while
   // shaking; 0 = none. Does not change the trajectory.
   double checkpoint_interval_s = 60.0;
+  // The trajectory's H5MD author (/h5md/author/name); "" = the login name
+  // of the user who runs it.
+  std::string author;
 };
 
 struct InitialConfig {
@@ -131,7 +134,7 @@ std::string toToml(const Config& config);
 
 // One row of the key table, for tools and tests that must cover every key.
 struct ConfigKeyInfo {
-  enum class Type { Float, OptionalFloat, Integer, Boolean, Choice, Path };
+  enum class Type { Float, OptionalFloat, Integer, Boolean, Choice, Path, Text };
   std::string section;  // "box"
   std::string name;     // "width_cm"
   Type type = Type::Float;

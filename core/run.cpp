@@ -209,6 +209,7 @@ traj::WriterSetup writerSetup(const Config& c, const System& system) {
   setup.frames_per_period = driven ? c.output.frames_per_period : 0;
   setup.frame_interval_s = driven ? 0.0 : c.output.frame_interval_s;
   setup.dt_s = c.run.dt_s;
+  setup.author = c.output.author;
   return setup;
 }
 

@@ -56,6 +56,7 @@ const std::vector<KeyTreatment>& keyTreatments() {
       {"output.contacts", T::NotDumped, "no contacts in the dump"},
       {"output.track_interval_s", T::NotDumped, "no intruder track or energies"},
       {"output.checkpoint_interval_s", T::NotDumped, "no restart files"},
+      {"output.author", T::NotDumped, "the dump names no author"},
       {"initial.csv", T::Expressed, "the particles of data.lammps"},
   };
   return table;

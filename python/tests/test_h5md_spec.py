@@ -149,3 +149,14 @@ def test_contacts_name_their_columns(f):
     counts = c["count/value"][:]
     assert c["pair"].shape == (counts.sum(), 2)
 
+
+def test_author_from_the_config(work_dir, small_toml):
+    path = work_dir / "authored.h5"
+    cli("run", small_toml, "-o", path, "-q", "--set", "output.author=Ada Lovelace",
+        "--set", "run.duration_s=0.2")
+    with h5py.File(path, "r") as f:
+        assert f["h5md/author"].attrs["name"] == "Ada Lovelace"
+    bad = cli("run", small_toml, "-o", work_dir / "never.h5", "-q", "--set",
+              "output.author=" + "x" * 201, check=False)
+    assert bad.returncode == 2 and "output.author" in bad.stderr
+    assert not (work_dir / "never.h5").exists()

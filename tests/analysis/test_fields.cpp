@@ -15,6 +15,7 @@
 
 #include "analysis/fields.h"
 #include "analysis/results_io.h"
+#include "tests/analysis/described.h"
 #include "tests/common/command.h"
 #include "traj/reader.h"
 
@@ -266,6 +267,9 @@ TEST(AnalyzeFields, WritesTheFieldsWithUnitsAndShapes) {
   EXPECT_NE(r.output.find("fields (gauss kernel, width 1 cm, 20 x"), std::string::npos) << r.output;
   const AnalysisResults a = readAnalysis(out);
   ASSERT_TRUE(a.has_fields);
+  std::size_t datasets = 0;
+  EXPECT_EQ(testing::datasetsWithoutDescription(out, &datasets), std::vector<std::string>{});
+  EXPECT_GT(datasets, 40u);  // the fields with contacts and their frames, and the rest
   const ContinuumFields& f = a.fields;
   EXPECT_TRUE(f.has_contacts);
   EXPECT_EQ(f.frame.size(), 4u);

@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "analysis/error.h"
+#include "tests/analysis/described.h"
 #include "tests/common/test_output.h"
 
 namespace shakebox::analysis {
@@ -287,6 +288,14 @@ TEST(ResultsIo, EveryFieldRoundTrips) {
   expectTransition(pb.falling, pa.falling);
   EXPECT_EQ(pb.has_hysteresis, pa.has_hysteresis);
   EXPECT_EQ(pb.hysteresis_hz, pa.hysteresis_hz);
+}
+
+TEST(ResultsIo, EveryDatasetDescribesItself) {
+  const std::string path = outPath("described.h5");
+  writeAnalysis(path, everything());
+  std::size_t datasets = 0;
+  EXPECT_EQ(testing::datasetsWithoutDescription(path, &datasets), std::vector<std::string>{});
+  EXPECT_GT(datasets, 25u);
 }
 
 TEST(ResultsIo, AbsentMeasurementsStayAbsent) {

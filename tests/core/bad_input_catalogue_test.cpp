@@ -110,6 +110,7 @@ std::vector<std::string> wrongTypes(const ConfigKeyInfo& key) {
       break;
     case ConfigKeyInfo::Type::Choice:
     case ConfigKeyInfo::Type::Path:
+    case ConfigKeyInfo::Type::Text:
       v.insert(v.end(), {"1", "2.5", "false"});
       break;
   }
@@ -170,7 +171,7 @@ TEST(BadInputCatalogue, EveryKeyWithAWrongTypeIsRefusedInAnOverride) {
   for (const ConfigKeyInfo& key : configKeys()) {
     // A string key takes any text after '=' as a string (README); give it a
     // number's type and a choice something that is not a choice.
-    if (key.type == ConfigKeyInfo::Type::Path) continue;
+    if (key.type == ConfigKeyInfo::Type::Path || key.type == ConfigKeyInfo::Type::Text) continue;
     const std::string value = key.type == ConfigKeyInfo::Type::Choice ? "1" : "[1, 2]";
     const std::string spec = key.qualified() + "=" + value;
     const CommandResult r = shakebox("run " + config + " -o " + dir() + "/never.h5" + kTinyRun +

@@ -734,6 +734,7 @@ TEST(Config, ToTomlWritesSectionsAndKeysInOrder) {
       "contacts = false",
       "track_interval_s = 0.01",
       "checkpoint_interval_s = 60.0",
+      "author = \"\"",
       "[initial]",
       "csv = \"\"",
   };
@@ -826,10 +827,10 @@ TEST(ConfigDocs, EveryKeyIsDocumentedWithItsDefault) {
         << key << " = " << value;
     EXPECT_EQ(toToml(parsed), toToml(defaults)) << "default of " << section << "." << key;
   }
-  EXPECT_EQ(keys, 37);
+  EXPECT_EQ(keys, 38);
   std::size_t documented = 0;
   for (const auto& [s, keys_in_section] : rows) documented += keys_in_section.size();
-  EXPECT_EQ(documented, 37u) << "docs list keys that do not exist";
+  EXPECT_EQ(documented, 38u) << "docs list keys that do not exist";
 }
 
 }  // namespace

@@ -50,6 +50,8 @@ std::string changedValue(const ConfigKeyInfo& k, const std::string& current) {
       return "\"" + (current == "\"" + k.choices[0] + "\"" ? k.choices[1] : k.choices[0]) + "\"";
     case ConfigKeyInfo::Type::Path:
       return "\"/tmp/particles.csv\"";
+    case ConfigKeyInfo::Type::Text:
+      return "\"A. Researcher\"";
     case ConfigKeyInfo::Type::Integer:
       return std::to_string(std::stoll(current) + 1);
     default: {
