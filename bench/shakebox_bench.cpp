@@ -32,6 +32,7 @@
 #include "core/config.h"
 #include "core/run.h"
 #include "core/simulation.h"
+#include "core/step_observer.h"
 
 namespace shakebox::bench {
 namespace {
@@ -72,6 +73,19 @@ class Boxes {
   std::map<long, System> wide_;
 };
 
+// What the engine lets a harness watch (core/step_observer.h): the counts,
+// and the time the pair-list builds take (the clock read here, around each
+// build, never inside a step's loops).
+struct BuildTimer : StepCounts {
+  double build_s = 0.0;
+  std::chrono::steady_clock::time_point started;
+  void pairListBuildStarts() override { started = std::chrono::steady_clock::now(); }
+  void pairListBuildEnds(bool ahead_of_need) override {
+    build_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    StepCounts::pairListBuildEnds(ahead_of_need);
+  }
+};
+
 double secondsOf(Simulation& sim, long steps) {
   const auto start = std::chrono::steady_clock::now();
   sim.advance(steps);
@@ -80,20 +94,19 @@ double secondsOf(Simulation& sim, long steps) {
 
 // One repetition: a fresh engine, its warm-up, the timed steps, the
 // counters.
-void timeOnce(benchmark::State& state, const System& system, const SimulationOptions& options,
+void timeOnce(benchmark::State& state, const System& system, SimulationOptions options,
               const Config& config, long grains, const Options& o, long steps) {
+  BuildTimer watched;
+  options.observer = &watched;
   releaseFreeHeap();
   const double memory_before = residentBytes();
   Simulation sim(system, options);
   sim.restartClock(driveSpec(config));
   sim.advance(o.warm_up);  // caches, pair-list capacity
   const double bytes = residentBytes() - memory_before;
-  const std::size_t builds_before = sim.neighbors().builds();
-  const Simulation::WindowStats windows_before = sim.windowStats();
-  const double build_s_before = sim.pairListBuildSeconds();
+  const BuildTimer before = watched;
   const double seconds = secondsOf(sim, steps);
   state.SetIterationTime(seconds);
-  const Simulation::WindowStats windows = sim.windowStats().since(windows_before);
   const double particles = static_cast<double>(system.size());
   auto& c = state.counters;
   c["particle_steps_per_s"] = static_cast<double>(steps) * particles / seconds;
@@ -105,13 +118,13 @@ void timeOnce(benchmark::State& state, const System& system, const SimulationOpt
   c["steps"] = static_cast<double>(steps);
   c["warm_up"] = static_cast<double>(o.warm_up);
   c["bytes_per_particle"] = bytes / particles;
-  c["pair_list_builds"] = static_cast<double>(sim.neighbors().builds() - builds_before);
-  c["pair_list_build_s"] = sim.pairListBuildSeconds() - build_s_before;
+  c["pair_list_builds"] = static_cast<double>(watched.builds - before.builds);
+  c["pair_list_build_s"] = watched.build_s - before.build_s;
   c["steps_in_flight"] = sim.stepsInFlight();
-  c["windows"] = static_cast<double>(windows.windows);
-  c["steps_in_windows"] = static_cast<double>(windows.steps);
-  c["windows_taken_again"] = static_cast<double>(windows.taken_again);
-  c["builds_ahead_of_need"] = static_cast<double>(windows.builds_ahead);
+  c["windows"] = static_cast<double>(watched.windows - before.windows);
+  c["steps_in_windows"] = static_cast<double>(watched.steps - before.steps);
+  c["windows_taken_again"] = static_cast<double>(watched.taken_again - before.taken_again);
+  c["builds_ahead_of_need"] = static_cast<double>(watched.builds_ahead - before.builds_ahead);
 }
 
 void timeCase(benchmark::State& state, Boxes& boxes, const Options& o, long grains, int threads) {

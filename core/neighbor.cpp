@@ -252,7 +252,6 @@ void NeighborList::buildHalfStencil(const double* x, const double* y, std::size_
   // is a coin toss). Threads take runs of whole rows of cells with about
   // equal numbers of particles; the canonical order below makes the list
   // independent of how they were cut.
-  const std::size_t n = radius_.size();
   const double skin = skin_cm_;
   const auto parts = static_cast<std::size_t>(std::max(1, threads));
   if (part_low_.size() < parts) {
@@ -324,6 +323,11 @@ void NeighborList::buildHalfStencil(const double* x, const double* y, std::size_
       }
     part_kept_[part] = m;
   }
+  putInCanonicalOrder(parts);
+}
+
+void NeighborList::putInCanonicalOrder(std::size_t parts) {
+  const std::size_t n = radius_.size();
   // Canonical order: a counting sort on the first id, then each particle's
   // partners sorted. Each part counts its own pairs by first id (the last
   // part the large ones too) and puts them in place, after the earlier

@@ -95,6 +95,9 @@ class NeighborList {
   // neighbouring cells met once, on `threads` (build()).
   void buildHalfStencil(const double* x, const double* y, std::size_t nx, std::size_t ny,
                         int threads);
+  // Of buildHalfStencil: the parts' candidates into first_ and second_ in
+  // canonical order (a counting sort on the first id, partners sorted).
+  void putInCanonicalOrder(std::size_t parts);
   // From this many particles the build's per-particle passes go on the
   // threads (below, a team costs more than it saves).
   static constexpr std::size_t kThreadedFrom = 16384;

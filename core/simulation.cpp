@@ -287,9 +287,37 @@ void Simulation::loadWalls(int buffer, double t) {
 }
 
 void Simulation::computeForces(int buffer) {
+  if (pairListDue(buffer)) {
+    // A state gone NaN or a grain gone far must stop the run: the pair search
+    // copes with it (the grid is clamped), and the step reports it once its
+    // corrected state is there to describe.
+    if (!predictedStateOk(buffer)) check_after_step_ = true;
+    buildPairList(buffer);
+  }
+  const std::size_t blocks = block_start_.size() - 1;
+  WorstOverlap worst;
+  if (options_.threads <= 1) {
+    // One thread: forces go straight to the particles, in ascending pair
+    // order, which is exactly the order of the gather in threadedForces; the
+    // bytes are the same as with any number of threads.
+    zeroForces(buffer, dynamic_, n_);
+    std::size_t zeroed = grain_sums_zero_ ? dynamic_ : 0;
+    for (std::size_t b = 0; b < blocks; ++b) blockForces(buffer, b, 0, worst, zeroed);
+  } else {
+    threadedForces(buffer);
+    // Each slot has the first pair at its largest ratio, so the first at the
+    // largest of all is the one-thread answer.
+    for (const WorstOverlap& w : worst_of_slot_) worst.add(w);
+  }
+  worst_pair_ = worst.pair;
+  max_overlap_ratio_ = worst.ratio;
+  const std::array<double, 3> p = powersOf(buffer);
+  power_ = {p[0], p[1], p[2], power_[3]};
+}
+
+bool Simulation::pairListDue(int buffer) {
   const int threads = options_.threads;
   const Predicted& at = pred_[buffer];
-  Forces& f = force_[buffer];
   bool rebuild = !neighbors_.built();
   if (!rebuild && threads > 1) {
     const double* x = px_.data();
@@ -308,134 +336,115 @@ void Simulation::computeForces(int buffer) {
   } else if (!rebuild) {
     rebuild = neighbors_.needsRebuild(px_.data(), at.y, at.offset_cm);
   }
-  if (rebuild) {
-    // A state gone NaN or a grain gone far must stop the run: the pair search
-    // copes with it (the grid is clamped), and the step reports it once its
-    // corrected state is there to describe.
-    if (!predictedStateOk(buffer)) check_after_step_ = true;
-    buildPairList(buffer);
-  }
-  const std::size_t blocks = block_start_.size() - 1;
-  WorstOverlap worst;
-  if (threads <= 1) {
-    // One thread: forces go straight to the particles, in ascending pair
-    // order, which is exactly the order of the gather below; the bytes are
-    // the same as with any number of threads.
-    zeroForces(buffer, dynamic_, n_);
-    std::size_t zeroed = grain_sums_zero_ ? dynamic_ : 0;
-    for (std::size_t b = 0; b < blocks; ++b) blockForces(buffer, b, 0, worst, zeroed);
-  } else {
-    if (!parts_fresh_) assignParts();
-    const std::uint32_t* first = neighbors_.first().data();
-    const std::uint32_t* second = neighbors_.second().data();
-    const PairKernelInput in{px_.data(), at.y,           pvx_.data(),       at.vy,
-                             pw_.data(), radius_.data(), pair_m_eff_.data()};
-    const ContactLaw law = options_.law;
-    double* block_normal = block_normal_[buffer].data();
-    double* block_shear = block_shear_[buffer].data();
-    const std::size_t* block_start = block_start_.data();
-    // Block b's touching pairs in pair order, chunk by chunk handed to
-    // add(c, count, normal, shear) with their forces, which adds them and
-    // their dissipation to the block's; met in `met`.
-    auto sumBlock = [&](std::size_t b, std::size_t slot, WorstOverlap& met, auto&& add) {
-      TouchingChunk& c = touching_[slot];
-      double normal = 0.0, shear = 0.0;
-      for (std::size_t lo = block_start[b]; lo < block_start[b + 1]; lo += kPairBlock) {
-        const std::size_t touching =
-            selectTouching(in, first, second, lo, std::min(block_start[b + 1], lo + kPairBlock), c);
-        touchingForces(law, in, c, touching, met);
-        add(c, touching, normal, shear);
-      }
-      block_normal[b] = normal;
-      block_shear[b] = shear;
-    };
-    // Threads: the pairs are cut into `threads` parts of whole blocks. A
-    // particle whose pairs all lie in one part is owned by it and gets its
-    // forces added straight away, in ascending pair order as above; the few
-    // whose pairs straddle parts are shared: their pairs' forces are kept
-    // and gathered in ascending pair order after all parts are done. Sums
-    // are thus the one-thread ones.
-    const std::size_t parts = part_block_.size() - 1;
-    const std::uint16_t* owner = owner_.data();
-    const std::uint32_t* shared_slot = shared_slot_.data();
-    worst_of_slot_.assign(touching_.size(), WorstOverlap{});
-#pragma omp parallel num_threads(threads)
-    {
-      const FlushSubnormals flush_here;  // each thread, so results match any thread count
-      const auto slot = static_cast<std::size_t>(omp_get_thread_num());
-      WorstOverlap& worst_here = worst_of_slot_[slot];
-#pragma omp for schedule(static) nowait
-      for (std::size_t p = grain_sums_zero_ ? dynamic_ : 0; p < n_; ++p) {
-        f.x[p] = 0.0;
-        f.y[p] = 0.0;
-        f.torque[p] = 0.0;
-      }
-      // A shared particle's pair that is not touching adds zero.
-#pragma omp for schedule(static)
-      for (std::size_t e = 0; e < shared_force_.size(); ++e) shared_force_[e] = PairForce{};
-        // Parts, not threads, fix the ownership: each part is done by one
-        // thread, whatever number of threads the runtime gives.
-#pragma omp for schedule(static, 1)
-      for (std::size_t part = 0; part < parts; ++part)
-        for (std::size_t b = part_block_[part]; b < part_block_[part + 1]; ++b)
-          sumBlock(b, slot, worst_here,
-                   [&](TouchingChunk& c, std::size_t count, double& normal, double& shear) {
-                     for (std::size_t t = 0; t < count; ++t) {
-                       normal += c.normal_power_erg_per_s()[t];
-                       shear += c.shear_power_erg_per_s()[t];
-                       const std::uint32_t i = c.i()[t], j = c.j()[t];
-                       const double f_x = c.fx_dyn()[t], f_y = c.fy_dyn()[t];
-                       const double torque_i = c.torque_i_dyn_cm()[t],
-                                    torque_j = c.torque_j_dyn_cm()[t];
-                       const bool shared_i = owner[i] == kShared, shared_j = owner[j] == kShared;
-                       if (shared_i || shared_j) [[unlikely]]
-                         shared_force_[shared_slot[c.pair()[t]]] =
-                             PairForce{f_x, f_y, torque_i, torque_j};
-                       if (!shared_i) {
-                         f.x[i] += f_x;
-                         f.y[i] += f_y;
-                         f.torque[i] += torque_i;
-                       }
-                       if (!shared_j) {
-                         f.x[j] -= f_x;
-                         f.y[j] -= f_y;
-                         f.torque[j] += torque_j;
-                       }
-                     }
-                   });
+  return rebuild;
+}
 
-      // Gather of the shared particles, in ascending pair order.
-      const std::uint32_t* offset = shared_offset_.data();
-      const std::uint32_t* incidence = shared_incidence_.data();
-#pragma omp for schedule(static)
-      for (std::size_t s = 0; s < shared_.size(); ++s) {
-        double fx = 0.0, fy = 0.0, t = 0.0;
-        for (std::uint32_t e = offset[s]; e < offset[s + 1]; ++e) {
-          const PairForce& pf = shared_force_[incidence[e] >> 1];
-          if ((incidence[e] & 1u) == 0) {
-            fx += pf.fx;
-            fy += pf.fy;
-            t += pf.torque_i;
-          } else {
-            fx -= pf.fx;
-            fy -= pf.fy;
-            t += pf.torque_j;
-          }
-        }
-        const std::uint32_t p = shared_[s];
-        f.x[p] = fx;
-        f.y[p] = fy;
-        f.torque[p] = t;
-      }
+void Simulation::threadedForces(int buffer) {
+  const int threads = options_.threads;
+  const Predicted& at = pred_[buffer];
+  Forces& f = force_[buffer];
+  if (!parts_fresh_) assignParts();
+  const std::uint32_t* first = neighbors_.first().data();
+  const std::uint32_t* second = neighbors_.second().data();
+  const PairKernelInput in{px_.data(), at.y,           pvx_.data(),       at.vy,
+                           pw_.data(), radius_.data(), pair_m_eff_.data()};
+  const ContactLaw law = options_.law;
+  double* block_normal = block_normal_[buffer].data();
+  double* block_shear = block_shear_[buffer].data();
+  const std::size_t* block_start = block_start_.data();
+  // Block b's touching pairs in pair order, chunk by chunk handed to
+  // add(c, count, normal, shear) with their forces, which adds them and
+  // their dissipation to the block's; met in `met`.
+  auto sumBlock = [&](std::size_t b, std::size_t slot, WorstOverlap& met, auto&& add) {
+    TouchingChunk& c = touching_[slot];
+    double normal = 0.0, shear = 0.0;
+    for (std::size_t lo = block_start[b]; lo < block_start[b + 1]; lo += kPairBlock) {
+      const std::size_t touching =
+          selectTouching(in, first, second, lo, std::min(block_start[b + 1], lo + kPairBlock), c);
+      touchingForces(law, in, c, touching, met);
+      add(c, touching, normal, shear);
     }
-    // Each slot has the first pair at its largest ratio, so the first at the
-    // largest of all is the one-thread answer.
-    for (const WorstOverlap& w : worst_of_slot_) worst.add(w);
+    block_normal[b] = normal;
+    block_shear[b] = shear;
+  };
+  // Threads: the pairs are cut into `threads` parts of whole blocks. A
+  // particle whose pairs all lie in one part is owned by it and gets its
+  // forces added straight away, in ascending pair order as above; the few
+  // whose pairs straddle parts are shared: their pairs' forces are kept
+  // and gathered in ascending pair order after all parts are done. Sums
+  // are thus the one-thread ones.
+  const std::size_t parts = part_block_.size() - 1;
+  const std::uint16_t* owner = owner_.data();
+  const std::uint32_t* shared_slot = shared_slot_.data();
+  worst_of_slot_.assign(touching_.size(), WorstOverlap{});
+#pragma omp parallel num_threads(threads)
+  {
+    const FlushSubnormals flush_here;  // each thread, so results match any thread count
+    const auto slot = static_cast<std::size_t>(omp_get_thread_num());
+    WorstOverlap& worst_here = worst_of_slot_[slot];
+#pragma omp for schedule(static) nowait
+    for (std::size_t p = grain_sums_zero_ ? dynamic_ : 0; p < n_; ++p) {
+      f.x[p] = 0.0;
+      f.y[p] = 0.0;
+      f.torque[p] = 0.0;
+    }
+    // A shared particle's pair that is not touching adds zero.
+#pragma omp for schedule(static)
+    for (std::size_t e = 0; e < shared_force_.size(); ++e) shared_force_[e] = PairForce{};
+      // Parts, not threads, fix the ownership: each part is done by one
+      // thread, whatever number of threads the runtime gives.
+#pragma omp for schedule(static, 1)
+    for (std::size_t part = 0; part < parts; ++part)
+      for (std::size_t b = part_block_[part]; b < part_block_[part + 1]; ++b)
+        sumBlock(
+            b, slot, worst_here,
+            [&](TouchingChunk& c, std::size_t count, double& normal, double& shear) {
+              for (std::size_t t = 0; t < count; ++t) {
+                normal += c.normal_power_erg_per_s()[t];
+                shear += c.shear_power_erg_per_s()[t];
+                const std::uint32_t i = c.i()[t], j = c.j()[t];
+                const double f_x = c.fx_dyn()[t], f_y = c.fy_dyn()[t];
+                const double torque_i = c.torque_i_dyn_cm()[t], torque_j = c.torque_j_dyn_cm()[t];
+                const bool shared_i = owner[i] == kShared, shared_j = owner[j] == kShared;
+                if (shared_i || shared_j) [[unlikely]]
+                  shared_force_[shared_slot[c.pair()[t]]] = PairForce{f_x, f_y, torque_i, torque_j};
+                if (!shared_i) {
+                  f.x[i] += f_x;
+                  f.y[i] += f_y;
+                  f.torque[i] += torque_i;
+                }
+                if (!shared_j) {
+                  f.x[j] -= f_x;
+                  f.y[j] -= f_y;
+                  f.torque[j] += torque_j;
+                }
+              }
+            });
+
+    // Gather of the shared particles, in ascending pair order.
+    const std::uint32_t* offset = shared_offset_.data();
+    const std::uint32_t* incidence = shared_incidence_.data();
+#pragma omp for schedule(static)
+    for (std::size_t s = 0; s < shared_.size(); ++s) {
+      double fx = 0.0, fy = 0.0, t = 0.0;
+      for (std::uint32_t e = offset[s]; e < offset[s + 1]; ++e) {
+        const PairForce& pf = shared_force_[incidence[e] >> 1];
+        if ((incidence[e] & 1u) == 0) {
+          fx += pf.fx;
+          fy += pf.fy;
+          t += pf.torque_i;
+        } else {
+          fx -= pf.fx;
+          fy -= pf.fy;
+          t += pf.torque_j;
+        }
+      }
+      const std::uint32_t p = shared_[s];
+      f.x[p] = fx;
+      f.y[p] = fy;
+      f.torque[p] = t;
+    }
   }
-  worst_pair_ = worst.pair;
-  max_overlap_ratio_ = worst.ratio;
-  const std::array<double, 3> p = powersOf(buffer);
-  power_ = {p[0], p[1], p[2], power_[3]};
 }
 
 void Simulation::zeroForces(int buffer, std::size_t begin, std::size_t end) {

@@ -8,7 +8,6 @@
 // re-sorted along the box every kResortEveryStep steps; everything the class
 // reports is in id order, the order of the System it was built on.
 #include <array>
-#include <atomic>
 #include <cstdint>
 #include <memory>
 #include <stdexcept>
@@ -17,11 +16,13 @@
 
 #include "core/contact.h"
 #include "core/drive.h"
+#include "core/flight_scheduler.h"
 #include "core/gear.h"
 #include "core/memory_order.h"
 #include "core/neighbor.h"
 #include "core/pair_kernel.h"
 #include "core/shared_prefix.h"
+#include "core/step_observer.h"
 #include "core/system.h"
 
 namespace shakebox {
@@ -72,6 +73,10 @@ struct SimulationOptions {
   // Tests only: false takes the way of a system that cannot share the
   // buffers' grains part (no memfd): separate buffers, no steps in flight.
   bool share_buffers = true;
+  // What watches the pair-list builds and the windows (core/step_observer.h;
+  // tests, shakebox-bench); null: nothing does, as in every run. It must
+  // outlive the Simulation. Results do not depend on it.
+  StepObserver* observer = nullptr;
 };
 
 // One touching pair of a force evaluation, by id: the force on i is
@@ -192,67 +197,6 @@ class Simulation {
   const std::vector<std::uint32_t>& idOfPlace() const { return id_of_place_; }
   // Throws RunFailure when any dynamic particle is NaN or has left the box.
   void checkState() const;
-  // How advance() took its steps: windows of steps in flight, the steps they
-  // took (not counting those taken again), the windows taken again step by
-  // step (a pair-list rebuild or a failure fell inside), and the steps of
-  // earlier windows taken once more on the way (from the copy of the state
-  // an earlier window took: see runWindow).
-  struct WindowStats {
-    std::int64_t windows = 0, steps = 0, taken_again = 0, replayed = 0;
-    std::int64_t builds_ahead = 0;  // pair-list builds ahead of need (early_rebuild)
-    // What happened since `before` (an earlier windowStats()), and sums.
-    WindowStats since(const WindowStats& before) const {
-      return {windows - before.windows, steps - before.steps, taken_again - before.taken_again,
-              replayed - before.replayed, builds_ahead - before.builds_ahead};
-    }
-    WindowStats& operator+=(const WindowStats& o) {
-      windows += o.windows;
-      steps += o.steps;
-      taken_again += o.taken_again;
-      replayed += o.replayed;
-      builds_ahead += o.builds_ahead;
-      return *this;
-    }
-  };
-  const WindowStats& windowStats() const { return window_stats_; }
-  // Wall-clock seconds spent building the pair list and its per-pair arrays
-  // (bench: at 10^6 grains some 6-10 % of a run). Results do not depend on it.
-  double pairListBuildSeconds() const { return pair_list_build_s_; }
-  // Where the windows' steps took their time (bench --block-times): each
-  // block of a step in flight timed as it is taken, by the step's place in
-  // the window's sweep (its slot: step mod steps in flight; place 0 reads
-  // what the sweep before left in memory, the first place of a thread's
-  // run what another thread has just written), and by whether the thread
-  // whose run the place is in took it or another one (whose own steps had
-  // to wait). Only windows of all the steps in flight (a shorter one's
-  // places differ). Off by default: on, it reads the clock twice per block
-  // (of some 10^4 particle-steps). The results are the same either way.
-  struct BlockTimes {
-    struct Place {
-      int thread = -1;  // whose run it is in (-1: not known)
-      std::int64_t own_blocks = 0, other_blocks = 0;
-      double own_s = 0.0, other_s = 0.0;
-      Place& operator+=(const Place& o) {
-        if (o.thread >= 0) thread = o.thread;
-        own_blocks += o.own_blocks;
-        other_blocks += o.other_blocks;
-        own_s += o.own_s;
-        other_s += o.other_s;
-        return *this;
-      }
-    };
-    std::vector<Place> places;
-    // Per thread: seconds taking the windows' steps, of them in blocks (the
-    // rest waiting for a block that may go, or choosing one).
-    std::vector<double> window_s, block_s;
-    std::int64_t window_steps = 0;  // of the timed windows, those taken again included
-    std::size_t blocks_per_step = 0, particles_per_block = 0;
-    // Sums (of runs one after another: bench --runs).
-    BlockTimes& operator+=(const BlockTimes& o);
-  };
-  // Starts timing the blocks (from zero), or stops.
-  void timeBlocks(bool on);
-  BlockTimes blockTimes() const;
   // How many steps a window takes at a time here (1: none in flight): the
   // steps in flight per thread times the threads, at most this many.
   static constexpr int kMaxStepsInFlight = 64;
@@ -312,6 +256,12 @@ class Simulation {
   // Forces at pred_[buffer] into force_[buffer], the pair list refreshed
   // first where it needs it; the powers into power_.
   void computeForces(int buffer);
+  // Whether the pair list must be built before the forces at pred_[buffer].
+  bool pairListDue(int buffer);
+  // computeForces on threads: parts of the pair list, each adding to the
+  // particles it owns, then the shared particles gathered in pair order;
+  // each thread's worst overlap in worst_of_slot_.
+  void threadedForces(int buffer);
   // One thread (with touching_[slot]): the forces of pairs [begin, end) added to force_[buffer]
   // (whose entries they name must be zeroed or partly summed), their
   // dissipation to normal and shear, in pair order.
@@ -339,8 +289,13 @@ class Simulation {
   // The parts of the pair list and the particles' owners for computeForces
   // on threads (part_block_ … shared_force_), once per pair list.
   void assignParts();
-  // The pair list built at pred_[buffer], and the pair arrays that follow it.
-  void buildPairList(int buffer);
+  // Of assignParts: the shared particles' incidence lists (shared_offset_,
+  // shared_incidence_) from the slotted pairs.
+  void sharedIncidence();
+  // The pair list built at pred_[buffer], and the pair arrays that follow
+  // it; ahead_of_need: at a window's start, before a step alone would need
+  // it (for the observer).
+  void buildPairList(int buffer, bool ahead_of_need = false);
   void accumulateAudit();
   // Kinetic and gravitational energy of the dynamic particles, added to e.
   void addBodyEnergies(Energies& e) const;
@@ -361,6 +316,19 @@ class Simulation {
   // Returns the largest overlap ratio met; `taken` says how many of the
   // steps it took (fewer where it was taken again up to a rebuild).
   double runWindow(std::int64_t steps, bool keep_last, std::int64_t& taken);
+  // Its parts (core/simulation_pipeline.cpp): the stages the scheduler
+  // runs, the set-up (whether this window copies the Gear values at its
+  // start), the first step that must be taken again (steps: none), the
+  // displacements' growth, and the two ends: taken again step by step from
+  // the copy, or kept.
+  struct WindowStages;
+  bool beginWindow(std::int64_t steps);
+  std::int64_t firstStepToTakeAgain(std::int64_t steps);
+  void rememberGrowth(std::int64_t steps, bool taken_again);
+  double takeAgain(const WindowStages& window, std::int64_t steps);
+  double keepWindow(const WindowStages& window);
+  // Gear array k of 18: x, y and the angle, orders 0 … 5 each.
+  std::vector<double>& gearValues(std::size_t k);
 
   System system_;  // in id order, as given
   // Where each particle is (the walls never move: place = id for them) and
@@ -457,29 +425,12 @@ class Simulation {
   std::uint64_t state_changes_ = 0;
   std::vector<NeighborList::Largest> window_leaders_;
   std::vector<WorstOverlap> window_worst_;
-  // A step in flight. With threads, the step after it reads `k` and
-  // `geared` (how far this one has taken the grains to the next step) while
-  // this one runs; a thread takes a block of it only while holding `busy`
-  // (acquire), and lets go of it (release) once the block is done.
-  struct alignas(64) Flight {
-    std::atomic<std::int64_t> k{-1};  // step of the window
-    std::atomic<std::size_t> geared{0};
-    std::atomic<std::size_t> block{0};  // the next block
-    std::atomic<int> busy{0};           // a thread is taking a block of it
-    int buffer = 0;                     // pred_ and force_ it reads
-    std::size_t zeroed = 0;             // force sums zeroed up to here
-  };
+  // The scheduler's slots (core/flight_scheduler.h), kept from window to
+  // window.
   std::unique_ptr<Flight[]> flights_;
   std::size_t flight_slots_ = 0;
   std::vector<NeighborList::Largest> window_wall_leaders_;
   std::vector<std::array<double, 3>> window_power_;
-  WindowStats window_stats_;
-  double pair_list_build_s_ = 0.0;
-  // Of timeBlocks(): per thread, its places' times (each thread writes its
-  // own), and the counts.
-  bool timing_blocks_ = false;
-  std::vector<std::vector<BlockTimes::Place>> place_times_;
-  BlockTimes block_times_;
   double displacement_growth_cm_ = -1.0;  // < 0: not measured yet
   // The displacements of the dynamic particles at pred_[cur_], as the last
   // window's Gear pass found them (while fresh: nothing has changed since).

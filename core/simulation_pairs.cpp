@@ -15,7 +15,6 @@
 #include <omp.h>
 
 #include <algorithm>
-#include <chrono>
 
 namespace shakebox {
 
@@ -25,13 +24,12 @@ namespace {
 constexpr std::size_t kThreadedPairsFrom = 1 << 15;
 }  // namespace
 
-void Simulation::buildPairList(int buffer) {
-  const auto started = std::chrono::steady_clock::now();
+void Simulation::buildPairList(int buffer, bool ahead_of_need) {
+  if (options_.observer != nullptr) options_.observer->pairListBuildStarts();
   const Predicted& at = pred_[buffer];
   neighbors_.build(px_.data(), at.y, at.offset_cm, options_.threads);
   resizePairArrays();
-  pair_list_build_s_ +=
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  if (options_.observer != nullptr) options_.observer->pairListBuildEnds(ahead_of_need);
 }
 
 void Simulation::resizePairArrays() {
@@ -173,6 +171,12 @@ void Simulation::assignParts() {
         }
     }
   }
+  sharedIncidence();
+}
+
+void Simulation::sharedIncidence() {
+  const std::uint32_t* first = neighbors_.first().data();
+  const std::uint32_t* second = neighbors_.second().data();
   // The shared particles' incidence lists (slot·2 + side, ascending): few
   // pairs, on one thread. sharedEnds(slot, each) calls each(s, side) for
   // every shared end of that slot's pair: s its index among the shared

@@ -24,7 +24,7 @@ struct Outcome {
   double wall_work_erg = 0, dissipated_erg = 0, energy_erg = 0, max_overlap_ratio = 0;
   std::size_t builds = 0, pairs = 0;
   std::array<std::vector<double>, 6> gear;
-  Simulation::WindowStats windows;
+  StepCounts windows;  // what the observer saw
 };
 
 // How advance() may take its steps (core/simulation_pipeline.cpp).
@@ -52,8 +52,9 @@ Outcome shake(double skin_cm, int threads, std::int64_t chunk = 1, InFlight in_f
   o.steps_in_flight_from_grains = 1;  // this small box too
   o.window_lookahead = in_flight.lookahead;
   o.early_rebuild = in_flight.early_rebuild;
-  Simulation sim(buildSystem(c), o);
   Outcome out;
+  o.observer = &out.windows;
+  Simulation sim(buildSystem(c), o);
   for (std::int64_t k = 0; k < steps; k += chunk) {
     if (chunk == 1) {
       sim.step();
@@ -75,7 +76,6 @@ Outcome shake(double skin_cm, int threads, std::int64_t chunk = 1, InFlight in_f
   out.energy_erg = e.kinetic_translational_erg + e.kinetic_rotational_erg +
                    e.potential_gravitational_erg + e.potential_elastic_erg;
   out.gear = sim.state().gear_x;
-  out.windows = sim.windowStats();
   return out;
 }
 
@@ -285,9 +285,11 @@ TEST(StepsInFlight, WithoutSharedBuffersStepsGoOneAtATimeWithTheSameBytes) {
     SimulationOptions o = simulationOptions(c, threads);
     o.steps_in_flight_from_grains = 1;
     o.share_buffers = share;
+    StepCounts windows;
+    o.observer = &windows;
     Simulation sim(buildSystem(c), o);
     sim.advance(2000);
-    return std::make_tuple(sim.stepsInFlight(), sim.windowStats().steps, sim.state().gear_x[0]);
+    return std::make_tuple(sim.stepsInFlight(), windows.steps, sim.state().gear_x[0]);
   };
   const auto [shared_in_flight, shared_windowed, shared_x] = run(true, 2);
   EXPECT_EQ(shared_in_flight, 16);
@@ -328,8 +330,10 @@ TEST(StepsInFlight, WindowsTakenAgainGiveTheSameBytes) {
 // the restore started.
 TEST(StepsInFlight, AWindowTakenAgainAfterRestoreStartsFromTheRestoredState) {
   const Config c = parseConfig(kBox, "pair_order.toml");
+  StepCounts counts;
   auto options = [&](int in_flight) {
     SimulationOptions o = simulationOptions(c, 1);
+    if (in_flight > 1) o.observer = &counts;
     o.steps_in_flight_per_thread = in_flight;
     o.steps_in_flight_from_grains = 1;
     o.window_lookahead = false;  // windows in which the list is rebuilt: taken again
@@ -345,13 +349,13 @@ TEST(StepsInFlight, AWindowTakenAgainAfterRestoreStartsFromTheRestoredState) {
   windows.restore(s);
   Simulation alone(buildSystem(c), options(1));
   alone.restore(s);
-  const Simulation::WindowStats before = windows.windowStats();
+  const StepCounts before = counts;
   for (int k = 0; k < 20; ++k) {
     windows.advance(37);
     alone.advance(37);
   }
-  EXPECT_GT(windows.windowStats().taken_again, before.taken_again);
-  EXPECT_GT(windows.windowStats().replayed, before.replayed);
+  EXPECT_GT(counts.taken_again, before.taken_again);
+  EXPECT_GT(counts.replayed, before.replayed);
   for (std::size_t k = 0; k < 6; ++k) {
     EXPECT_TRUE(sameBytes(windows.state().gear_x[k], alone.state().gear_x[k])) << "x, r" << k;
     EXPECT_TRUE(sameBytes(windows.state().gear_y[k], alone.state().gear_y[k])) << "y, r" << k;
@@ -368,6 +372,8 @@ TEST(StepsInFlight, AStateGoneBadInsideAWindowIsReportedAsOneStepAtATime) {
     o.steps_in_flight_per_thread = steps_in_flight;
     o.steps_in_flight_from_grains = 1;
     o.skin_cm = 4.0;  // no rebuild for a while: long windows, across the checks
+    StepCounts windows;
+    o.observer = &windows;
     Simulation sim(buildSystem(c), o);
     sim.advance(1000);
     // A spin of NaN for one grain, through a state that resumes exactly: its
@@ -382,7 +388,7 @@ TEST(StepsInFlight, AStateGoneBadInsideAWindowIsReportedAsOneStepAtATime) {
     } catch (const RunFailure& e) {
       what = e.what();
     }
-    return what + " / windows taken again: " + std::to_string(sim.windowStats().taken_again > 0);
+    return what + " / windows taken again: " + std::to_string(windows.taken_again > 0);
   };
   const std::string one = failure(1);
   ASSERT_NE(one.find("NaN"), std::string::npos) << one;
@@ -398,8 +404,9 @@ TEST(StepsInFlight, ARunawayOverlapIsReportedAsOneStepAtATime) {
       "[box]\nwidth_cm = 20.0\namplitude_cm = 1.5\nfrequency_hz = 5.0\n[grains]\ncount = 150\n"
       "[intruder]\nradius_cm = 3.0\n",
       "pair_order.toml");
-  auto failure = [&](int steps_in_flight, int threads, Simulation::WindowStats& windows) {
+  auto failure = [&](int steps_in_flight, int threads, StepCounts& windows) {
     SimulationOptions o = simulationOptions(c, threads);
+    o.observer = &windows;
     o.max_overlap_ratio = 0.02;  // the first hard landing
     o.steps_in_flight_per_thread = steps_in_flight;
     o.steps_in_flight_from_grains = 1;
@@ -410,15 +417,46 @@ TEST(StepsInFlight, ARunawayOverlapIsReportedAsOneStepAtATime) {
     } catch (const RunFailure& e) {
       what = e.what();
     }
-    windows = sim.windowStats();
     return what;
   };
-  Simulation::WindowStats none, some;
+  StepCounts none, some;
   const std::string one = failure(1, 1, none);
   ASSERT_NE(one.find("runaway overlap"), std::string::npos) << one;
   EXPECT_EQ(failure(4, 1, some), one);
   EXPECT_GT(some.taken_again, 0);
   EXPECT_EQ(failure(4, 2, some), one);
+}
+
+}  // namespace
+}  // namespace shakebox
+
+namespace shakebox {
+namespace {
+
+// The observer hears of every pair-list build and every window, and what it
+// is told changes nothing: the bytes with one and without are the same.
+TEST(StepsInFlight, AnObserverHearsEveryBuildAndWindowAndChangesNoByte) {
+  const Config c = parseConfig(kBox, "pair_order.toml");
+  auto run = [&](StepObserver* observer, std::vector<double>& xy) {
+    SimulationOptions o = simulationOptions(c, 2);
+    o.steps_in_flight_per_thread = 4;
+    o.steps_in_flight_from_grains = 1;
+    o.observer = observer;
+    Simulation sim(buildSystem(c), o);
+    for (int k = 0; k < 20; ++k) sim.advance(100);
+    sim.positions(xy);
+    return sim.neighbors().builds();
+  };
+  StepCounts counts;
+  std::vector<double> watched, alone;
+  const std::size_t builds = run(&counts, watched);
+  run(nullptr, alone);
+  EXPECT_TRUE(sameBytes(watched, alone));
+  EXPECT_EQ(counts.builds, static_cast<std::int64_t>(builds));
+  EXPECT_GT(counts.builds_ahead, 0);
+  EXPECT_GT(counts.windows, 10);
+  EXPECT_GT(counts.steps, 1000);
+  EXPECT_LE(counts.steps, 2000);
 }
 
 }  // namespace
