@@ -8,6 +8,9 @@ add_library(shakebox_core STATIC
   packing.cpp
   rng.cpp
   run.cpp
+  run_output.cpp
+  schedule.cpp
+  settle.cpp
   memory_order.cpp
   pair_kernel.cpp
   cpu.cpp

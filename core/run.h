@@ -16,6 +16,9 @@ namespace shakebox {
 // for the same config: cached figure runs keyed on it are then redone.
 inline constexpr int kEngineRevision = 6;
 
+// Progress reports fall on multiples of this many steps (each stage's own).
+inline constexpr std::int64_t kRunProgressEvery = 1000;
+
 struct RunProgress {
   const char* stage;   // "settling" or "shaking"
   double time_s;       // simulated time within the stage
