@@ -70,6 +70,7 @@ find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(PNG REQUIRED)
+find_package(ZLIB REQUIRED)
 find_package(Freetype REQUIRED)
 # Debian's libeigen3-dev: the 2x2 tensors of the coarse-grained fields (analysis/).
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -97,6 +98,7 @@ target_include_directories(shakebox_version INTERFACE ${CMAKE_BINARY_DIR}/genera
 add_library(shakebox::version ALIAS shakebox_version)
 add_dependencies(shakebox_version shakebox_git_version)
 
+add_subdirectory(files)
 add_subdirectory(traj)
 add_subdirectory(core)
 add_subdirectory(lammps)

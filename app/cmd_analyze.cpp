@@ -20,11 +20,19 @@
 #include "analysis/summary.h"
 #include "app/commands.h"
 #include "app/json.h"
+#include "app/validators.h"
 #include "core/config.h"
+#include "files/error.h"
+#include "files/identity.h"
+#include "files/input.h"
+#include "files/lock.h"
+#include "files/replace.h"
+#include "files/write_failure.h"
 #include "lammps/dump.h"
 #include "lammps/error.h"
 #include "lammps/import.h"
 #include "traj/error.h"
+#include "traj/reader.h"
 
 namespace shakebox::app {
 
@@ -135,6 +143,37 @@ std::set<analysis::Measurement> parseOnly(const std::string& list) {
   return out;
 }
 
+// Before any work: no output may be an input, or another process's output.
+// The analysis file is written beside its name and renamed onto it when
+// complete (an older one is replaced only then); CSV files are replaced in
+// place.
+files::WriteLock claimOutputs(const AnalyzeArgs& args) {
+  // Read in place (HDF5, or sniffed for a LAMMPS dump): a FIFO would block.
+  for (const std::string& path : {args.input, args.options.pair_path})
+    if (!path.empty()) files::requireRegularFile(path, "trajectory");
+  const std::vector<files::RolePath> inputs{{"the trajectory", args.input},
+                                            {"--pair", args.options.pair_path},
+                                            {"--config", args.config_path},
+                                            {"--lammps-data", args.lammps_data}};
+  files::refuseOverlaps(inputs, {{"-o", args.output},
+                                 {"the partial analysis file", files::partialPath(args.output)},
+                                 {"--csv", args.csv_dir}});
+  return files::WriteLock::acquire(args.output, {args.output, files::partialPath(args.output)});
+}
+
+// Frames of the inputs whose checksum fails, said as warnings (and kept in
+// the analysis file's warnings): the analysis reads none of them as data,
+// and stops with exit 2 where it needs one.
+std::vector<std::string> damagedFrames(const AnalyzeArgs& args) {
+  std::vector<std::string> found;
+  for (const std::string& path : {args.input, args.options.pair_path}) {
+    if (path.empty() || lammps::detectFormat(path) != lammps::Format::NotLammps) continue;
+    for (const traj::DamagedFrame& d : traj::Reader(path).damagedFrames())
+      found.push_back(traj::damagedFrameText(path, d));
+  }
+  return found;
+}
+
 void execute(AnalyzeArgs& args) {
   analysis::AnalysisResults r;
   std::vector<std::string> csv;
@@ -143,8 +182,21 @@ void execute(AnalyzeArgs& args) {
   try {
     args.options.only = parseOnly(args.only);
     args.options.fields_options.kernel = analysis::parseKernelShape(args.kernel);
+    const files::WriteLock lock = claimOutputs(args);
+    const std::vector<std::string> damaged = damagedFrames(args);
     r = analyzeInput(args);
-    analysis::writeAnalysis(args.output, r);
+    r.warnings.insert(r.warnings.end(), damaged.begin(), damaged.end());
+    files::Replacement output(args.output);
+    try {
+      analysis::writeAnalysis(output.path(), r);
+    } catch (const std::exception& e) {
+      if (!files::diskFull(output.path())) throw;
+      std::fprintf(stderr, "shakebox analyze: error: %s: the disk is full (%s)\n",
+                   args.output.c_str(), e.what());
+      std::filesystem::remove(output.path());
+      exitAfterFailedWrite(2);
+    }
+    output.commit();
     if (!args.csv_dir.empty()) csv = analysis::writeCsv(args.csv_dir, r);
   } catch (const analysis::Error& e) {
     std::fprintf(stderr, "shakebox analyze: error: %s\n", e.what());
@@ -153,6 +205,9 @@ void execute(AnalyzeArgs& args) {
     std::fprintf(stderr, "shakebox analyze: error: %s\n", e.what());
     throw CommandExit{2};
   } catch (const lammps::Error& e) {
+    std::fprintf(stderr, "shakebox analyze: error: %s\n", e.what());
+    throw CommandExit{2};
+  } catch (const files::Error& e) {
     std::fprintf(stderr, "shakebox analyze: error: %s\n", e.what());
     throw CommandExit{2};
   }
@@ -196,11 +251,15 @@ void addAnalyzeCommand(CLI::App& app) {
   cmd->add_option("--pair", o.pair_path,
                   "Run without the intruder: force ring at the same positions, and the excess");
   cmd->add_option("--from-period", o.first_period, "Periods skipped as transient")
-      ->capture_default_str();
-  cmd->add_option("--periods", o.periods, "Periods averaged")->capture_default_str();
+      ->capture_default_str()
+      ->check(wholeNumber(0));
+  cmd->add_option("--periods", o.periods, "Periods averaged")
+      ->capture_default_str()
+      ->check(wholeNumber(1));
   cmd->add_option("--strobe-offset", o.strobe_offset,
                   "Strobe phase as a frame offset within the period (< frames per period)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(wholeNumber(0));
   cmd->add_option("--csv", args->csv_dir, "Also write CSV files (header line, units) here");
   cmd->add_option("--only", args->only,
                   "Comma-separated measurements that must be made (field,flux,intruder,ring,ramp,"
@@ -211,7 +270,8 @@ void addAnalyzeCommand(CLI::App& app) {
                                       "Cell size of the velocity field (default 2) and, when "
                                       "given, of the --fields grid (default 1)");
   cmd->add_option("--min-count", o.field.min_count, "Cells with fewer samples are masked")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(wholeNumber(0));
   CLI::Option* grid_height = cmd->add_option(
       "--grid-height-cm", o.field.height_cm,
       "Top of the grids (default: the surface, for --fields the highest grain's top, rounded "
@@ -232,10 +292,13 @@ void addAnalyzeCommand(CLI::App& app) {
   cmd->add_option("--surface-column-cm", o.surface.column_cm, "Column width for the surface height")
       ->capture_default_str();
   cmd->add_option("--lines", o.flux.lines, "Height lines of the flux profile")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(wholeNumber(1));
   cmd->add_option("--band-cm", o.flux.centre_half_width_cm,
                   "Half width of the central band (default W/4)");
-  cmd->add_option("--blocks", o.flux.blocks, "Blocks for standard errors")->capture_default_str();
+  cmd->add_option("--blocks", o.flux.blocks, "Blocks for standard errors")
+      ->capture_default_str()
+      ->check(wholeNumber(1));
   cmd->add_option("--rise-threshold-cm", o.intruder.threshold_cm,
                   "Rise that ends the waiting time (default: two mean grain diameters)");
   cmd->add_option("--top-fraction", o.intruder.top_fraction,
@@ -252,7 +315,8 @@ void addAnalyzeCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--ramp-window", o.ramp.running_mean_periods,
                   "Running mean over M periods for the ramp transition")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(wholeNumber(1));
   cmd->add_option("--ramp-sigmas", o.ramp.threshold_sigmas,
                   "Threshold k: mean + k sigma / sqrt(M) of the low-f reference")
       ->capture_default_str();

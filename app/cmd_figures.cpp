@@ -19,6 +19,8 @@
 #include "figures/plan.h"
 #include "figures/report.h"
 #include "figures/study.h"
+#include "files/error.h"
+#include "files/identity.h"
 #include "study/plan_text.h"
 
 namespace shakebox::app {
@@ -58,6 +60,21 @@ const std::map<std::string, std::vector<std::string>>& figureRecipes() {
   return m;
 }
 
+// -o is a folder of figures' own (made when missing): not a file, and not
+// the folder of recipes it reads.
+void checkOutputFolder(const FiguresArgs& args) {
+  std::error_code ec;
+  if (args.output.empty()) throw files::Error("-o: the output folder is empty");
+  if (std::filesystem::exists(args.output, ec) && !std::filesystem::is_directory(args.output, ec))
+    throw files::Error("-o " + args.output +
+                       " is a file: figures writes a folder (figures, report.md, cache/, "
+                       "analysis/); give a folder's name");
+  files::refuseOverlaps({{"--recipes", args.recipes_dir},
+                         {"the recipes", args.recipes_dir + "/recipes"},
+                         {"the profiles", args.recipes_dir + "/profiles"}},
+                        {{"-o", args.output}});
+}
+
 void execute(const FiguresArgs& args) {
   const auto start = std::chrono::steady_clock::now();
   if (!args.check_dir.empty() &&
@@ -82,8 +99,12 @@ void execute(const FiguresArgs& args) {
                           : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   figures::Plan plan;
   try {
+    checkOutputFolder(args);
     plan = figures::makePlan(args.recipes_dir, args.profile, args.output + "/cache", recipes);
   } catch (const ConfigError& e) {
+    std::fprintf(stderr, "shakebox figures: error: %s\n", e.what());
+    throw CommandExit{2};
+  } catch (const files::Error& e) {
     std::fprintf(stderr, "shakebox figures: error: %s\n", e.what());
     throw CommandExit{2};
   }

@@ -18,6 +18,9 @@
 #include "analysis/velocity_field.h"
 #include "app/commands.h"
 #include "app/json.h"
+#include "files/error.h"
+#include "files/input.h"
+#include "files/lock.h"
 #include "traj/reader.h"
 
 namespace shakebox::app {
@@ -49,6 +52,19 @@ bool parsePoint(const std::string& text, double& x, double& y) {
 }
 
 // ---- trajectories ----------------------------------------------------------
+
+// Frames whose checksum fails, named on stderr; a damaged file is bad input.
+void reportDamage(const std::string& path, const std::vector<traj::DamagedFrame>& damaged) {
+  if (damaged.empty()) return;
+  std::fflush(stdout);
+  for (std::size_t k = 0; k < damaged.size() && k < 10; ++k)
+    std::fprintf(stderr, "shakebox inspect: error: %s\n",
+                 traj::damagedFrameText(path, damaged[k]).c_str());
+  if (damaged.size() > 10)
+    std::fprintf(stderr, "shakebox inspect: error: ... and %zu more damaged frame datasets\n",
+                 damaged.size() - 10);
+  throw CommandExit{2};
+}
 
 void inspectTrajectory(const InspectArgs& args) {
   if (!args.at.empty() || args.flux) {
@@ -114,6 +130,10 @@ void inspectTrajectory(const InspectArgs& args) {
   }
   const int k = reader.framesPerPeriod();
   const std::size_t periods = k > 0 && frames > 0 ? (frames - 1) / static_cast<std::size_t>(k) : 0;
+  // Every frame read once: one whose checksum fails is named (and the
+  // command exits 2 after its report).
+  const std::vector<traj::DamagedFrame> damaged = reader.damagedFrames();
+  const long writer = files::writerOf(args.path);
 
   if (args.json) {
     Json j;
@@ -138,8 +158,14 @@ void inspectTrajectory(const InspectArgs& args) {
     j.field("closed_by_writer", state.closed_by_writer).field("cut_short", state.cut_short);
     j.field("file_bytes", static_cast<long long>(state.file_bytes));
     j.field("recorded_bytes", static_cast<long long>(state.recorded_bytes));
-    j.field("frames_recorded", state.frames_recorded).end('}');
+    j.field("frames_recorded", state.frames_recorded);
+    j.field("being_written_by_pid", static_cast<long long>(writer));
+    j.key("damaged_frames").begin('[');
+    for (const traj::DamagedFrame& d : damaged)
+      j.begin('{').field("frame", d.frame).field("dataset", d.dataset).end('}');
+    j.end(']').end('}');
     std::printf("%s\n", j.str().c_str());
+    reportDamage(args.path, damaged);
     return;
   }
   std::printf("%s: shakebox trajectory (H5MD)\n", args.path.c_str());
@@ -183,6 +209,14 @@ void inspectTrajectory(const InspectArgs& args) {
   }
   std::printf("  seed: %llu; config: %s\n", static_cast<unsigned long long>(reader.seed()),
               reader.configToml().empty() ? "absent" : "present");
+  if (writer != 0)
+    std::printf("  being written by shakebox, pid %ld (frames may still be added)\n", writer);
+  std::printf("  checksums: %s\n", damaged.empty()
+                                       ? "every frame's data read back whole"
+                                       : (std::to_string(damaged.size()) + " frame dataset" +
+                                          (damaged.size() == 1 ? "" : "s") + " damaged")
+                                             .c_str());
+  reportDamage(args.path, damaged);
 }
 
 // ---- analysis files ----------------------------------------------------------
@@ -327,6 +361,7 @@ void addInspectCommand(CLI::App& app) {
     // Every refusal here is bad input (a file that is neither kind, a bad
     // --at): exit code 2, as `shakebox run`.
     try {
+      files::requireRegularFile(args->path, "trajectory or analysis");
       if (analysis::isAnalysisFile(args->path)) {
         inspectAnalysis(*args);
       } else {

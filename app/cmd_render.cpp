@@ -25,6 +25,11 @@
 #include "analysis/results_io.h"
 #include "app/commands.h"
 #include "app/json.h"
+#include "files/error.h"
+#include "files/identity.h"
+#include "files/input.h"
+#include "files/lock.h"
+#include "files/write_failure.h"
 #include "render/canvas.h"
 #include "render/field.h"
 #include "render/force_network.h"
@@ -128,13 +133,29 @@ double styleScale(const OutputArgs& out) {
   return double(out.dpi) / kBaseDpi;
 }
 
-// Renders, writes the PNG with its metadata, and says so.
+// Before any work: the PNG may be none of the inputs, nor a file another
+// shakebox process is writing. (writePng writes it aside and renames it: an
+// older PNG is replaced only by a complete one.)
+files::WriteLock claimOutput(const std::string& png, const std::vector<files::RolePath>& inputs) {
+  files::refuseOverlaps(inputs, {{"-o", png}});
+  return files::WriteLock::acquire(png, {png});
+}
+
+// Renders, writes the PNG with its metadata, and says so. A PNG that
+// cannot be written (a full disk) is an output that cannot be written:
+// exit 2, in one line.
 void writeFigure(const render::Canvas& canvas, const OutputArgs& out, const std::string& what,
                  const std::string& source) {
   render::Renderer renderer;
   const render::Image image = renderer.render(canvas);
-  render::writePng(out.output, image, render::figureText(what, source, renderer.glRenderer()),
-                   out.dpi);
+  try {
+    render::writePng(out.output, image, render::figureText(what, source, renderer.glRenderer()),
+                     out.dpi);
+  } catch (const std::runtime_error& e) {
+    throw files::Error(std::string(e.what()) + (files::diskFull(out.output)
+                                                    ? ": the disk is full (No space left on device)"
+                                                    : ""));
+  }
   if (out.json) {
     Json j;
     j.begin('{').field("output", out.output).field("what", what).field("source", source);
@@ -247,6 +268,7 @@ void runSnapshot(const SnapshotArgs& a) {
   checkDpi(a.out.dpi);
   const PixelSize size = parseSize(a.out.size, a.out.dpi);
   checkWritable(a.out.output);
+  const files::WriteLock lock = claimOutput(a.out.output, {{"the trajectory", a.input}});
   const traj::Reader reader(a.input);
   const std::size_t frame = resolveFrame(a.frame, reader.frameCount(), a.input);
   render::SnapshotOptions o;
@@ -368,6 +390,9 @@ void runField(const FieldArgs& a) {
   checkDpi(a.out.dpi);
   const PixelSize size = parseSize(a.out.size, a.out.dpi);
   checkWritable(a.out.output);
+  files::requireRegularFile(a.input, "analysis");
+  const files::WriteLock lock =
+      claimOutput(a.out.output, {{"the analysis file", a.input}, {"--over", a.over}});
   const analysis::AnalysisResults r = analysis::readAnalysis(a.input);
   if (a.what != "velocity") {
     runScalarField(a, r, size);
@@ -541,6 +566,12 @@ void runPlot(const PlotArgs& a) {
                                 " analysis files; give one per file or none");
   }
   checkWritable(a.out.output);
+  std::vector<files::RolePath> inputs;
+  for (const std::string& in : a.inputs) {
+    files::requireRegularFile(in, "analysis");
+    inputs.push_back({"the analysis file", in});
+  }
+  const files::WriteLock lock = claimOutput(a.out.output, inputs);
   const bool alone = a.inputs.size() == 1;
   const double scale = styleScale(a.out);
   Axes axes;
@@ -585,6 +616,9 @@ void badInputExits2(void (*run)(const Args&), const Args& args) {
     std::fprintf(stderr, "shakebox render: error: %s\n", e.what());
     throw CommandExit{2};
   } catch (const analysis::Error& e) {
+    std::fprintf(stderr, "shakebox render: error: %s\n", e.what());
+    throw CommandExit{2};
+  } catch (const files::Error& e) {
     std::fprintf(stderr, "shakebox render: error: %s\n", e.what());
     throw CommandExit{2};
   }

@@ -23,6 +23,9 @@
 #include "app/commands.h"
 #include "app/json.h"
 #include "app/progress.h"
+#include "files/error.h"
+#include "files/identity.h"
+#include "files/lock.h"
 #include "render/movie.h"
 #include "render/renderer.h"
 #include "render/video.h"
@@ -255,6 +258,9 @@ void runMovie(const MovieArgs& a) {
     throw std::invalid_argument("--size " + a.size + ": H.264 (yuv420p) needs even sides");
   if (a.vmax && !(*a.vmax > 0.0)) throw std::invalid_argument("--vmax must be > 0");
   checkMovieOutput(a.input, a.output);
+  files::refuseOverlaps({{"the trajectory", a.input}}, {{"-o", a.output}});
+  // Held to the end: a second command writing the same movie is refused.
+  const files::WriteLock lock = files::WriteLock::acquire(a.output, {a.output});
   const traj::Reader reader(a.input);
   MovieSource src{reader, movieFrames(a, reader.frameCount()), {}, {}, {}};
   // The box frame's one policy (traj/box_frame.h); the box velocity only for
@@ -330,6 +336,8 @@ void movieBadInputExits2(const MovieArgs& args) {
   } catch (const traj::Error& e) {
     throw bad(e);
   } catch (const analysis::Error& e) {
+    throw bad(e);
+  } catch (const files::Error& e) {
     throw bad(e);
   }
 }

@@ -9,8 +9,12 @@
 
 #include "app/commands.h"
 #include "app/json.h"
+#include "files/error.h"
+#include "files/identity.h"
+#include "files/lock.h"
 #include "traj/error.h"
 #include "traj/repair.h"
+#include "traj/writer.h"
 
 namespace shakebox::app {
 
@@ -35,6 +39,19 @@ void execute(const RepairArgs& args) {
   if (!args.output.empty() && std::filesystem::exists(args.output, error) &&
       std::filesystem::equivalent(args.input, args.output, error))
     badInput(args.output + " is the input: repair never overwrites it unless --in-place says so");
+  const std::string& written = args.in_place ? args.input : args.output;
+  files::WriteLock lock;
+  try {
+    // A trajectory a run still writes is not cut short: it is growing.
+    files::refuseIfBeingWritten(args.input, "the trajectory");
+    if (!args.in_place)
+      files::refuseOverlaps(
+          {{"the trajectory", args.input}},
+          {{"-o", written}, {"the ParaView sidecar", traj::sidecarPath(written)}});
+    lock = files::WriteLock::acquire(written, {written});
+  } catch (const files::Error& e) {
+    badInput(e.what());
+  }
   traj::RepairSummary s;
   try {
     s = args.in_place ? traj::repairInPlace(args.input)
@@ -42,7 +59,6 @@ void execute(const RepairArgs& args) {
   } catch (const traj::Error& e) {
     badInput(e.what());
   }
-  const std::string& written = args.in_place ? args.input : args.output;
   const std::string state = s.input.cut_short          ? traj::cutShortText(s.input)
                             : s.input.closed_by_writer ? std::string("closed by its writer")
                                                        : std::string("never closed (killed?)");

@@ -1,5 +1,5 @@
 // shakebox run CONFIG.toml -o traj.h5 [--set section.key=value]... [--from state.h5]
-//              [--threads N] [--resume] [--quiet] [--json]
+//              [--threads N] [--resume] [--read-pipes] [--quiet] [--json]
 // The summary goes to stdout (one JSON object with --json); progress, notes,
 // warnings and errors go to stderr.
 #include <unistd.h>
@@ -17,6 +17,7 @@
 #include "core/config.h"
 #include "core/cpu.h"
 #include "core/run.h"
+#include "files/error.h"
 #include "traj/error.h"
 
 namespace shakebox::app {
@@ -30,14 +31,22 @@ struct RunArgs {
   std::string from_path;
   int threads = 1;
   bool resume = false;
+  bool read_pipes = false;
   bool quiet = false;
   bool json = false;
 };
 
-// SIGINT and SIGTERM ask the run to stop between two steps: it saves a
-// checkpoint, closes the trajectory, and the command exits 130.
+// SIGINT and SIGTERM ask the run to stop (within about a quarter second,
+// wherever it is: reading its inputs, settling, shaking): it saves a
+// checkpoint, closes the trajectory, and the command exits 130. A second
+// signal ends the process at once.
 std::atomic<bool> g_stop{false};
-extern "C" void requestStop(int) {
+extern "C" void requestStop(int signal) {
+  if (g_stop.load()) {
+    std::signal(signal, SIG_DFL);
+    std::raise(signal);
+    return;
+  }
   g_stop.store(true);
 }
 
@@ -104,13 +113,60 @@ std::string summaryJson(const RunSummary& s, const RunRequest& request) {
   return j.end('}').str();
 }
 
+[[noreturn]] void interruptedWhileReading(const std::exception& e) {
+  std::fprintf(stderr, "shakebox run: %s; nothing was written\n", e.what());
+  throw CommandExit{130};
+}
+
+// The summary's account of settling.
+std::string settlingText(const RunArgs& args, const RunSummary& s) {
+  if (!args.from_path.empty()) return "started from " + args.from_path;
+  if (s.settle_steps == 0) return "no settling";
+  char text[200];
+  if (!s.failure.empty() && s.stage == "settling")
+    std::snprintf(text, sizeof text, "FAILED while settling, after %.3g s (KE/grain %.2g erg)",
+                  s.settle_s, s.settle_ke_per_grain_erg);
+  else if (s.interrupted && s.stage == "settling")
+    std::snprintf(text, sizeof text, "stopped while settling, after %.3g s", s.settle_s);
+  else
+    std::snprintf(text, sizeof text, "%s after %.2f s (KE/grain %.2g erg)",
+                  s.settled ? "settled" : "NOT settled", s.settle_s, s.settle_ke_per_grain_erg);
+  return text;
+}
+
+// What an interrupted run leaves, and how to go on.
+void reportInterrupted(const RunArgs& args, const RunSummary& s) {
+  if (s.stage == "resuming") {
+    std::fprintf(stderr,
+                 "shakebox run: interrupted while rebuilding the trajectory to resume it; %s and "
+                 "its checkpoint are as they were: run the same command again\n",
+                 s.trajectory_path.empty() ? args.output_path.c_str() : s.trajectory_path.c_str());
+    return;
+  }
+  std::fprintf(stderr, "shakebox run: interrupted while %s; %s holds %zu frames%s\n",
+               s.stage.c_str(), s.trajectory_path.c_str(), s.frames,
+               s.checkpoints > 0 ? "; continue with the same command and --resume"
+                                 : " (stopped before shaking began: no checkpoint yet; --resume "
+                                   "starts again from the beginning)");
+  if (s.trajectory_path != args.output_path)
+    std::fprintf(stderr,
+                 "shakebox run: %s, from an earlier run, is left as it was until this one "
+                 "completes\n",
+                 args.output_path.c_str());
+}
+
 void execute(const RunArgs& args) {
+  // Installed first: a signal while the config or a CSV is read is honoured too.
+  const StopOnSignals signals;
+  const files::InputOptions input{&g_stop, args.read_pipes};
   RunRequest request;
   try {
-    request.config = loadConfig(args.config_path, args.overrides);
+    request.config = loadConfig(args.config_path, args.overrides, input);
   } catch (const ConfigError& e) {
     std::fprintf(stderr, "shakebox run: error: %s\n", e.what());
     throw CommandExit{2};
+  } catch (const files::Interrupted& e) {
+    interruptedWhileReading(e);
   }
   request.output_path = args.output_path;
   request.from_path = args.from_path;
@@ -118,7 +174,7 @@ void execute(const RunArgs& args) {
   request.threads = threads;
   request.resume = args.resume;
   request.stop = &g_stop;
-  const StopOnSignals signals;
+  request.allow_special_inputs = args.read_pipes;
   ProgressLine line("shakebox run", progressMode(args.quiet));
   const auto start = std::chrono::steady_clock::now();
   request.progress = [&](const RunProgress& p) {
@@ -135,18 +191,30 @@ void execute(const RunArgs& args) {
   RunSummary s;
   try {
     s = runSimulation(request);
+  } catch (const traj::WriteError& e) {
+    line.finish();
+    std::fprintf(stderr, "shakebox run: error: %s\n", e.what());
+    exitAfterFailedWrite(2);
   } catch (const ConfigError& e) {
     throw badInput(e);
   } catch (const traj::Error& e) {
     throw badInput(e);
+  } catch (const files::Error& e) {
+    throw badInput(e);
   }
   line.finish();
+  if (s.interrupted && s.stage == "reading") {
+    std::fprintf(stderr, "shakebox run: %s; nothing was written\n", s.interruption.c_str());
+    throw CommandExit{130};
+  }
   if (args.json) {
     std::printf("%s\n", summaryJson(s, request).c_str());
     std::fflush(stdout);
   }
   // Human-readable summary lines: stdout; unless --json, which replaces them.
   std::FILE* const summary = args.json ? nullptr : stdout;
+  for (const std::string& note : s.notes)
+    std::fprintf(stderr, "shakebox run: note: %s\n", note.c_str());
   if (!s.resume_note.empty())
     std::fprintf(stderr, "shakebox run: --resume: %s\n", s.resume_note.c_str());
   if (s.already_complete) {
@@ -164,15 +232,7 @@ void execute(const RunArgs& args) {
   const double steps = static_cast<double>(s.settle_steps + s.shake_steps);
   const double rate =
       s.wall_seconds > 0 ? steps * static_cast<double>(s.particles) / s.wall_seconds : 0;
-  std::string settle = "no settling";
-  if (!args.from_path.empty()) {
-    settle = "started from " + args.from_path;
-  } else if (s.settle_steps > 0) {
-    char text[160];
-    std::snprintf(text, sizeof text, "%s after %.2f s (KE/grain %.2g erg)",
-                  s.settled ? "settled" : "NOT settled", s.settle_s, s.settle_ke_per_grain_erg);
-    settle = text;
-  }
+  const std::string settle = settlingText(args, s);
   if (summary != nullptr)
     std::fprintf(summary,
                  "shakebox run: %zu particles (%zu grains, %s, %zu wall); %s; shook %.3g s in %lld "
@@ -182,7 +242,10 @@ void execute(const RunArgs& args) {
                  s.particles, s.grains, s.intruder ? "1 intruder" : "no intruder", s.walls,
                  settle.c_str(), static_cast<double>(s.shake_steps) * request.config.run.dt_s,
                  static_cast<long long>(s.shake_steps), s.max_overlap_ratio, s.frames,
-                 args.output_path.c_str(), s.wall_seconds, rate, threads, threads == 1 ? "" : "s");
+                 s.trajectory_path.c_str(), s.wall_seconds, rate, threads, threads == 1 ? "" : "s");
+  if (s.replaced && summary != nullptr)
+    std::fprintf(summary, "shakebox run: replaced the earlier %s, now that this run is complete\n",
+                 args.output_path.c_str());
   if (threads > 1 && s.grains < kThreadsPayFromGrains)
     std::fprintf(stderr,
                  "shakebox run: note: %zu grains on %d threads; below about %zu grains the "
@@ -198,16 +261,17 @@ void execute(const RunArgs& args) {
                  s.wall_work_erg, s.dissipated_erg, s.energy_change_erg, s.balance_error_erg,
                  s.relativeBalanceError());
   if (s.interrupted) {
-    std::fprintf(stderr, "shakebox run: interrupted; the trajectory holds %zu frames%s\n", s.frames,
-                 s.checkpoints > 0 ? "; continue with the same command and --resume"
-                                   : " (stopped while settling: no checkpoint yet)");
+    reportInterrupted(args, s);
     throw CommandExit{130};
   }
   if (!s.failure.empty()) {
     std::fprintf(stderr,
-                 "shakebox run: stopped: %s\nshakebox run: the trajectory holds the %zu frames "
+                 "shakebox run: stopped while %s: %s\nshakebox run: %s holds the %zu frames "
                  "written before the failure\n",
-                 s.failure.c_str(), s.frames);
+                 s.stage.c_str(), s.failure.c_str(), s.trajectory_path.c_str(), s.frames);
+    if (s.trajectory_path != args.output_path)
+      std::fprintf(stderr, "shakebox run: %s, from an earlier run, is left as it was\n",
+                   args.output_path.c_str());
     throw CommandExit{3};
   }
 }
@@ -231,6 +295,10 @@ void addRunCommand(CLI::App& app) {
   cmd->add_flag("--resume", args->resume,
                 "Continue from OUTPUT.checkpoint (written every output.checkpoint_interval_s "
                 "and on SIGINT/SIGTERM); starts from the beginning when there is none");
+  cmd->add_flag("--read-pipes", args->read_pipes,
+                "Also read a FIFO (named pipe, <(...)) or character device as the config or "
+                "initial.csv (read as it comes; SIGINT still stops it); regular files only "
+                "otherwise");
   cmd->add_flag("-q,--quiet", args->quiet, "No progress (the final summary is always printed)");
   cmd->add_flag("--json", args->json,
                 "The summary as one JSON object on stdout (the keys of Python's shakebox.run)");

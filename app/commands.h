@@ -15,6 +15,13 @@ struct CommandExit {
   int code;
 };
 
+// Ends the process at once with `code` after a write failed (a full disk):
+// HDF5 may still hold a file it can no longer flush, and its clean-up at
+// exit would loop and print a page of diagnostics. What was flushed before
+// stays readable; every RAII object has been unwound by the time a command
+// catches the error.
+[[noreturn]] void exitAfterFailedWrite(int code);
+
 void addRunCommand(CLI::App& app);
 void addAnalyzeCommand(CLI::App& app);
 void addInspectCommand(CLI::App& app);

@@ -2,6 +2,7 @@
 // Summaries go to stdout (JSON with --json where a command has it);
 // progress, notes, warnings and errors to stderr.
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <string>
 #include <vector>
@@ -9,6 +10,13 @@
 #include "app/commands.h"
 #include "app/suggest.h"
 #include "shakebox/version.h"
+
+namespace shakebox::app {
+void exitAfterFailedWrite(int code) {
+  std::fflush(nullptr);
+  std::_Exit(code);
+}
+}  // namespace shakebox::app
 
 int main(int argc, char** argv) {
   CLI::App app{"shakebox: granular dynamics in a vibrated box (Poeschel & Herrmann 1995)"};

@@ -3,11 +3,13 @@ add_library(shakebox_core STATIC
   config.cpp
   drive.cpp
   gear.cpp
+  initial_checks.cpp
   initial_csv.cpp
   neighbor.cpp
   packing.cpp
   rng.cpp
   run.cpp
+  run_files.cpp
   run_output.cpp
   schedule.cpp
   settle.cpp

@@ -9,7 +9,9 @@ namespace shakebox {
 
 namespace {
 
-constexpr std::int64_t kFormat = 4;  // 3: the last step's contact forces; 4: the memory order
+// 3: the last step's contact forces; 4: the memory order; 5: checksums
+// (traj::Record) and the trajectory's file name.
+constexpr std::int64_t kFormat = 5;
 
 std::vector<std::int64_t> widen(const std::vector<std::uint32_t>& v) {
   return {v.begin(), v.end()};
@@ -48,6 +50,7 @@ void saveCheckpoint(const std::string& path, const Checkpoint& c) {
   traj::Record r;
   r.putInt("format", kFormat);
   r.put("config", c.config_toml);
+  r.put("trajectory", c.trajectory_name);
   r.putInt("engine_revision", c.engine_revision);
 
   const System& s = c.system;
@@ -92,9 +95,9 @@ void saveCheckpoint(const std::string& path, const Checkpoint& c) {
   r.putInt("audit_have_last_power", m.have_last_power);
 
   const RunLoopState& l = c.loop;
-  r.put("loop",
-        std::vector<std::int64_t>{l.frames_next, l.track_next, l.frames_written, l.track_written,
-                                  l.total_steps, l.settle_steps, l.settled, l.complete});
+  r.put("loop", std::vector<std::int64_t>{l.frames_next, l.track_next, l.frames_written,
+                                          l.track_written, l.total_steps, l.settle_steps, l.settled,
+                                          l.complete, l.last_frame_crc});
   r.put("loop_values", std::vector<double>{l.settle_s, l.settle_ke_per_grain_erg,
                                            l.max_overlap_ratio, l.energy_at_start_erg});
   if (c.have_contacts) {
@@ -117,6 +120,9 @@ Checkpoint loadCheckpoint(const std::string& path) {
     throw traj::Error(path + ": not a shakebox checkpoint (or one of another format version)");
   Checkpoint c;
   c.config_toml = r.text("config");
+  c.trajectory_name = r.text("trajectory");
+  if (c.trajectory_name.empty() || c.trajectory_name.find('/') != std::string::npos)
+    throw traj::Error(path + ": entry trajectory is not a file name");
   c.engine_revision = r.integer("engine_revision");
 
   System& s = c.system;
@@ -181,7 +187,7 @@ Checkpoint loadCheckpoint(const std::string& path) {
 
   const auto& loop = r.ints("loop");
   const auto& values = r.doubles("loop_values");
-  if (loop.size() != 8 || values.size() != 4)
+  if (loop.size() != 9 || values.size() != 4)
     throw traj::Error(path + ": entry loop has the wrong length");
   RunLoopState& l = c.loop;
   l.frames_next = loop[0];
@@ -192,6 +198,7 @@ Checkpoint loadCheckpoint(const std::string& path) {
   l.settle_steps = loop[5];
   l.settled = loop[6] != 0;
   l.complete = loop[7] != 0;
+  l.last_frame_crc = loop[8];
   l.settle_s = values[0];
   l.settle_ke_per_grain_erg = values[1];
   l.max_overlap_ratio = values[2];

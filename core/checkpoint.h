@@ -25,10 +25,16 @@ struct RunLoopState {
   double max_overlap_ratio = 0.0;
   double energy_at_start_erg = 0.0;  // kinetic + potential when shaking began
   bool complete = false;             // the run reached run.duration_s
+  // CRC-32 of the positions of the last frame written (0: none yet): the
+  // trajectory a resumed run continues must be the one it counted.
+  std::int64_t last_frame_crc = 0;
 };
 
 struct Checkpoint {
   std::string config_toml;  // the resolved config of the run (toToml)
+  // The file the run writes its frames to, in the output's folder: the
+  // output itself, or `<output>.partial` while it replaces an older file.
+  std::string trajectory_name;
   std::int64_t engine_revision = 0;
   System system;
   SimulationState simulation;
@@ -44,7 +50,8 @@ std::string checkpointPath(const std::string& trajectory_path);
 // Written to a temporary file, synced and renamed: never half-written.
 // Throws traj::Error naming the path.
 void saveCheckpoint(const std::string& path, const Checkpoint& checkpoint);
-// Throws traj::Error when the file is missing, damaged or not a checkpoint.
+// Throws traj::Error when the file is missing, damaged (an entry fails its
+// checksum: a bit flipped, a value edited), or not a checkpoint.
 Checkpoint loadCheckpoint(const std::string& path);
 
 }  // namespace shakebox

@@ -29,6 +29,9 @@
 #include <utility>
 #include <variant>
 
+#include "core/drive.h"
+#include "files/error.h"
+
 namespace shakebox {
 namespace {
 
@@ -258,6 +261,12 @@ constexpr std::int64_t kMaxFramesPerPeriod = 10'000;
 // with a long time would otherwise overflow the step counter or run for ever
 // (10^14 steps: centuries at the engine's speed).
 constexpr double kMaxSteps = 1e14;
+// Most frames and most track samples one run may write: every series of the
+// trajectory then stays readable whole (traj::Reader reads at most 2^28
+// values a dataset; the energy audit has four a sample).
+constexpr double kMaxSamples = 5e7;
+// Largest config file read (a config is a few kilobytes).
+constexpr std::uint64_t kMaxConfigBytes = 16u << 20;
 
 using C = Config;
 constexpr auto kKeys = std::to_array<Key>({
@@ -587,6 +596,42 @@ class Parser {
           " = " + shortestDouble(steps) + " steps; allowed at most " + displayNumber(kMaxSteps) +
           " (run.dt_s >= " + shortestDouble(time_s / kMaxSteps) + " for this " + qualified + ")");
     }
+    checkSampleCounts();
+  }
+
+  // Frames and track samples the shaking would write: at most one a step,
+  // and at most kMaxSamples of each.
+  void checkSampleCounts() const {
+    const RunConfig& r = c_.run;
+    const OutputConfig& o = c_.output;
+    const double steps = std::floor(r.duration_s / r.dt_s);
+    const bool driven = c_.box.amplitude_cm > 0;
+    DriveSpec drive{c_.box.amplitude_cm, c_.box.frequency_hz, c_.box.ramp_to_hz, c_.box.ramp_s,
+                    c_.box.ramp_back};
+    const double frames =
+        driven ? Drive(drive).phase_rad(r.duration_s) / (2.0 * M_PI) * o.frames_per_period
+               : r.duration_s / o.frame_interval_s;
+    const std::string frame_key = driven ? "output.frames_per_period" : "output.frame_interval_s";
+    const std::string frame_value =
+        driven ? std::to_string(o.frames_per_period) : tomlFloat(o.frame_interval_s);
+    refuseTooMany("frames", frame_key, frame_value, std::min(steps, std::floor(frames)) + 1);
+    refuseTooMany("track samples", "output.track_interval_s", tomlFloat(o.track_interval_s),
+                  std::min(steps, std::floor(r.duration_s / o.track_interval_s)) + 1);
+  }
+
+  void refuseTooMany(const char* what, const std::string& key, const std::string& value,
+                     double count) const {
+    if (count <= kMaxSamples) return;
+    // Blame whichever of the two was set last.
+    const bool blame_duration = order("run.duration_s") > order(key);
+    const std::string blamed = blame_duration ? "run.duration_s" : key;
+    const std::string note = order(blamed) < 0 ? " (default)" : "";
+    throw ConfigError(
+        where(blamed) + ": " + key + " = " + value + " with run.duration_s = " +
+        displayNumber(c_.run.duration_s) + note + " asks for " + shortestDouble(count) + " " +
+        what + " (at most one a step); allowed at most " + displayNumber(kMaxSamples) +
+        " (so that every series stays readable): lower run.duration_s, or " +
+        (key == "output.frames_per_period" ? "output.frames_per_period" : "raise " + key));
   }
 
  private:
@@ -839,15 +884,18 @@ void applyOverride(Parser& parser, const std::string& spec, const std::string& w
   parser.apply(*key, node, where, base_dir, rhs);
 }
 
-// "" when text is fine, else the error. Reads a whole file.
-std::string readFile(const std::string& path, std::string& text) {
+// The whole config file: a regular file (a FIFO only when asked) of at most
+// kMaxConfigBytes, read with the stop flag checked.
+std::string readFile(const std::string& path, const files::InputOptions& options) {
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) return "is a directory, not a config file";
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return std::string("cannot open: ") + std::strerror(errno);
-  text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  if (in.bad()) return std::string("cannot read: ") + std::strerror(errno);
-  return "";
+  if (std::filesystem::is_directory(path, ec))
+    throw ConfigError(path + ": is a directory, not a config file");
+  try {
+    files::InputFile in(path, "config file", kMaxConfigBytes, options);
+    return in.readAll();
+  } catch (const files::Error& e) {
+    throw ConfigError(e.what());
+  }
 }
 
 }  // namespace
@@ -897,12 +945,9 @@ std::string closestName(std::string_view name, const std::vector<std::string>& c
   return best;
 }
 
-Config loadConfig(const std::string& path, const std::vector<std::string>& overrides) {
-  std::string text;
-  if (const std::string error = readFile(path, text); !error.empty()) {
-    throw ConfigError(path + ": " + error);
-  }
-  return parseConfig(text, path, overrides);
+Config loadConfig(const std::string& path, const std::vector<std::string>& overrides,
+                  const files::InputOptions& options) {
+  return parseConfig(readFile(path, options), path, overrides);
 }
 
 std::string toToml(const Config& config) {

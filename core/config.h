@@ -9,6 +9,8 @@
 #include <string_view>
 #include <vector>
 
+#include "files/input.h"
+
 namespace shakebox {
 
 // Thrown for any bad input: the message names the file, the key, the value
@@ -104,8 +106,11 @@ struct Config {
 
 // Reads a TOML file, applies `section.key=value` overrides in order, and
 // validates every value. Throws ConfigError naming file, line, key, value and
-// the allowed range; an unknown key also names the closest valid key.
-Config loadConfig(const std::string& path, const std::vector<std::string>& overrides = {});
+// the allowed range; an unknown key also names the closest valid key. The
+// file must be a regular file (a FIFO with options.allow_special) of at most
+// 16 MiB; files::Interrupted when options.stop turns true while reading.
+Config loadConfig(const std::string& path, const std::vector<std::string>& overrides = {},
+                  const files::InputOptions& options = {});
 // The same from TOML text (path is used only in messages).
 Config parseConfig(const std::string& toml_text, const std::string& path,
                    const std::vector<std::string>& overrides = {});

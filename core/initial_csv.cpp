@@ -8,8 +8,9 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <string_view>
+
+#include "files/error.h"
 
 namespace shakebox {
 namespace {
@@ -18,6 +19,11 @@ constexpr std::array<std::string_view, 7> kColumns = {
     "x_cm", "y_cm", "vx_cm_per_s", "vy_cm_per_s", "omega_rad_per_s", "radius_cm", "kind"};
 constexpr std::size_t kKindColumn = 6;
 constexpr std::size_t kRadiusColumn = 5;
+// A row is seven numbers and a word: far shorter than this.
+constexpr std::size_t kMaxLineBytes = 4096;
+constexpr std::uint64_t kMaxCsvBytes = std::uint64_t{4} << 30;
+// More particles than any run holds (grains.count is at most 10^7).
+constexpr std::size_t kMaxRows = 20'000'000;
 
 std::string columnList() {
   std::string s;
@@ -88,18 +94,13 @@ class RowParser {
 
 }  // namespace
 
-InitialParticles loadInitialCsv(const std::string& path) {
-  std::error_code fs_error;
-  if (std::filesystem::is_directory(path, fs_error)) {
-    throw ConfigError(path + ": is a directory, not an initial-particles CSV file");
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ConfigError(path + ": cannot open: " + std::strerror(errno));
+namespace {
 
+InitialParticles readRows(files::InputFile& in, const std::string& path) {
   InitialParticles p;
   std::string text;
   std::size_t line_no = 0;
-  while (std::getline(in, text)) {
+  while (in.getline(text, kMaxLineBytes)) {
     ++line_no;
     std::string_view line = text;
     if (line_no == 1 && line.substr(0, 3) == "\xEF\xBB\xBF") line.remove_prefix(3);  // UTF-8 BOM
@@ -137,10 +138,28 @@ InitialParticles loadInitialCsv(const std::string& path) {
     p.omega_rad_per_s.push_back(v[4]);
     p.radius_cm.push_back(v[kRadiusColumn]);
     p.kind.push_back(row.kind(fields[kKindColumn]));
+    p.line.push_back(line_no);
+    if (p.size() > kMaxRows)
+      row.fail("more than " + std::to_string(kMaxRows) +
+               " particle rows: more than any run holds (grains.count is at most 10000000)");
   }
-  if (in.bad()) throw ConfigError(path + ": read error: " + std::strerror(errno));
   if (p.size() == 0) throw ConfigError(path + ": no particle rows (expected " + columnList() + ")");
   return p;
+}
+
+}  // namespace
+
+InitialParticles loadInitialCsv(const std::string& path, const files::InputOptions& options) {
+  std::error_code fs_error;
+  if (std::filesystem::is_directory(path, fs_error)) {
+    throw ConfigError(path + ": is a directory, not an initial-particles CSV file");
+  }
+  try {
+    files::InputFile in(path, "initial-particles CSV", kMaxCsvBytes, options);
+    return readRows(in, path);
+  } catch (const files::Error& e) {
+    throw ConfigError(e.what());
+  }
 }
 
 }  // namespace shakebox

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "core/contact.h"
+#include "core/initial_checks.h"
 #include "core/initial_csv.h"
 #include "core/rng.h"
 #include "traj/box_frame.h"
@@ -141,7 +142,8 @@ void assignMasses(System& s, const Config& c) {
 }
 
 // Dynamic particles first, walls after, each group in its original order.
-void partition(System& s) {
+// Returns where each particle came from: new p was old order[p].
+std::vector<std::size_t> partition(System& s) {
   std::vector<std::size_t> order(s.size());
   for (std::size_t p = 0; p < order.size(); ++p) order[p] = p;
   std::stable_partition(order.begin(), order.end(),
@@ -160,6 +162,7 @@ void partition(System& s) {
   apply(s.species);
   s.dynamic = static_cast<std::size_t>(
       std::count_if(s.species.begin(), s.species.end(), [](std::int32_t k) { return k != kWall; }));
+  return order;
 }
 
 // More wall particles than any run can afford: refused before allocating them.
@@ -211,16 +214,26 @@ void setContainerFromWalls(System& s, const Config& c) {
 }
 
 // Bad input, not a run gone bad: a dynamic particle placed outside the walls.
-void checkInside(const System& s, const std::string& source) {
+void checkInside(const System& s, const std::string& source, const ParticleName& name) {
   const Container& box = s.container;
   if (!box.present) return;
   for (std::size_t p = 0; p < s.dynamic; ++p) {
     const double x = s.x_cm[p], y = s.y_cm[p];
     if (x < box.x_min_cm || x > box.x_max_cm || y < box.y_min_cm)
-      throw ConfigError(source + ": particle " + std::to_string(p) + " at (" + fmt(x) + ", " +
-                        fmt(y) + ") cm lies outside the box (x in [" + fmt(box.x_min_cm) + ", " +
+      throw ConfigError(source + ": " + name(p) + " at (" + fmt(x) + ", " + fmt(y) +
+                        ") cm lies outside the box (x in [" + fmt(box.x_min_cm) + ", " +
                         fmt(box.x_max_cm) + "] cm, y >= " + fmt(box.y_min_cm) + " cm)");
   }
+}
+
+// The checks every set of particles read from a file passes (CSV, --from).
+void checkReadParticles(const System& s, const Config& c, const std::string& source,
+                        const std::string& file_config, const ParticleName& name,
+                        const std::atomic<bool>* stop) {
+  checkInside(s, source, name);
+  checkConfigDescribes(s, c, source, file_config, name);
+  checkFitsTheBox(s, source, name);
+  checkOverlaps(s, c.run.max_overlap_ratio, source, name, stop);
 }
 
 }  // namespace
@@ -234,23 +247,47 @@ double defaultWallHeight_cm(double particle_area_cm2, double width_cm) {
   return 3.0 * particle_area_cm2 / (width_cm * 0.82);
 }
 
-System buildSystem(const Config& c) {
+double builtWallHeight_cm(double wall_height_cm, double wall_radius_cm) {
+  const double spacing = 2.0 * wall_radius_cm;  // as addWalls places them
+  return spacing * std::ceil((wall_height_cm + wall_radius_cm) / spacing - 1e-9);
+}
+
+namespace {
+
+// Explicit particles from [initial] csv, checked against the config; walls
+// generated where the file has none and the config asks for them.
+System systemFromCsv(const Config& c, const files::InputOptions& options) {
+  System s;
+  const InitialParticles in = loadInitialCsv(c.initial.csv, options);
+  double area = 0.0;
+  for (std::size_t p = 0; p < in.size(); ++p)
+    if (in.kind[p] != traj::Species::Wall) area += M_PI * in.radius_cm[p] * in.radius_cm[p];
+  const double height = c.box.wall_height_cm.value_or(defaultWallHeight_cm(area, c.box.width_cm));
+  bool has_walls = false;
+  for (std::size_t p = 0; p < in.size(); ++p) {
+    addParticle(s, in.x_cm[p], in.y_cm[p], in.vx_cm_per_s[p], in.vy_cm_per_s[p],
+                in.omega_rad_per_s[p], in.radius_cm[p], static_cast<std::int32_t>(in.kind[p]));
+    has_walls = has_walls || in.kind[p] == traj::Species::Wall;
+  }
+  if (!has_walls && c.box.walls) addWalls(s, c.box.width_cm, height, c.box.wall_radius_cm);
+  const std::vector<std::size_t> from = partition(s);
+  assignMasses(s, c);
+  setContainerFromWalls(s, c);
+  const ParticleName name = [&](std::size_t p) {
+    return from[p] < in.size() ? "line " + std::to_string(in.line[from[p]])
+                               : "generated wall particle " + std::to_string(p);
+  };
+  checkReadParticles(s, c, c.initial.csv, "", name, options.stop);
+  return s;
+}
+
+}  // namespace
+
+System buildSystem(const Config& c, const files::InputOptions& options) {
+  if (!c.initial.csv.empty()) return systemFromCsv(c, options);
   System s;
   const double wall_r = c.box.wall_radius_cm;
-  if (!c.initial.csv.empty()) {
-    const InitialParticles in = loadInitialCsv(c.initial.csv);
-    double area = 0.0;
-    for (std::size_t p = 0; p < in.size(); ++p)
-      if (in.kind[p] != traj::Species::Wall) area += M_PI * in.radius_cm[p] * in.radius_cm[p];
-    const double height = c.box.wall_height_cm.value_or(defaultWallHeight_cm(area, c.box.width_cm));
-    bool has_walls = false;
-    for (std::size_t p = 0; p < in.size(); ++p) {
-      addParticle(s, in.x_cm[p], in.y_cm[p], in.vx_cm_per_s[p], in.vy_cm_per_s[p],
-                  in.omega_rad_per_s[p], in.radius_cm[p], static_cast<std::int32_t>(in.kind[p]));
-      has_walls = has_walls || in.kind[p] == traj::Species::Wall;
-    }
-    if (!has_walls && c.box.walls) addWalls(s, c.box.width_cm, height, wall_r);
-  } else {
+  {
     const double mean_r2 = (c.grains.radius_min_cm * c.grains.radius_min_cm +
                             c.grains.radius_min_cm * c.grains.radius_max_cm +
                             c.grains.radius_max_cm * c.grains.radius_max_cm) /
@@ -304,88 +341,106 @@ System buildSystem(const Config& c) {
   partition(s);
   assignMasses(s, c);
   setContainerFromWalls(s, c);
-  checkInside(s, c.initial.csv.empty() ? std::string("generated packing") : c.initial.csv);
+  checkInside(s, "generated packing",
+              [](std::size_t p) { return "particle " + std::to_string(p); });
   return s;
 }
 
-System systemFromTrajectory(const std::string& path, const Config& c) {
+namespace {
+
+// The last complete frame of a trajectory, in the box frame.
+struct LastFrame {
+  std::size_t index = 0;
+  traj::BoxFrame at;
+  std::vector<double> vel, angle, omega;
+};
+
+LastFrame readLastFrame(const traj::Reader& reader, const std::string& path) {
+  const std::size_t frames = reader.frameCount();
+  if (frames == 0) throw ConfigError("--from " + path + ": the file holds no complete frame");
+  LastFrame f;
+  f.index = frames - 1;
+  try {
+    // Box frame: the saved frame may be taken while the box was displaced.
+    f.at = traj::boxFrame(reader, f.index);
+    reader.velocity_cm_per_s(f.index, f.vel);
+    reader.angle_rad(f.index, f.angle);
+    reader.omega_rad_per_s(f.index, f.omega);
+  } catch (const traj::Error& e) {
+    throw ConfigError(std::string("--from: ") + e.what());
+  }
+  // A NaN would start the run from a state that is none.
+  const std::size_t n = reader.particleCount();
+  for (std::size_t p = 0; p < n; ++p) {
+    const char* bad = !std::isfinite(f.at.x_cm[p]) || !std::isfinite(f.at.y_cm[p]) ? "position"
+                      : !std::isfinite(f.vel[2 * p]) || !std::isfinite(f.vel[2 * p + 1])
+                          ? "velocity"
+                      : !std::isfinite(f.angle[p]) ? "angle"
+                      : !std::isfinite(f.omega[p]) ? "spin"
+                                                   : nullptr;
+    if (bad != nullptr)
+      throw ConfigError("--from " + path + ": particle " + std::to_string(p) + " has a " + bad +
+                        " that is NaN or infinite in the last frame (frame " +
+                        std::to_string(f.index) + ", t = " + fmt(f.at.time_s) +
+                        " s): no run can start from it");
+  }
+  return f;
+}
+
+// Masses by this config's rule against the file's (where the file keeps
+// the engine's order: walls last).
+void checkMasses(const System& s, const traj::Reader& reader, const std::string& path) {
+  const auto& file_mass = reader.mass_g();
+  const auto& radius = reader.radius_cm();
+  if (file_mass.empty()) return;
+  bool same_order = true;
+  for (std::size_t p = 0; p < s.size() && same_order; ++p) same_order = s.radius_cm[p] == radius[p];
+  for (std::size_t p = 0; same_order && p < s.size(); ++p) {
+    if (s.species[p] == kWall) continue;
+    if (std::fabs(s.mass_g[p] - file_mass[p]) > 1e-9 * file_mass[p])
+      throw ConfigError("--from " + path + ": particle " + std::to_string(p) + " has mass " +
+                        fmt(file_mass[p]) + " g in the file but " + fmt(s.mass_g[p]) +
+                        " g by this config's grains.mass_rule and density_g_per_cm2");
+  }
+}
+
+}  // namespace
+
+System systemFromTrajectory(const std::string& path, const Config& c,
+                            const files::InputOptions& options) {
   std::unique_ptr<traj::Reader> reader;
   try {
     reader = std::make_unique<traj::Reader>(path);
   } catch (const traj::Error& e) {
     throw ConfigError(std::string("--from: ") + e.what());
   }
-  const std::size_t frames = reader->frameCount();
-  if (frames == 0) throw ConfigError("--from " + path + ": the file holds no complete frame");
-  const std::size_t last = frames - 1;
-  std::vector<double> vel, angle, omega;
-  traj::BoxFrame at;
-  try {
-    // Box frame: the saved frame may be taken while the box was displaced.
-    at = traj::boxFrame(*reader, last);
-    reader->velocity_cm_per_s(last, vel);
-    reader->angle_rad(last, angle);
-    reader->omega_rad_per_s(last, omega);
-  } catch (const traj::Error& e) {
-    throw ConfigError(std::string("--from: ") + e.what());
-  }
+  const LastFrame f = readLastFrame(*reader, path);
   const double width = reader->boxWidth_cm();
   const auto& radius = reader->radius_cm();
   const auto& species = reader->species();
   bool walls = false;
   for (auto k : species) walls = walls || k == kWall;
-  if (walls && std::isfinite(width) && std::fabs(width - c.box.width_cm) > 1e-9)
+  if (walls && c.box.walls && std::isfinite(width) && std::fabs(width - c.box.width_cm) > 1e-9)
     throw ConfigError("--from " + path + ": the packing was made in a box " + fmt(width) +
                       " cm wide but box.width_cm = " + fmt(c.box.width_cm) +
                       "; set --set box.width_cm=" + fmt(width));
-  // The config must describe the particles it runs, so that the resolved
-  // config written into the new trajectory is true.
-  {
-    long grains = 0;
-    double intruder = 0.0;
-    for (std::size_t p = 0; p < radius.size(); ++p) {
-      if (species[p] == kGrain) ++grains;
-      if (species[p] == kIntruder) intruder = radius[p];
-    }
-    if (grains != c.grains.count)
-      throw ConfigError("--from " + path + " holds " + std::to_string(grains) +
-                        " grains but grains.count = " + std::to_string(c.grains.count) +
-                        "; set --set grains.count=" + std::to_string(grains));
-    if (std::fabs(intruder - c.intruder.radius_cm) > 1e-12)
-      throw ConfigError("--from " + path + " holds " +
-                        (intruder > 0 ? "an intruder of radius " + fmt(intruder) + " cm"
-                                      : std::string("no intruder")) +
-                        " but intruder.radius_cm = " + fmt(c.intruder.radius_cm) +
-                        "; set --set intruder.radius_cm=" + fmt(intruder));
-  }
   System s;
   for (std::size_t p = 0; p < radius.size(); ++p) {
     if (species[p] < kGrain || species[p] > kWall)
       throw ConfigError("--from " + path + ": particle " + std::to_string(p) +
                         " has unknown species " + std::to_string(species[p]));
-    addParticle(s, at.x_cm[p], at.y_cm[p], vel[2 * p], vel[2 * p + 1], omega[p], radius[p],
-                species[p]);
-    s.angle_rad.back() = angle[p];
+    addParticle(s, f.at.x_cm[p], f.at.y_cm[p], f.vel[2 * p], f.vel[2 * p + 1], f.omega[p],
+                radius[p], species[p]);
+    s.angle_rad.back() = f.angle[p];
   }
-  partition(s);
+  const std::vector<std::size_t> from = partition(s);
   assignMasses(s, c);
-  const auto& file_mass = reader->mass_g();
-  if (!file_mass.empty()) {
-    // partition() keeps the file order when walls already come last (as the
-    // engine writes them); compare masses in that case.
-    bool same_order = true;
-    for (std::size_t p = 0; p < s.size() && same_order; ++p)
-      same_order = s.radius_cm[p] == radius[p];
-    for (std::size_t p = 0; same_order && p < s.size(); ++p) {
-      if (s.species[p] == kWall) continue;
-      if (std::fabs(s.mass_g[p] - file_mass[p]) > 1e-9 * file_mass[p])
-        throw ConfigError("--from " + path + ": particle " + std::to_string(p) + " has mass " +
-                          fmt(file_mass[p]) + " g in the file but " + fmt(s.mass_g[p]) +
-                          " g by this config's grains.mass_rule and density_g_per_cm2");
-    }
-  }
   setContainerFromWalls(s, c);
-  checkInside(s, "--from " + path);
+  // The config must describe the particles it runs, so that the resolved
+  // config written into the new trajectory is true.
+  const ParticleName name = [&](std::size_t p) { return "particle " + std::to_string(from[p]); };
+  checkReadParticles(s, c, "--from " + path, reader->configToml(), name, options.stop);
+  checkMasses(s, *reader, path);
   return s;
 }
 

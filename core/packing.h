@@ -6,14 +6,19 @@
 
 #include "core/config.h"
 #include "core/system.h"
+#include "files/input.h"
 
 namespace shakebox {
 
-System buildSystem(const Config& config);
+// A generated packing, or the particles of [initial] csv (read with
+// `options`; core/initial_checks.h says what they are checked for). Throws
+// ConfigError; files::Interrupted when options.stop turns true meanwhile.
+System buildSystem(const Config& config, const files::InputOptions& options = {});
 // The last complete frame of a trajectory as the initial state, in the box
-// frame. Throws ConfigError when the file cannot be read or does not match the
-// config's box and material.
-System systemFromTrajectory(const std::string& path, const Config& config);
+// frame. Throws ConfigError when the file cannot be read, its last frame is
+// not finite, or it does not match the config (core/initial_checks.h).
+System systemFromTrajectory(const std::string& path, const Config& config,
+                            const files::InputOptions& options = {});
 
 // Refuses a Δt above 1/20 of the shortest binary contact time in the system
 // (SPEC §3), with a message giving both.
@@ -32,5 +37,8 @@ double grainMass_g(double radius_cm, const GrainsConfig& grains);
 // height of the particles (area π Σ R², all dynamic particles) packed at
 // density 0.82 in the box's width (SPEC §4).
 double defaultWallHeight_cm(double particle_area_cm2, double width_cm);
+// The height side walls of particles of this radius reach when built for
+// box.wall_height_cm = wall_height_cm: rounded up to whole particles.
+double builtWallHeight_cm(double wall_height_cm, double wall_radius_cm);
 
 }  // namespace shakebox

@@ -15,8 +15,11 @@
 #include "core/checkpoint.h"
 #include "core/frame_contacts.h"
 #include "core/packing.h"
+#include "core/run_files.h"
 #include "core/run_output.h"
 #include "core/schedule.h"
+#include "core/step_pacer.h"
+#include "files/error.h"
 
 namespace shakebox {
 
@@ -51,12 +54,6 @@ namespace {
 // Checkpoints (when their wall-clock interval has passed) fall on multiples
 // of this many steps: the shaking advances in stretches that end on them.
 constexpr std::int64_t kCheckpointEvery = 256;
-
-// For files that may or may not be there (leftovers of an earlier run).
-void removeIfPresent(const std::string& path) {
-  std::error_code ignored;
-  std::filesystem::remove(path, ignored);
-}
 
 // The first differences between two configs' TOML, key by key.
 std::string configDifferences(const std::string& saved, const std::string& asked) {
@@ -99,86 +96,130 @@ void checkResumable(const Checkpoint& checkpoint, const Config& c, const std::st
 class Run {
  public:
   explicit Run(const RunRequest& request)
-      : request_(request),
-        c_(request.config),
-        checkpoint_path_(checkpointPath(request.output_path)),
-        wall_start_(std::chrono::steady_clock::now()) {}
+      : request_(request), c_(request.config), files_(request), wall_start_(Clock::now()) {}
 
   RunSummary execute() {
+    files_.claim();
     findCheckpoint();
-    prepareParticles();
-    if (alreadyComplete()) return summary_;
+    if (!prepareParticles() || alreadyComplete()) return summary_;
     startEngine();
-    if (resume_)
-      resumeTrajectory();
-    else
-      startTrajectory();
+    if (resume_ ? !resumeTrajectory() : !startTrajectory()) return summary_;
     try {
       settleUnlessResumed();
       shake();
     } catch (const RunFailure& failure) {
-      summary_.failure = failure.what();
-      summary_.shake_steps = sim_->stepCount();
+      noteFailure(failure);
+    } catch (const traj::WriteError& e) {  // a full disk
+      const std::size_t frames = trajectory_->framesWritten();
+      trajectory_.reset();
+      throw traj::WriteError(std::string(e.what()) + "; " + files_.trajectory() +
+                             " holds its first " + std::to_string(frames) + " frames");
     }
     summarise();
     return summary_;
   }
 
  private:
+  using Clock = std::chrono::steady_clock;
+
   bool driven() const { return c_.box.amplitude_cm > 0.0; }
   bool stopRequested() const {
     return request_.stop != nullptr && request_.stop->load(std::memory_order_relaxed);
   }
   // What the frame schedule counts: the drive's phase, or time at rest.
   double frameClock(double t) const { return driven() ? sim_->drive().phase_rad(t) : t; }
+  files::InputOptions inputOptions() const {
+    return {request_.stop, request_.allow_special_inputs};
+  }
+  void interrupted(const char* stage) {
+    summary_.interrupted = true;
+    summary_.stage = stage;
+    summary_.trajectory_path = files_.trajectory();
+  }
 
   // ---- prepare or resume ----------------------------------------------
 
   // --resume: the checkpoint of this output, when there is one.
   void findCheckpoint() {
     // Left by a run killed while it saved a checkpoint: never complete.
-    removeIfPresent(checkpoint_path_ + ".tmp");
+    removeIfPresent(files_.checkpoint() + ".tmp");
     if (!request_.resume) return;
-    if (!std::filesystem::exists(checkpoint_path_)) {
-      summary_.resume_note = "no checkpoint " + checkpoint_path_ + "; started from the beginning";
+    if (!std::filesystem::exists(files_.checkpoint())) {
+      summary_.resume_note =
+          "no checkpoint " + files_.checkpoint() + "; started from the beginning";
       return;
     }
     try {
-      resume_ = std::make_unique<Checkpoint>(loadCheckpoint(checkpoint_path_));
+      resume_ = std::make_unique<Checkpoint>(loadCheckpoint(files_.checkpoint()));
     } catch (const traj::Error& e) {
       throw ConfigError(std::string(e.what()) + " (delete it to start from the beginning)");
     }
-    checkResumable(*resume_, c_, checkpoint_path_);
+    checkResumable(*resume_, c_, files_.checkpoint());
+    files_.resumeInto(resume_->trajectory_name, resume_->loop.complete);
   }
 
-  // The checkpoint's particles, the last frame of --from, or a new packing.
-  void prepareParticles() {
-    system_ = resume_                      ? resume_->system
-              : request_.from_path.empty() ? buildSystem(c_)
-                                           : systemFromTrajectory(request_.from_path, c_);
+  // The checkpoint's particles, the last frame of --from, or a new packing;
+  // false when the stop flag came while they were read.
+  bool prepareParticles() {
+    summary_.stage = "reading";
+    try {
+      system_ = resume_ ? resume_->system
+                : request_.from_path.empty()
+                    ? buildSystem(c_, inputOptions())
+                    : systemFromTrajectory(request_.from_path, c_, inputOptions());
+    } catch (const files::Interrupted& e) {
+      interrupted("reading");
+      summary_.interruption = e.what();
+      return false;
+    }
     if (!resume_) checkTimeStep(system_, c_);
+    intruder_ = system_.intruder();
     summary_.particles = system_.size();
     summary_.walls = system_.walls();
-    intruder_ = system_.intruder();
     summary_.intruder = intruder_ >= 0;
     summary_.grains = system_.dynamic - (summary_.intruder ? 1 : 0);
     shake_steps_ = static_cast<std::int64_t>(std::llround(c_.run.duration_s / c_.run.dt_s));
+    noteFineIntervals();
+    return true;
   }
 
-  // --resume of a run that reached run.duration_s: nothing to do.
+  // Intervals below a step give a sample every step (core/schedule.h).
+  void noteFineIntervals() {
+    const auto note = [&](const char* key, double interval) {
+      if (interval < c_.run.dt_s)
+        summary_.notes.push_back(std::string(key) + " = " + std::to_string(interval) +
+                                 " s is shorter than run.dt_s = " + std::to_string(c_.run.dt_s) +
+                                 " s: one every step");
+    };
+    note("output.track_interval_s", c_.output.track_interval_s);
+    if (!driven()) note("output.frame_interval_s", c_.output.frame_interval_s);
+  }
+
+  // --resume of a run that reached run.duration_s: nothing to do but, where
+  // a kill came between the end and the rename, to put it under its name.
   bool alreadyComplete() {
     if (!resume_ || !resume_->loop.complete || resume_->simulation.step < shake_steps_)
       return false;
     summary_.already_complete = true;
+    summary_.stage = "complete";
     summary_.resumed_at_step = resume_->simulation.step;
     summary_.shake_steps = resume_->simulation.step;
     summary_.frames = static_cast<std::size_t>(resume_->loop.frames_written);
     summary_.max_overlap_ratio = resume_->loop.max_overlap_ratio;
+    // A kill may have come between the end and the rename or the sidecar.
+    const bool replacing = files_.replacing();
+    publish();
+    if (replacing) {
+      Checkpoint renamed = *resume_;
+      renamed.trajectory_name = files_.trajectoryName();
+      shakebox::saveCheckpoint(files_.checkpoint(), renamed);
+    }
+    summary_.trajectory_path = files_.trajectory();
     return true;
   }
 
   void startEngine() {
-    checkDiskSpace(c_, system_.size(), request_.output_path);
+    checkDiskSpace(c_, system_.size(), files_.output());
     sim_ = std::make_unique<Simulation>(system_, simulationOptions(c_, request_.threads));
     // With output.contacts: the pairs of the last force evaluation, valid
     // while no step has been taken since (a frame writes them beside the
@@ -193,47 +234,62 @@ class Run {
   }
 
   // The engine where the checkpoint left it, and the trajectory rebuilt
-  // from the frames and samples the checkpoint counted.
-  void resumeTrajectory() {
+  // from the frames and samples the checkpoint counted; false when stopped
+  // meanwhile (the trajectory and the checkpoint are left as they were).
+  bool resumeTrajectory() {
     // Before the trajectory is touched: a checkpoint that does not fit stops here.
     try {
       sim_->restore(resume_->simulation);
     } catch (const std::invalid_argument& e) {
-      throw ConfigError(checkpoint_path_ + ": " + e.what() + " (cannot resume from it)");
+      throw ConfigError(files_.checkpoint() + ": " + e.what() + " (cannot resume from it)");
     }
     loop_ = resume_->loop;
     loop_.complete = false;
     pending_ = resume_->contacts;
     pending_valid_ = record_ != nullptr && resume_->have_contacts;
+    summary_.stage = "resuming";
     // Built aside and renamed over the old file: a kill meanwhile loses nothing.
-    const std::string rebuilt = request_.output_path + ".resume.tmp";
-    trajectory_ = std::make_unique<RunTrajectory>(rebuilt, setup_);
+    const std::string rebuilt = files_.rebuilt();
     try {
-      trajectory_->copyPrefix(request_.output_path, static_cast<std::size_t>(loop_.frames_written),
-                              static_cast<std::size_t>(loop_.track_written));
+      trajectory_ = std::make_unique<RunTrajectory>(rebuilt, setup_);
+      trajectory_->copyPrefix(files_.trajectory(), static_cast<std::size_t>(loop_.frames_written),
+                              static_cast<std::size_t>(loop_.track_written), loop_.last_frame_crc,
+                              request_.stop);
+      trajectory_->flush();
+    } catch (const files::Interrupted&) {
+      trajectory_.reset();
+      removeIfPresent(rebuilt);
+      interrupted("resuming");
+      return false;
     } catch (const traj::Error& e) {
       trajectory_.reset();
       removeIfPresent(rebuilt);
-      throw ConfigError(std::string(e.what()) + " (cannot resume from " + checkpoint_path_ + ")");
+      throw ConfigError(std::string(e.what()) + " (cannot resume from " + files_.checkpoint() +
+                        ")");
     } catch (...) {
       trajectory_.reset();
       removeIfPresent(rebuilt);
       throw;
     }
     trajectory_->flush();
-    if (std::rename(rebuilt.c_str(), request_.output_path.c_str()) != 0)
-      throw ConfigError(request_.output_path + ": cannot replace it with " + rebuilt);
-    trajectory_->renamedTo(request_.output_path);
+    if (std::rename(rebuilt.c_str(), files_.trajectory().c_str()) != 0)
+      throw ConfigError(files_.trajectory() + ": cannot replace it with " + rebuilt);
+    setup_.sidecar = !files_.replacing();  // see startTrajectory()
+    trajectory_->renamedTo(files_.trajectory());
     summary_.resumed_at_step = sim_->stepCount();
     summary_.max_overlap_ratio = loop_.max_overlap_ratio;
+    return true;
   }
 
-  void startTrajectory() {
-    // A checkpoint left by an earlier run of this output would not match
-    // the new trajectory.
-    removeIfPresent(checkpoint_path_);
+  bool startTrajectory() {
+    files_.startFresh();
+    // Under the output's name, the writer keeps the sidecar up to date (a
+    // killed run's opens in ParaView); beside an older output, publish()
+    // writes it once the file takes the output's name.
+    setup_.sidecar = !files_.replacing();
     // Opened before settling so that an unwritable path fails at once.
-    trajectory_ = std::make_unique<RunTrajectory>(request_.output_path, setup_);
+    trajectory_ = std::make_unique<RunTrajectory>(files_.trajectory(), setup_);
+    return true;
   }
 
   // ---- settle -----------------------------------------------------------
@@ -243,6 +299,7 @@ class Run {
   void settleUnlessResumed() {
     if (!resume_) {
       if (request_.from_path.empty() && c_.run.settle_s > 0.0) {
+        summary_.stage = "settling";
         const SettleResult settled =
             settle(*sim_, c_.run, request_.progress, request_.stop, record_);
         loop_.settle_steps = settled.steps;
@@ -250,7 +307,7 @@ class Run {
         loop_.settled = settled.settled;
         loop_.settle_ke_per_grain_erg = settled.ke_per_grain_erg;
         loop_.total_steps = settled.steps;
-        summary_.interrupted = settled.interrupted;
+        if (settled.interrupted) interrupted("settling");
       } else {
         loop_.settled = !request_.from_path.empty();
       }
@@ -266,27 +323,30 @@ class Run {
   // ---- shake ------------------------------------------------------------
 
   void shake() {
-    frames_ =
-        Schedule{driven() ? 2.0 * M_PI / c_.output.frames_per_period : c_.output.frame_interval_s,
-                 loop_.frames_next};
-    track_ = Schedule{c_.output.track_interval_s, loop_.track_next};
-    last_checkpoint_ = std::chrono::steady_clock::now();
+    if (summary_.interrupted) return;
+    summary_.stage = "shaking";
+    // Targets in time closer than a step fall at every step.
+    frames_ = driven() ? Schedule(2.0 * M_PI / c_.output.frames_per_period, 0.0, loop_.frames_next)
+                       : Schedule(c_.output.frame_interval_s, c_.run.dt_s, loop_.frames_next);
+    track_ = Schedule(c_.output.track_interval_s, c_.run.dt_s, loop_.track_next);
+    last_checkpoint_ = Clock::now();
     bool first_look = true;
-    while (!summary_.interrupted) {
+    for (;;) {
       // Checkpoints fall between steps, before the step's frame: a resumed
       // run takes the loop up at exactly this point.
       if (checkpoints() && (checkpointDue(first_look) || stopRequested())) saveCheckpoint(false);
       first_look = false;
       if (stopRequested()) {
-        summary_.interrupted = true;
+        interrupted("shaking");
         break;
       }
       writeDueSamples();
       if (sim_->stepCount() >= shake_steps_) {
         if (checkpoints()) saveCheckpoint(true);
+        summary_.stage = "complete";
         break;
       }
-      advance(stepsToNextLook());
+      advance(pacer_.limit(stepsToNextLook()));
     }
     summary_.shake_steps = sim_->stepCount();
   }
@@ -298,29 +358,27 @@ class Run {
   bool checkpointDue(bool first_look) const {
     if (first_look && !resume_) return true;
     return sim_->stepCount() % kCheckpointEvery == 0 &&
-           std::chrono::duration<double>(std::chrono::steady_clock::now() - last_checkpoint_)
-                   .count() >= c_.output.checkpoint_interval_s;
+           std::chrono::duration<double>(Clock::now() - last_checkpoint_).count() >=
+               c_.output.checkpoint_interval_s;
   }
 
   void saveCheckpoint(bool complete) {
     trajectory_->flush();
-    loop_.frames_next = frames_.next;
-    loop_.track_next = track_.next;
+    loop_.frames_next = frames_.next();
+    loop_.track_next = track_.next();
     loop_.frames_written = static_cast<std::int64_t>(trajectory_->framesWritten());
     loop_.track_written = static_cast<std::int64_t>(trajectory_->trackSamplesWritten());
     loop_.max_overlap_ratio = summary_.max_overlap_ratio;
+    loop_.last_frame_crc = trajectory_->lastFrameCrc();
     loop_.complete = complete;
     const bool contacts = record_ != nullptr && pending_valid_;
-    const Checkpoint checkpoint{toToml(c_),
-                                kEngineRevision,
-                                system_,
-                                sim_->state(),
-                                loop_,
-                                contacts,
-                                contacts ? pending_ : std::vector<PairContact>{}};
-    shakebox::saveCheckpoint(checkpoint_path_, checkpoint);
+    const Checkpoint checkpoint{toToml(c_),      files_.trajectoryName(),
+                                kEngineRevision, system_,
+                                sim_->state(),   loop_,
+                                contacts,        contacts ? pending_ : std::vector<PairContact>{}};
+    shakebox::saveCheckpoint(files_.checkpoint(), checkpoint);
     ++summary_.checkpoints;
-    last_checkpoint_ = std::chrono::steady_clock::now();
+    last_checkpoint_ = Clock::now();
   }
 
   // The frame and the track sample due at this step, if any.
@@ -365,6 +423,7 @@ class Run {
     const bool frame_at_end = record_ != nullptr && frames_.due(frameClock(t_end));
     const double overlap = advanceRecordingContacts(*sim_, steps, frame_at_end ? record_ : nullptr);
     pending_valid_ = frame_at_end;
+    pacer_.took(steps);
     loop_.total_steps += steps;
     summary_.max_overlap_ratio = std::max(summary_.max_overlap_ratio, overlap);
     if (request_.progress && sim_->stepCount() % kRunProgressEvery == 0)
@@ -373,6 +432,19 @@ class Run {
   }
 
   // ---- summarise --------------------------------------------------------
+
+  // A run gone bad while settling has not shaken: its steps were settling's.
+  void noteFailure(const RunFailure& failure) {
+    summary_.failure = failure.what();
+    if (summary_.stage == "settling") {
+      summary_.settle_steps = sim_->stepCount();
+      summary_.settle_s = static_cast<double>(summary_.settle_steps) * c_.run.dt_s;
+      summary_.settle_ke_per_grain_erg = sim_->meanKineticEnergyPerDynamic_erg();
+      summary_.shake_steps = 0;
+    } else {
+      summary_.shake_steps = sim_->stepCount();
+    }
+  }
 
   void summarise() {
     const Energies end = sim_->energies();
@@ -384,14 +456,28 @@ class Run {
     summary_.frames = trajectory_->framesWritten();
     summary_.neighbor_builds = sim_->neighbors().builds();
     trajectory_->close();
-    summary_.wall_seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();
+    // An older output gives way only to a complete run; one that stopped
+    // or failed stays beside it.
+    const bool complete = summary_.stage == "complete" && summary_.failure.empty();
+    if (!files_.replacing() || complete) {
+      publish();
+      if (complete && checkpoints()) saveCheckpoint(true);  // naming the output now
+    }
+    summary_.trajectory_path = files_.trajectory();
+    summary_.wall_seconds = std::chrono::duration<double>(Clock::now() - wall_start_).count();
+  }
+
+  // The trajectory under the output's name, and its ParaView sidecar.
+  void publish() {
+    summary_.replaced = files_.replacing();
+    files_.publish();
+    traj::writeXdmfSidecarOf(files_.output());
   }
 
   const RunRequest& request_;
   const Config& c_;
-  const std::string checkpoint_path_;
-  const std::chrono::steady_clock::time_point wall_start_;
+  RunFiles files_;
+  const Clock::time_point wall_start_;
   std::unique_ptr<Checkpoint> resume_;
   System system_;
   long intruder_ = -1;
@@ -406,7 +492,8 @@ class Run {
   std::vector<PairContact> pending_;
   bool pending_valid_ = false;
   std::vector<PairContact>* record_ = nullptr;
-  std::chrono::steady_clock::time_point last_checkpoint_;
+  StepPacer pacer_;
+  Clock::time_point last_checkpoint_;
   RunSummary summary_;
 };
 

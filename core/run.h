@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "core/config.h"
 #include "core/simulation.h"
@@ -29,6 +30,11 @@ struct RunProgress {
 
 struct RunRequest {
   Config config;
+  // The trajectory. An output that is one of the inputs (config, initial.csv,
+  // --from: by identity, not spelling), or that another shakebox process is
+  // writing, is refused before anything is written. A file already there is
+  // replaced only when the run is complete: until then the frames go to
+  // `<output_path>.partial`.
   std::string output_path;
   std::string from_path;  // start from the last frame of this trajectory; skips settling
   int threads = 1;
@@ -36,9 +42,13 @@ struct RunRequest {
   // must be the run's, except run.duration_s, which may grow, and
   // output.checkpoint_interval_s); otherwise start from the beginning.
   bool resume = false;
-  // Checked every step: when it turns true the run saves a checkpoint (while
-  // shaking), closes the trajectory and returns with `interrupted` set.
+  // Checked while inputs are read, and between stretches of steps of at
+  // most about a quarter second: when it turns true the run saves a
+  // checkpoint (while shaking), closes the trajectory and returns with
+  // `interrupted` set (nothing written when it was reading its inputs).
   const std::atomic<bool>* stop = nullptr;
+  // Also read a FIFO or character device as initial.csv (see files/input.h).
+  bool allow_special_inputs = false;
   // Called about every 1000 steps; keep it cheap.
   std::function<void(const RunProgress&)> progress;
 };
@@ -65,12 +75,21 @@ struct RunSummary {
   std::string resume_note;              // why --resume started from the beginning
   std::size_t checkpoints = 0;          // checkpoints saved by this invocation
   bool interrupted = false;             // stopped by RunRequest::stop
+  std::string stage;                    // where it ended: "reading", "settling", "shaking", ...
+  std::string interruption;             // with stage "reading": what was being read
   std::string failure;                  // empty on success; the RunFailure message otherwise
+  // Where the frames are: output_path, or `<output_path>.partial` when an
+  // older output was kept because the run did not complete.
+  std::string trajectory_path;
+  bool replaced = false;           // an older output_path was replaced by this run
+  std::vector<std::string> notes;  // worth saying, not wrong (e.g. a sample every step)
 };
 
-// Throws ConfigError for bad input before anything is written. A RunFailure
-// during the run is caught: the trajectory is closed (readable up to its last
-// frame) and the summary carries the message.
+// Throws ConfigError for bad input and files::Error for a path that cannot
+// be used (an output that is an input, another process's output), both
+// before anything is written. A RunFailure during the run is caught: the
+// trajectory is closed (readable up to its last frame) and the summary
+// carries the message.
 RunSummary runSimulation(const RunRequest& request);
 
 struct SettleResult {

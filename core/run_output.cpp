@@ -8,8 +8,10 @@
 #include "core/drive.h"
 #include "core/frame_contacts.h"
 #include "core/run.h"
+#include "files/error.h"
 #include "traj/copy.h"
 #include "traj/reader.h"
+#include "traj/record.h"
 
 namespace shakebox {
 
@@ -40,6 +42,8 @@ traj::WriterSetup writerSetup(const Config& c, const System& system) {
   setup.frame_interval_s = driven ? 0.0 : c.output.frame_interval_s;
   setup.dt_s = c.run.dt_s;
   setup.author = c.output.author;
+  // Written by the run once the trajectory has its final name.
+  setup.sidecar = false;
   return setup;
 }
 
@@ -69,7 +73,14 @@ void RunTrajectory::writeFrame(const Simulation& sim, const std::vector<PairCont
   f.box_velocity_cm_per_s = sim.drive().velocity_cm_per_s(t);
   f.drive_phase_rad = sim.drive().phase_rad(t);
   f.drive_frequency_hz = sim.drive().active() ? sim.drive().frequency_hz(t) : 0.0;
-  writer_.appendFrame(f);
+  append(f);
+}
+
+void RunTrajectory::append(const traj::Frame& frame) {
+  writer_.appendFrame(frame);
+  frame_times_.push_back(frame.time_s);
+  last_frame_crc_ =
+      traj::checksum(frame.position_cm.data(), frame.position_cm.size() * sizeof(double));
 }
 
 void RunTrajectory::writeTrack(const Simulation& sim, long intruder, double energy_at_start_erg) {
@@ -100,7 +111,8 @@ void RunTrajectory::writeTrack(const Simulation& sim, long intruder, double ener
   writer_.appendTrack(s);
 }
 
-void RunTrajectory::copyPrefix(const std::string& from, std::size_t frames, std::size_t samples) {
+void RunTrajectory::copyPrefix(const std::string& from, std::size_t frames, std::size_t samples,
+                               std::int64_t last_frame_crc, const std::atomic<bool>* stop) {
   const traj::Reader in(from);
   if (in.particleCount() != setup_.radius_cm.size())
     throw ConfigError(from + ": holds " + std::to_string(in.particleCount()) +
@@ -112,7 +124,16 @@ void RunTrajectory::copyPrefix(const std::string& from, std::size_t frames, std:
                            ? " (the file is cut short; frames the checkpoint counted were synced "
                              "to disk, so it was cut after the run; start again without --resume)"
                            : " (was the trajectory replaced?)"));
-  traj::copyFrames(in, writer_, setup_, frames, samples);
+  traj::copyFrames(in, writer_, setup_, frames, samples, stop);
+  const std::vector<double>& times = in.frameTime_s();
+  frame_times_.insert(frame_times_.end(), times.begin(),
+                      times.begin() + static_cast<std::ptrdiff_t>(frames));
+  if (frames == 0) return;
+  in.position_cm(frames - 1, buffers_[0]);
+  last_frame_crc_ = traj::checksum(buffers_[0].data(), buffers_[0].size() * sizeof(double));
+  if (last_frame_crc_ != last_frame_crc)
+    throw ConfigError(from + ": frame " + std::to_string(frames - 1) +
+                      " is not the one its checkpoint saw written (was the trajectory replaced?)");
 }
 
 namespace {

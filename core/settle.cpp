@@ -4,6 +4,7 @@
 
 #include "core/frame_contacts.h"
 #include "core/run.h"
+#include "core/step_pacer.h"
 
 namespace shakebox {
 
@@ -24,6 +25,7 @@ SettleResult settle(Simulation& sim, const RunConfig& run,
   const std::int64_t first = sim.stepCount();
   bool dragged = true;
   sim.setDrag(kSettleDrag_per_s);
+  StepPacer pacer;
   while (sim.stepCount() - first < settle_steps) {
     if (stop != nullptr && stop->load(std::memory_order_relaxed)) {
       result.interrupted = true;
@@ -33,8 +35,10 @@ SettleResult settle(Simulation& sim, const RunConfig& run,
     const std::int64_t done_before = sim.stepCount() - first;
     const std::int64_t until_check = check_every - done_before % check_every;
     const std::int64_t until_report = kRunProgressEvery - done_before % kRunProgressEvery;
-    advanceRecordingContacts(sim, std::min({until_check, until_report, settle_steps - done_before}),
-                             contacts);
+    const std::int64_t steps =
+        pacer.limit(std::min({until_check, until_report, settle_steps - done_before}));
+    advanceRecordingContacts(sim, steps, contacts);
+    pacer.took(steps);
     const std::int64_t done = sim.stepCount() - first;
     if (done % check_every == 0) {
       result.ke_per_grain_erg = sim.meanKineticEnergyPerDynamic_erg();

@@ -8,6 +8,7 @@
 
 #include "analysis/error.h"
 #include "core/simulation.h"
+#include "files/error.h"
 #include "traj/error.h"
 
 namespace shakebox::python {
@@ -157,6 +158,9 @@ void registerExceptions(py::module_& m) {
     } catch (const ConfigError& err) {
       PyErr_SetString(x.config_error.ptr(), err.what());
     } catch (const traj::Error& err) {
+      PyErr_SetString(x.trajectory_error.ptr(), err.what());
+    } catch (const files::Error& err) {
+      // An output that is an input, or that another process writes.
       PyErr_SetString(x.trajectory_error.ptr(), err.what());
     } catch (const analysis::Error& err) {
       PyErr_SetString(x.analysis_error.ptr(), err.what());

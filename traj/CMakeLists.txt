@@ -3,6 +3,7 @@ add_library(shakebox_traj box_frame.cpp contact_series.cpp copy.cpp cut_file_dri
 add_library(shakebox::traj ALIAS shakebox_traj)
 target_include_directories(shakebox_traj PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(shakebox_traj SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
-target_link_libraries(shakebox_traj PRIVATE ${HDF5_C_LIBRARIES} shakebox::version)
+target_link_libraries(shakebox_traj PUBLIC shakebox::files PRIVATE ${HDF5_C_LIBRARIES} ZLIB::ZLIB
+                      shakebox::version)
 target_compile_definitions(shakebox_traj PRIVATE ${HDF5_DEFINITIONS})
 shakebox_warnings(shakebox_traj)

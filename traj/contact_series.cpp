@@ -2,6 +2,7 @@
 
 #include "traj/error.h"
 #include "traj/layout.h"
+#include "traj/sync_to_disk.h"
 
 namespace shakebox::traj {
 
@@ -80,14 +81,15 @@ void ContactSeries::extendAndWrite(const Handle& set, hid_t type, hsize_t first,
     start.push_back(0);
     count.push_back(width);
   }
-  h5::check(H5Dset_extent(set.get(), dims.data()), file_path_, "cannot extend a dataset");
+  if (H5Dset_extent(set.get(), dims.data()) < 0)
+    throwFailedWrite(file_path_, "cannot extend a dataset of a frame's contacts");
   if (rows == 0) return;
   Handle file_space(H5Dget_space(set.get()));
   H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start.data(), nullptr, count.data(),
                       nullptr);
   Handle mem_space(H5Screate_simple(static_cast<int>(count.size()), count.data(), nullptr));
-  h5::check(H5Dwrite(set.get(), type, mem_space.get(), file_space.get(), H5P_DEFAULT, data),
-            file_path_, "cannot write a frame's contacts (disk full?)");
+  if (H5Dwrite(set.get(), type, mem_space.get(), file_space.get(), H5P_DEFAULT, data) < 0)
+    throwFailedWrite(file_path_, "cannot write a frame's contacts");
 }
 
 void ContactSeries::append(std::int64_t step, double time_s, const ContactRows& rows) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "files/error.h"
 #include "traj/layout.h"
 
 namespace shakebox::traj {
@@ -53,7 +54,7 @@ std::size_t trackSamples(const Reader& in) {
 }
 
 void copyFrames(const Reader& in, Writer& out, const WriterSetup& setup, std::size_t frames,
-                std::size_t samples) {
+                std::size_t samples, const std::atomic<bool>* stop) {
   if (in.frameCount() < frames)
     throw Error(in.path() + ": holds " + std::to_string(in.frameCount()) + " complete frames, " +
                 std::to_string(frames) + " asked for");
@@ -68,6 +69,8 @@ void copyFrames(const Reader& in, Writer& out, const WriterSetup& setup, std::si
   std::vector<double> buffers[5];
   Contacts contacts;
   for (std::size_t f = 0; f < frames; ++f) {
+    if (stop != nullptr && stop->load(std::memory_order_relaxed))
+      throw files::Interrupted("interrupted while copying the frames of " + in.path());
     in.position_cm(f, buffers[0]);
     in.velocity_cm_per_s(f, buffers[1]);
     in.angle_rad(f, buffers[2]);

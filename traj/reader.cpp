@@ -7,6 +7,8 @@
 #include <limits>
 #include <unordered_map>
 
+#include "files/error.h"
+#include "files/input.h"
 #include "traj/cut_file_driver.h"
 #include "traj/hdf5_util.h"
 
@@ -149,6 +151,17 @@ std::size_t samplesInsideFile(hid_t set, std::size_t claimed, hsize_t file_bytes
   }
 }
 
+// Thrown by a read of a checksummed dataset whose checksum fails.
+class ChecksumError : public Error {
+ public:
+  using Error::Error;
+};
+
+bool checksummed(hid_t set) {
+  Handle dcpl(H5Dget_create_plist(set));
+  return dcpl.valid() && H5Pget_nfilters(dcpl.get()) > 0;
+}
+
 // The leading samples whose steps increase: a sample that was never written
 // reads as step 0 (the cut-away tail, or a chunk allocated ahead of its data).
 std::size_t increasingSteps(const std::vector<std::int64_t>& step) {
@@ -267,8 +280,12 @@ struct Reader::Impl {
     Handle mem_space(H5Screate_simple(static_cast<int>(size.size()), size.data(), nullptr));
     std::vector<T> out(count * per_sample);
     if (count > 0 && H5Dread(set.get(), mem_type, mem_space.get(), file_space.get(), H5P_DEFAULT,
-                             out.data()) < 0)
+                             out.data()) < 0) {
+      if (checksummed(set.get()))
+        throw ChecksumError(path + ": dataset " + object + " fails its checksum (the file is " +
+                            "damaged there)");
       throw Error(path + ": cannot read dataset " + object + " (file damaged?)");
+    }
     return out;
   }
 
@@ -292,7 +309,11 @@ struct Reader::Impl {
     if (frame >= frames)
       throw Error(path + ": frame " + std::to_string(frame) + " is out of range (the file has " +
                   std::to_string(frames) + " frames)");
-    out = readLeading(std::string(group) + "/value", frame, 1, particles * per_particle);
+    try {
+      out = readLeading(std::string(group) + "/value", frame, 1, particles * per_particle);
+    } catch (const ChecksumError&) {
+      throw Error(damagedFrameText(path, {frame, std::string(group) + "/value"}));
+    }
   }
 };
 
@@ -300,6 +321,11 @@ Reader::Reader(const std::string& path) : impl_(new Impl) {
   Impl& r = *impl_;
   r.path = path;
   h5::QuietErrors quiet;
+  try {
+    files::requireRegularFile(path, "trajectory");
+  } catch (const files::Error& e) {
+    throw Error(e.what());
+  }
   {
     std::ifstream probe(path);
     if (!probe) throw Error(path + ": cannot open the file (does it exist, is it readable?)");
@@ -662,6 +688,43 @@ std::string Reader::creator() const {
   const std::string name = h5::readStringAttribute(group.get(), "name");
   const std::string version = h5::readStringAttribute(group.get(), "version");
   return version.empty() ? name : name + " " + version;
+}
+
+std::vector<DamagedFrame> Reader::damagedFrames() const {
+  h5::QuietErrors quiet;
+  const Impl& r = *impl_;
+  std::vector<DamagedFrame> damaged;
+  for (const char* group :
+       {path::kPosition, path::kVelocity, path::kAngle, path::kOmega, path::kForce}) {
+    const std::string object = std::string(group) + "/value";
+    if (!r.exists(object)) continue;
+    Handle set = r.open(object);
+    std::vector<hsize_t> dims = dimsOf(set.get());
+    if (dims.empty() || dims[0] < r.frames) continue;
+    std::vector<hsize_t> start(dims.size(), 0), size = dims;
+    size[0] = 1;
+    const std::size_t per_frame = valueCount(size, r.path, object);
+    std::vector<double> buffer(per_frame);
+    Handle mem_space(H5Screate_simple(static_cast<int>(size.size()), size.data(), nullptr));
+    for (std::size_t f = 0; f < r.frames; ++f) {
+      start[0] = f;
+      Handle file_space(H5Dget_space(set.get()));
+      H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start.data(), nullptr, size.data(),
+                          nullptr);
+      if (H5Dread(set.get(), H5T_NATIVE_DOUBLE, mem_space.get(), file_space.get(), H5P_DEFAULT,
+                  buffer.data()) < 0)
+        damaged.push_back({f, object});
+    }
+  }
+  std::sort(damaged.begin(), damaged.end(), [](const DamagedFrame& a, const DamagedFrame& b) {
+    return a.frame != b.frame ? a.frame < b.frame : a.dataset < b.dataset;
+  });
+  return damaged;
+}
+
+std::string damagedFrameText(const std::string& path, const DamagedFrame& d) {
+  return path + ": frame " + std::to_string(d.frame) + " of " + d.dataset +
+         " fails its checksum: the file is damaged there, and the frame is not read";
 }
 
 std::string cutShortText(const FileState& state) {

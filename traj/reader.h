@@ -38,6 +38,14 @@ struct FileState {
 // "cut short: <on disk> of <recorded> bytes" ("?" when the record is unknown).
 std::string cutShortText(const FileState& state);
 
+// A frame of a per-particle dataset whose Fletcher32 checksum fails.
+struct DamagedFrame {
+  std::size_t frame = 0;
+  std::string dataset;  // e.g. /particles/all/velocity/value
+};
+// "<path>: frame K of <dataset> fails its checksum: ..."
+std::string damagedFrameText(const std::string& path, const DamagedFrame& damaged);
+
 class Reader {
  public:
   // Throws traj::Error when the file cannot be opened as HDF5 or lacks the
@@ -68,8 +76,9 @@ class Reader {
   bool has(const std::string& object_path) const;
 
   // Per-frame particle data, lab frame. `out` is resized: N*2 for vectors, N
-  // for scalars. Throws traj::Error naming the dataset when it is absent, or
-  // when frame >= frameCount().
+  // for scalars. Throws traj::Error naming the dataset when it is absent,
+  // when frame >= frameCount(), or when the frame fails its checksum
+  // (damagedFrameText): a damaged frame is never read as data.
   void position_cm(std::size_t frame, std::vector<double>& out) const;
   void velocity_cm_per_s(std::size_t frame, std::vector<double>& out) const;
   void angle_rad(std::size_t frame, std::vector<double>& out) const;
@@ -86,6 +95,9 @@ class Reader {
   Series observable(const std::string& group_path) const;
 
   const FileState& fileState() const;
+  // Reads every complete frame of every per-particle dataset and lists those
+  // whose checksum fails (files written before checksums: none can fail).
+  std::vector<DamagedFrame> damagedFrames() const;
 
   // /parameters content; empty string / 0 when absent (foreign files).
   std::string configToml() const;

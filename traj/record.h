@@ -39,6 +39,9 @@ class Record {
   std::map<std::string, std::string> texts_;
 };
 
+// CRC-32 (zlib) of some bytes, as records and checkpoints use it.
+std::uint32_t checksum(const void* bytes, std::size_t size);
+
 // Throws traj::Error naming the path when it cannot be written.
 void saveRecord(const std::string& path, const Record& record);
 // Throws traj::Error when the file is missing, not HDF5 or damaged.

@@ -5,6 +5,8 @@
 
 #include <filesystem>
 
+#include "files/write_failure.h"
+
 #include "traj/error.h"
 
 namespace shakebox::traj {
@@ -28,6 +30,10 @@ void syncFolderOf(const std::string& path) {
     ::fsync(fd);
     ::close(fd);
   }
+}
+
+void throwFailedWrite(const std::string& path, const std::string& what) {
+  throw WriteError(files::failedWrite(path, what));
 }
 
 }  // namespace shakebox::traj

@@ -13,4 +13,7 @@ void syncDescriptor(int fd, const std::string& path);
 // effort, as some filesystems refuse to sync a folder.
 void syncFolderOf(const std::string& path);
 
+// A write that failed (traj::WriteError), in one line (files::failedWrite).
+[[noreturn]] void throwFailedWrite(const std::string& path, const std::string& what);
+
 }  // namespace shakebox::traj

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <vector>
 
+#include "files/write_failure.h"
 #include "shakebox/version.h"
 #include "traj/contact_series.h"
 #include "traj/hdf5_util.h"
@@ -20,22 +21,30 @@ namespace {
 
 using h5::Handle;
 
+void checkWrite(herr_t status, const std::string& path, const std::string& what) {
+  if (status < 0) throwFailedWrite(path, what);
+}
+
 // One H5MD time-dependent group: step, time and value grow by one sample per
-// append. `shape` is the shape of one sample's value (empty = scalar).
+// append. `shape` is the shape of one sample's value (empty = scalar). A
+// per-particle value (`per_particle`) is chunked one sample a chunk and each
+// chunk carries HDF5's Fletcher32 checksum, so that a damaged frame is
+// refused when read, alone.
 class TimeSeries {
  public:
   TimeSeries() = default;
   TimeSeries(hid_t file, const std::string& file_path, const char* group_path,
-             std::vector<hsize_t> shape, const char* unit)
-      : shape_(std::move(shape)), file_path_(file_path) {
+             std::vector<hsize_t> shape, const char* unit, bool per_particle = false)
+      : shape_(std::move(shape)), file_path_(file_path), group_path_(group_path) {
     group_ = h5::createGroup(file, group_path);
-    step_ = create("step", H5T_NATIVE_INT64, {}, 512);
-    time_ = create("time", H5T_NATIVE_DOUBLE, {}, 512);
+    step_ = create("step", H5T_NATIVE_INT64, {}, 512, false);
+    time_ = create("time", H5T_NATIVE_DOUBLE, {}, 512, false);
     h5::writeStringAttribute(time_.get(), "unit", "s");
     // Big per-particle samples are chunked one sample a chunk; small ones in runs.
     hsize_t per_sample = 1;
     for (hsize_t d : shape_) per_sample *= d;
-    value_ = create("value", H5T_NATIVE_DOUBLE, shape_, per_sample > 64 ? 1 : 512);
+    value_ = create("value", H5T_NATIVE_DOUBLE, shape_, per_particle || per_sample > 64 ? 1 : 512,
+                    per_particle);
     if (unit != nullptr) h5::writeStringAttribute(value_.get(), "unit", unit);
     per_sample_ = per_sample;
   }
@@ -62,7 +71,7 @@ class TimeSeries {
 
  private:
   Handle create(const char* name, hid_t type, const std::vector<hsize_t>& sample_shape,
-                hsize_t chunk_samples) {
+                hsize_t chunk_samples, bool checksummed) {
     std::vector<hsize_t> dims{0}, max_dims{H5S_UNLIMITED}, chunk{chunk_samples};
     for (hsize_t d : sample_shape) {
       dims.push_back(d);
@@ -72,6 +81,7 @@ class TimeSeries {
     Handle space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), max_dims.data()));
     Handle dcpl = h5::datasetProps();
     H5Pset_chunk(dcpl.get(), static_cast<int>(chunk.size()), chunk.data());
+    if (checksummed) H5Pset_fletcher32(dcpl.get());
     return Handle(h5::check(
         H5Dcreate2(group_.get(), name, type, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
         file_path_, std::string("cannot create dataset ") + name));
@@ -85,18 +95,18 @@ class TimeSeries {
       start.push_back(0);
       count.push_back(d);
     }
-    h5::check(H5Dset_extent(set.get(), dims.data()), file_path_, "cannot extend a dataset");
+    checkWrite(H5Dset_extent(set.get(), dims.data()), file_path_, "cannot extend a dataset");
     Handle file_space(H5Dget_space(set.get()));
     H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start.data(), nullptr, count.data(),
                         nullptr);
     Handle mem_space(H5Screate_simple(static_cast<int>(count.size()), count.data(), nullptr));
-    h5::check(H5Dwrite(set.get(), type, mem_space.get(), file_space.get(), H5P_DEFAULT, data),
-              file_path_, "cannot write a frame (disk full?)");
+    checkWrite(H5Dwrite(set.get(), type, mem_space.get(), file_space.get(), H5P_DEFAULT, data),
+               file_path_, "cannot write sample " + std::to_string(count_) + " of " + group_path_);
   }
 
   Handle group_, step_, time_, value_;
   std::vector<hsize_t> shape_;
-  std::string file_path_;
+  std::string file_path_, group_path_;
   hsize_t count_ = 0;
   std::size_t per_sample_ = 1;
 };
@@ -173,6 +183,7 @@ struct Writer::Impl {
   bool closed = false;
 
   void writeSidecar() const {
+    if (!setup.sidecar) return;
     XdmfFrames f;
     f.particles = particles;
     f.time_s = frame_times;
@@ -198,8 +209,10 @@ Writer::Writer(const std::string& path, const WriterSetup& setup) : impl_(new Im
   H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_LATEST, H5F_LIBVER_LATEST);
   // The root group's times too: the same run must give the same bytes.
   w.file = Handle(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, h5::fileProps().get(), fapl.get()));
-  if (!w.file.valid())
+  if (!w.file.valid()) {
+    if (files::diskFull(path)) throwFailedWrite(path, "cannot create the trajectory file");
     throw Error(path + ": cannot create the trajectory file (is the folder writable?)");
+  }
   syncFolderOf(path);
   const hid_t f = w.file.get();
 
@@ -210,7 +223,7 @@ Writer::Writer(const std::string& path, const WriterSetup& setup) : impl_(new Im
   h5::createGroup(f, path::kParticles);
   h5::createGroup(f, path::kObservables);
   const std::vector<hsize_t> vec{w.particles, 2}, scal{w.particles};
-  w.position = TimeSeries(f, path, path::kPosition, vec, "cm");
+  w.position = TimeSeries(f, path, path::kPosition, vec, "cm", true);
   {
     Handle particles(H5Gopen2(f, path::kParticles, H5P_DEFAULT));
     Handle box = h5::createGroup(particles.get(), "box");
@@ -229,10 +242,10 @@ Writer::Writer(const std::string& path, const WriterSetup& setup) : impl_(new Im
     writeArray<std::int64_t>(particles.get(), "id", H5T_NATIVE_INT64, ids, nullptr,
                              "stable particle id (the row index)", path);
   }
-  w.velocity = TimeSeries(f, path, path::kVelocity, vec, "cm s-1");
-  w.angle = TimeSeries(f, path, path::kAngle, scal, "rad");
-  w.omega = TimeSeries(f, path, path::kOmega, scal, "rad s-1");
-  if (setup.forces) w.force = TimeSeries(f, path, path::kForce, vec, "dyn");
+  w.velocity = TimeSeries(f, path, path::kVelocity, vec, "cm s-1", true);
+  w.angle = TimeSeries(f, path, path::kAngle, scal, "rad", true);
+  w.omega = TimeSeries(f, path, path::kOmega, scal, "rad s-1", true);
+  if (setup.forces) w.force = TimeSeries(f, path, path::kForce, vec, "dyn", true);
   w.box_offset = TimeSeries(f, path, path::kBoxOffset, {}, "cm");
   w.box_velocity = TimeSeries(f, path, path::kBoxVelocity, {}, "cm s-1");
   w.drive_phase = TimeSeries(f, path, path::kDrivePhase, {}, "rad");
@@ -297,6 +310,7 @@ Writer::~Writer() {
 }
 
 void Writer::appendFrame(const Frame& frame) {
+  h5::QuietErrors quiet;
   Impl& w = *impl_;
   if (w.closed) throw Error(w.path + ": appendFrame after close");
   const std::size_t n = w.particles;
@@ -316,7 +330,8 @@ void Writer::appendFrame(const Frame& frame) {
   w.drive_phase.append(s, t, &frame.drive_phase_rad);
   w.drive_frequency.append(s, t, &frame.drive_frequency_hz);
   if (w.setup.contacts) w.contacts.append(s, t, frame.contacts);
-  h5::check(H5Fflush(w.file.get(), H5F_SCOPE_GLOBAL), w.path, "cannot flush a frame");
+  checkWrite(H5Fflush(w.file.get(), H5F_SCOPE_GLOBAL), w.path,
+             "cannot flush frame " + std::to_string(w.frames));
   w.frame_times.push_back(t);
   w.frame_box_offset.push_back(frame.box_offset_cm);
   w.frame_box_velocity.push_back(frame.box_velocity_cm_per_s);
@@ -324,6 +339,7 @@ void Writer::appendFrame(const Frame& frame) {
 }
 
 void Writer::appendTrack(const TrackSample& sample) {
+  h5::QuietErrors quiet;
   Impl& w = *impl_;
   if (w.closed) throw Error(w.path + ": appendTrack after close");
   if (w.setup.intruder_track) {
@@ -349,9 +365,10 @@ std::size_t Writer::trackSamplesWritten() const {
 }
 
 void Writer::flush() {
+  h5::QuietErrors quiet;
   Impl& w = *impl_;
   if (w.closed) return;
-  h5::check(H5Fflush(w.file.get(), H5F_SCOPE_GLOBAL), w.path, "cannot flush the trajectory");
+  checkWrite(H5Fflush(w.file.get(), H5F_SCOPE_GLOBAL), w.path, "cannot flush the trajectory");
   // H5Fflush only hands the bytes to the kernel; a power cut keeps what
   // was synced. A checkpoint must never count frames the disk lacks.
   syncDescriptor(descriptorOf(w.file.get(), w.path), w.path);
@@ -367,6 +384,7 @@ void Writer::renamedTo(const std::string& path) {
 }
 
 void Writer::close() {
+  h5::QuietErrors quiet;
   Impl& w = *impl_;
   if (w.closed) return;
   w.closed = true;
@@ -399,8 +417,8 @@ void Writer::close() {
   // cannot leave a cut-short file behind.
   const bool synced = fd >= 0 && ::fsync(fd) == 0;
   if (fd >= 0) ::close(fd);
-  if (status < 0) throw Error(w.path + ": cannot close the trajectory file");
-  if (!synced) throw Error(w.path + ": cannot sync the trajectory to disk");
+  if (status < 0) throwFailedWrite(w.path, "cannot close the trajectory file");
+  if (!synced) throwFailedWrite(w.path, "cannot sync the trajectory to disk");
   w.writeSidecar();
 }
 

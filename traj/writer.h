@@ -31,6 +31,9 @@ struct WriterSetup {
   double frame_interval_s = 0.0;
   double dt_s = 0.0;
   std::string author;  // /h5md/author/name; "" = the login name of the user running it
+  // false: the writer writes no XDMF sidecar; its caller does, once the file
+  // has its final name (a run replacing an older output).
+  bool sidecar = true;
 };
 
 struct Frame {
@@ -84,7 +87,9 @@ class Writer {
   // The file was renamed to `path` (a resumed run's rebuilt file): the
   // sidecar follows it, the one of the old name is removed.
   void renamedTo(const std::string& path);
-  // Flushes, closes and syncs the file and writes the XDMF sidecar again.
+  // Flushes, closes and syncs the file and writes the XDMF sidecar again
+  // (unless setup.sidecar is false). A write that fails throws traj::Error
+  // in one line, a full disk named as such.
   void close();
 
  private:

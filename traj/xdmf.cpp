@@ -12,6 +12,7 @@
 #include <fstream>
 #include <string>
 
+#include "files/write_failure.h"
 #include "traj/layout.h"
 #include "traj/reader.h"
 #include "traj/writer.h"
@@ -106,7 +107,7 @@ void writeXdmfSidecar(const std::string& h5_path, const XdmfFrames& frames) {
   const std::filesystem::path tmp = xmf.string() + ".tmp";
   {
     std::ofstream out(tmp);
-    if (!out) throw Error(xmf.string() + ": cannot write the XDMF sidecar");
+    if (!out) throw WriteError(files::failedWrite(xmf.string(), "cannot write the XDMF sidecar"));
     out << "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n<Domain>\n"
         << "<Grid Name=\"trajectory\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
     const std::string radius =
@@ -130,7 +131,13 @@ void writeXdmfSidecar(const std::string& h5_path, const XdmfFrames& frames) {
           << frameValue("box_velocity_cm_per_s", frames.box_velocity_cm_per_s, k) << "</Grid>\n";
     }
     out << "</Grid>\n</Domain>\n</Xdmf>\n";
-    if (!out) throw Error(xmf.string() + ": cannot write the XDMF sidecar");
+    out.close();  // what is still buffered is written here, and may fail
+    if (!out) {
+      const std::string failed = files::failedWrite(xmf.string(), "cannot write the XDMF sidecar");
+      std::error_code ignored;
+      std::filesystem::remove(tmp, ignored);
+      throw WriteError(failed);
+    }
   }
   std::filesystem::rename(tmp, xmf);
 }

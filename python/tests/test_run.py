@@ -110,8 +110,8 @@ def test_a_run_that_goes_wrong_raises_run_failure_with_the_summary(tmp_path):
     # 2e5 cm/s covers 10 cm a step: the grain jumps over the wall.
     csv = tmp_path / "escape.csv"
     csv.write_text("5,5,0,0,0,1.0,grain\n7,5,200000,0,0,1.0,grain\n")
-    config = {"box": {"width_cm": 10.0}, "run": {"settle_s": 0.0, "duration_s": 0.1},
-              "initial": {"csv": str(csv)}}
+    config = {"box": {"width_cm": 10.0}, "grains": {"count": 2},
+              "run": {"settle_s": 0.0, "duration_s": 0.1}, "initial": {"csv": str(csv)}}
     out = tmp_path / "escape.h5"
     with pytest.raises(shakebox.RunFailure, match="left the box") as error:
         shakebox.run(config, out)

@@ -570,7 +570,8 @@ TEST(Config, OverrideTypeAndRangeErrorsNameTheOverride) {
 
 TEST(Config, MissingFileIsNamed) {
   const std::string path = "/nonexistent-shakebox-dir/config.toml";
-  EXPECT_EQ(errorOf([&] { loadConfig(path); }), path + ": cannot open: No such file or directory");
+  EXPECT_EQ(errorOf([&] { loadConfig(path); }),
+            path + ": cannot open the config file: No such file or directory");
 }
 
 TEST(Config, DirectoryIsNotReadAsAConfig) {
@@ -650,7 +651,8 @@ TEST(Config, ToTomlRoundTripsChangedValuesBitForBit) {
   c.run.dt_s = 1e-6;
   c.run.settle_s = 0.0;
   c.run.settle_ke_per_grain_erg = 1.7976931348623157e308;  // the largest double
-  c.run.duration_s = 9999999.999999998;
+  // Long, yet within the most frames a run may write (5e7).
+  c.run.duration_s = 9999.999999999998;
   c.run.seed = 9223372036854775807ULL;
   c.run.max_overlap_ratio = 0.1 + 0.2;
   c.output.frames_per_period = 7;

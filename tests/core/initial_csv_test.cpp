@@ -153,7 +153,8 @@ TEST(InitialCsv, MissingFileAndDirectoryAreNamed) {
     loadInitialCsv(missing);
     ADD_FAILURE() << "expected a ConfigError";
   } catch (const ConfigError& e) {
-    EXPECT_EQ(std::string(e.what()), missing + ": cannot open: No such file or directory");
+    EXPECT_EQ(std::string(e.what()),
+              missing + ": cannot open the initial-particles CSV: No such file or directory");
   }
   const TempDir dir;
   try {

@@ -238,9 +238,9 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"not_hdf5_from", "", "--from /etc/hostname", 2, "not an HDF5 file"},
         BadInput{"outside_box", "[box]\nwidth_cm = 10.0\n[initial]\ncsv = \"outside.csv\"\n", "", 2,
                  "lies outside the box"},
-        // ~3e9 frames of ~75 KB: more than any disk holds, refused before it starts.
+        // ~3e7 frames of ~75 KB (2 TB): more than the disk holds, refused before it starts.
         BadInput{"fills_the_disk",
-                 "[run]\nduration_s = 1.0e7\n[output]\nframes_per_period = 100\nforces = true\n",
+                 "[run]\nduration_s = 1.0e5\n[output]\nframes_per_period = 100\nforces = true\n",
                  "", 2, "GiB free"}));
 
 TEST(RunCommand, MissingConfigFileIsNamed) {
@@ -298,15 +298,18 @@ INSTANTIATE_TEST_SUITE_P(
     BadRuns, RunThatGoesBad,
     ::testing::Values(
         BadRun{"runaway_overlap", "-1.5,0,3000,0,0,1.0,grain\n1.5,0,-3000,0,0,1.0,grain\n",
-               "[box]\namplitude_cm = 0.0\nwalls = false\n[gravity]\ng_cm_per_s2 = 0.0\n"
-               "[run]\nsettle_s = 0.0\nduration_s = 0.01\n[output]\nframe_interval_s = 1e-4\n",
+               "[grains]\ncount = 2\n[box]\namplitude_cm = 0.0\nwalls = false\n[gravity]\n"
+               "g_cm_per_s2 = 0.0\n[run]\nsettle_s = 0.0\nduration_s = 0.01\n[output]\n"
+               "frame_interval_s = 1e-4\n",
                "runaway overlap"},
         // 2e5 cm/s covers 10 cm a step: the grain jumps over the wall.
         BadRun{"escaped_grain", "5,5,0,0,0,1.0,grain\n7,5,200000,0,0,1.0,grain\n",
-               "[box]\nwidth_cm = 10.0\n[run]\nsettle_s = 0.0\nduration_s = 0.1\n", "left the box"},
+               "[grains]\ncount = 2\n[box]\nwidth_cm = 10.0\n[run]\nsettle_s = 0.0\nduration_s = "
+               "0.1\n",
+               "left the box"},
         BadRun{"infinite_state", "0,0,1e308,0,0,1.0,grain\n",
-               "[box]\namplitude_cm = 0.0\nwalls = false\n[gravity]\ng_cm_per_s2 = 0.0\n"
-               "[run]\nsettle_s = 0.0\nduration_s = 2.0\n",
+               "[grains]\ncount = 1\n[box]\namplitude_cm = 0.0\nwalls = false\n[gravity]\n"
+               "g_cm_per_s2 = 0.0\n[run]\nsettle_s = 0.0\nduration_s = 2.0\n",
                "NaN or infinite"}));
 
 }  // namespace

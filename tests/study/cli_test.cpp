@@ -228,11 +228,12 @@ TEST(StudyCommand, BadInputExitsTwoBeforeAnythingIsWritten) {
   r = run(std::string("seeds = 2\nmeasure = [\"waiting_s\"]\n") + kTinyBase, out);
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("needs an intruder"), std::string::npos) << r.output;
-  // Trajectories far larger than any disk: 10^6 s at 1000 frames a period.
+  // Trajectories far larger than the disk: 10^4 s at 1000 frames a period
+  // (within the most frames a run may write, 5e7).
   r =
       run("seeds = 2\nmeasure = [\"surface_cm\"]\n[base]\n\"grains.count\" = 120\n"
           "\"box.width_cm\" = 20.0\n\"output.frames_per_period\" = 1000\n"
-          "\"run.duration_s\" = 1.0e6\n\"run.dt_s\" = 1.0e-4\n",
+          "\"run.duration_s\" = 1.0e4\n\"run.dt_s\" = 1.0e-4\n",
           out);
   EXPECT_NE(r.output.find("GiB free"), std::string::npos) << r.output;
   EXPECT_EQ(r.exit_code, 2);
