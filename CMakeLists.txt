@@ -79,6 +79,16 @@ pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 # makes the GIF palette.
 pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavcodec libavformat libavutil libswscale)
 pkg_check_modules(IMAGEQUANT REQUIRED IMPORTED_TARGET imagequant)
+# Scale-out over MPI (pool/): built in where an MPI is found (Debian's
+# libopenmpi-dev, installed by scripts/setup); -DSHAKEBOX_MPI=OFF builds
+# without it, and the binary then always runs on one machine.
+find_package(MPI QUIET COMPONENTS C)
+option(SHAKEBOX_MPI "Build the MPI job pool in (pool/; default: on where MPI is found)" ${MPI_C_FOUND})
+if(SHAKEBOX_MPI AND NOT MPI_C_FOUND)
+  message(FATAL_ERROR "shakebox: SHAKEBOX_MPI is ON but no MPI was found: install Open MPI "
+                      "(apt-get install libopenmpi-dev openmpi-bin) or configure with -DSHAKEBOX_MPI=OFF")
+endif()
+message(STATUS "shakebox: MPI job pool ${SHAKEBOX_MPI}")
 
 # The git version is baked into trajectories (/h5md/creator) and reports;
 # it is read again at every build, not only when CMake configures.
@@ -106,6 +116,7 @@ add_subdirectory(analysis)
 add_subdirectory(render)
 add_subdirectory(study)
 add_subdirectory(figures)
+add_subdirectory(pool)
 add_subdirectory(app)
 if(SHAKEBOX_BUILD_PYTHON)
   if(SHAKEBOX_BUILD_TESTS)

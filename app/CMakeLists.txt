@@ -18,7 +18,7 @@ add_executable(shakebox
 target_include_directories(shakebox PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(shakebox PRIVATE shakebox::core shakebox::traj shakebox::analysis
                       shakebox::render shakebox::study shakebox::figures shakebox::lammps
-                      shakebox::version CLI11::CLI11 nlohmann_json::nlohmann_json)
+                      shakebox::pool shakebox::version CLI11::CLI11 nlohmann_json::nlohmann_json)
 shakebox_warnings(shakebox)
 # CLI11 2.1 (Debian 12) is header-only: every file that includes it compiles
 # all of its inline code again (~9 s per file in Release, 25-45 s under the

@@ -9,6 +9,7 @@
 
 #include "app/commands.h"
 #include "app/suggest.h"
+#include "pool/mpi.h"
 #include "shakebox/version.h"
 
 namespace shakebox::app {
@@ -21,7 +22,8 @@ void exitAfterFailedWrite(int code) {
 int main(int argc, char** argv) {
   CLI::App app{"shakebox: granular dynamics in a vibrated box (Poeschel & Herrmann 1995)"};
   app.set_version_flag("--version", std::string("shakebox ") + shakebox::kVersion + " (" +
-                                        shakebox::kGitVersion + ")");
+                                        shakebox::kGitVersion + ")\n" +
+                                        shakebox::pool::mpiDescription());
   app.require_subcommand(1);
   shakebox::app::addRunCommand(app);
   shakebox::app::addAnalyzeCommand(app);

@@ -1,0 +1,33 @@
+shakebox_test(pool_tests SOURCES tasks_test.cpp LIBS shakebox::pool)
+
+if(SHAKEBOX_MPI)
+  # The pool really started by mpirun, 1 master + 2 workers on the 2 cores
+  # (--oversubscribe); root in CI containers needs --allow-run-as-root. An
+  # MPI other than Open MPI gets only its -np flag.
+  add_executable(pool_mpi_check pool_mpi_check.cpp)
+  target_link_libraries(pool_mpi_check PRIVATE shakebox::pool)
+  shakebox_warnings(pool_mpi_check)
+  execute_process(COMMAND ${MPIEXEC_EXECUTABLE} --version OUTPUT_VARIABLE mpiexec_version
+                  ERROR_QUIET)
+  set(mpirun ${MPIEXEC_EXECUTABLE})
+  if(mpiexec_version MATCHES "Open MPI|OpenRTE")
+    list(APPEND mpirun --allow-run-as-root --oversubscribe)
+  endif()
+  set(out ${CMAKE_BINARY_DIR}/test-output/pool)
+  foreach(np 1 3)
+    add_test(NAME pool.mpi.np${np}
+             COMMAND ${mpirun} ${MPIEXEC_NUMPROC_FLAG} ${np} $<TARGET_FILE:pool_mpi_check> all
+                     ${out}/np${np})
+  endforeach()
+  add_test(NAME pool.mpi.worker_dies
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi_worker_dies.sh ${mpirun} ${MPIEXEC_NUMPROC_FLAG} 3
+                   -- $<TARGET_FILE:pool_mpi_check> ${out}/dies)
+  set_tests_properties(pool.mpi.np1 pool.mpi.np3 pool.mpi.worker_dies
+                       PROPERTIES TIMEOUT 120 PROCESSORS 2)
+  if(SHAKEBOX_SANITIZE)
+    # Open MPI keeps its allocations to the end of the process: LeakSanitizer
+    # would report them as leaks of every MPI program.
+    set_tests_properties(pool.mpi.np1 pool.mpi.np3 pool.mpi.worker_dies PROPERTIES
+                         ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+  endif()
+endif()
