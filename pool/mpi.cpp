@@ -46,6 +46,12 @@ void broadcast(std::vector<int>& values) {
   MPI_Bcast(values.data(), count, MPI_INT, 0, MPI_COMM_WORLD);
 }
 
+void largestOnEveryRank(std::vector<int>& values) {
+  std::vector<int> mine = values;
+  MPI_Allreduce(mine.data(), values.data(), static_cast<int>(values.size()), MPI_INT, MPI_MAX,
+                MPI_COMM_WORLD);
+}
+
 void sleepingBarrier() {
   MPI_Request request;
   MPI_Ibarrier(MPI_COMM_WORLD, &request);
@@ -81,6 +87,7 @@ bool onEveryRank(bool ok) {
   return ok;
 }
 void broadcast(std::vector<int>&) {}
+void largestOnEveryRank(std::vector<int>&) {}
 void sleepingBarrier() {}
 
 MpiSession::MpiSession(int*, char***) {

@@ -20,6 +20,9 @@ bool launchedByMpi();
 bool onEveryRank(bool ok);
 // Rank 0's values, on every rank.
 void broadcast(std::vector<int>& values);
+// Element by element, the largest of every rank's values, on every rank
+// (each rank passes as many).
+void largestOnEveryRank(std::vector<int>& values);
 // Waits for every rank without Open MPI's full-speed polling (a barrier
 // tested with sleeps): the workers wait so while rank 0 analyses.
 void sleepingBarrier();

@@ -3,8 +3,11 @@
 #include <algorithm>
 #include <chrono>
 #include <csignal>
+#include <cstring>
 #include <deque>
 #include <thread>
+
+#include <unistd.h>
 
 #ifdef SHAKEBOX_HAVE_MPI
 #include <mpi.h>
@@ -21,8 +24,35 @@ constexpr int kTagText = 2;  // worker -> rank 0: a task's result, or why it fai
 constexpr int kTagTask = 3;  // rank 0 -> worker: the task to run, -1 = no more
 
 volatile std::sig_atomic_t g_stop_signal = 0;
+
+// The line rank 0 writes from the signal handler itself: after a peer died
+// rank 0 may be stuck in an MPI call, or not get the core before mpirun's
+// SIGKILL follows its SIGTERM a second later, and would then never say what
+// ran. Kept up to date at every hand-out and finish, in two buffers so that
+// the handler always reads a whole line.
+char g_stop_line[2][4096];
+volatile std::sig_atomic_t g_stop_length[2] = {0, 0};
+volatile std::sig_atomic_t g_stop_current = 0;
+volatile std::sig_atomic_t g_stop_written = 0;
+
+void setStopLine(const std::string& line) {
+  const int next = 1 - g_stop_current;
+  const std::size_t n = std::min(line.size(), sizeof g_stop_line[0]);
+  std::memcpy(g_stop_line[next], line.data(), n);
+  g_stop_length[next] = static_cast<std::sig_atomic_t>(n);
+  g_stop_current = next;
+}
+
 extern "C" void onStopSignal(int signal) {
   g_stop_signal = signal;
+  if (g_stop_written) return;
+  g_stop_written = 1;
+  const int c = g_stop_current;
+  if (g_stop_length[c] > 0) {
+    const ssize_t written =
+        ::write(STDERR_FILENO, g_stop_line[c], static_cast<std::size_t>(g_stop_length[c]));
+    static_cast<void>(written);
+  }
 }
 
 // Rank 0 catches the signals that stop a job (mpirun sends SIGTERM to every
@@ -31,12 +61,15 @@ class StopSignals {
  public:
   StopSignals() {
     g_stop_signal = 0;
+    g_stop_written = 0;
     old_term_ = std::signal(SIGTERM, onStopSignal);
     old_int_ = std::signal(SIGINT, onStopSignal);
   }
   ~StopSignals() {
     std::signal(SIGTERM, old_term_);
     std::signal(SIGINT, old_int_);
+    g_stop_length[0] = 0;
+    g_stop_length[1] = 0;
   }
   StopSignals(const StopSignals&) = delete;
   StopSignals& operator=(const StopSignals&) = delete;
@@ -49,7 +82,8 @@ class StopSignals {
 // Waits for a message by probing with growing pauses (up to 5 ms): Open MPI's
 // blocking calls poll at full speed, and a rank that waits would take a core
 // from the ranks that run. Calls on_signal (which throws) when a stop signal came.
-MPI_Status waitFor(MPI_Comm comm, int source, int tag, const std::function<void()>& on_signal) {
+MPI_Status waitFor(MPI_Comm comm, int source, int tag, const std::function<void()>& on_signal,
+                   const std::function<void()>& waiting = {}) {
   auto pause = std::chrono::microseconds(20);
   for (;;) {
     int arrived = 0;
@@ -57,6 +91,7 @@ MPI_Status waitFor(MPI_Comm comm, int source, int tag, const std::function<void(
     MPI_Iprobe(source, tag, comm, &arrived, &status);
     if (arrived) return status;
     if (g_stop_signal != 0 && on_signal) on_signal();
+    if (waiting) waiting();
     std::this_thread::sleep_for(pause);
     pause = std::min(pause * 2, std::chrono::microseconds(5000));
   }
@@ -82,7 +117,7 @@ PoolReport runAlone(const std::vector<Task>& tasks, const std::function<std::str
     }
     dispatcher.done(*task);
     report.ran_on[*task] = 0;
-    if (events.finished) events.finished(*task, 0);
+    if (events.finished) events.finished(*task, 0, report.result[*task]);
   }
   std::sort(report.not_run.begin(), report.not_run.end());
   return report;
@@ -102,8 +137,10 @@ class Master {
 
   PoolReport serve() {
     StopSignals signals;
+    updateStopLine();
     while (active_ > 0) {
-      const MPI_Status status = waitFor(comm_, MPI_ANY_SOURCE, kTagDone, [this] { stopped(); });
+      const MPI_Status status = waitFor(
+          comm_, MPI_ANY_SOURCE, kTagDone, [this] { stopped(); }, events_.waiting);
       int message[2];
       MPI_Recv(message, 2, MPI_INT, status.MPI_SOURCE, kTagDone, comm_, MPI_STATUS_IGNORE);
       if (message[0] >= 0) settle(status.MPI_SOURCE, message[0], message[1] != 0);
@@ -117,6 +154,7 @@ class Master {
  private:
   void settle(int rank, int task, bool failed) {
     holding_[rank] = -1;
+    updateStopLine();
     MPI_Status status;
     MPI_Probe(rank, kTagText, comm_, &status);
     int length = 0;
@@ -127,7 +165,7 @@ class Master {
       dispatcher_.done(task);
       report_.ran_on[task] = rank;
       report_.result[task] = std::move(text);
-      if (events_.finished) events_.finished(task, rank);
+      if (events_.finished) events_.finished(task, rank, report_.result[task]);
       return;
     }
     report_.failed.push_back(task);
@@ -155,23 +193,28 @@ class Master {
         continue;
       }
       holding_[rank] = task;
+      updateStopLine();
       if (events_.started) events_.started(task, rank);
     }
   }
 
-  [[noreturn]] void stopped() {
+  // What the signal handler writes (and PoolStopped says) if the job stops now.
+  std::string stopText() const {
     std::string running;
     for (std::size_t rank = 0; rank < holding_.size(); ++rank) {
       if (holding_[rank] < 0) continue;
       running += (running.empty() ? "" : ", ") + tasks_[holding_[rank]].name + " on rank " +
                  std::to_string(rank);
     }
-    throw PoolStopped(std::string("stopped by signal ") + std::to_string(g_stop_signal) +
-                      (running.empty() ? " with no task running"
-                                       : " (a rank died or the job was cancelled) while these "
-                                         "tasks ran: " +
-                                             running));
+    return std::string("stopped by a signal") +
+           (running.empty()
+                ? " with no task running"
+                : " (a rank died or the job was cancelled) while these tasks ran: " + running) +
+           (events_.stop_note.empty() ? "" : "; " + events_.stop_note);
   }
+  void updateStopLine() { setStopLine(events_.stop_prefix + stopText() + "\n"); }
+
+  [[noreturn]] void stopped() { throw PoolStopped(stopText()); }
 
   MPI_Comm comm_;
   const std::vector<Task>& tasks_;

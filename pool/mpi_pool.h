@@ -26,14 +26,25 @@ struct PoolReport {
 // Rank 0's view as tasks go (called on rank 0 only, in order).
 struct PoolEvents {
   std::function<void(int task, int rank)> started;
-  std::function<void(int task, int rank)> finished;
+  // `result`: what the task's run returned (also in PoolReport::result).
+  std::function<void(int task, int rank, const std::string& result)> finished;
   std::function<void(int task, int rank, const std::string& why)> failed;
+  // Called every few milliseconds while rank 0 waits for a worker (keep it
+  // cheap): for a progress line on long runs.
+  std::function<void()> waiting;
+  // The line rank 0 writes on stderr when a signal stops the pool (see
+  // PoolStopped) starts with stop_prefix ("shakebox study: ") and ends with
+  // "; " and stop_note when it is not empty.
+  std::string stop_prefix;
+  std::string stop_note;
 };
 
 // Thrown on rank 0 when a signal (mpirun's SIGTERM after a rank died, or the
 // user's SIGINT) stopped the pool; what() names the tasks still running and
-// their ranks. The caller should not call MPI_Finalize after it: the job is
-// going down (mpi.h's MpiSession::abandon).
+// their ranks. Rank 0 has already written that line on stderr from the
+// signal handler (PoolEvents::stop_prefix, stop_note): mpirun kills it a
+// second after its SIGTERM, stuck in MPI or not. The caller should not call
+// MPI_Finalize after it: the job is going down (mpi.h's MpiSession::abandon).
 class PoolStopped : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };

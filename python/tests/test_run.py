@@ -9,8 +9,10 @@ from conftest import SMALL, cli
 
 
 def test_import_and_version_match_the_cli():
-    out = cli("--version").stdout.strip()
-    assert out == f"shakebox {shakebox.__version__} ({shakebox.git_version})"
+    lines = cli("--version").stdout.strip().splitlines()
+    assert lines[0] == f"shakebox {shakebox.__version__} ({shakebox.git_version})"
+    # The second line says whether MPI is built in (docs/mpi.md).
+    assert lines[1].startswith("MPI: ")
 
 
 def test_run_from_a_dict_returns_the_summary(tmp_path):

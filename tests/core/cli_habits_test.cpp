@@ -33,7 +33,10 @@ std::string smallConfig() {
 TEST(CliHabits, VersionNamesTheProgramAndTheCommit) {
   const auto r = runCommand(shakebox() + " --version");
   EXPECT_EQ(r.exit_code, 0);
-  EXPECT_TRUE(std::regex_match(r.output, std::regex(R"(shakebox \d+\.\d+\.\d+ \(\S+\)\n)")))
+  // The second line says whether MPI is built in (docs/mpi.md).
+  EXPECT_TRUE(std::regex_match(
+      r.output,
+      std::regex(R"(shakebox \d+\.\d+\.\d+ \(\S+\)\nMPI: (Open MPI v\S+|not built in .*)\n)")))
       << r.output;
 }
 

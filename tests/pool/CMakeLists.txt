@@ -11,7 +11,11 @@ if(SHAKEBOX_MPI)
                   ERROR_QUIET)
   set(mpirun ${MPIEXEC_EXECUTABLE})
   if(mpiexec_version MATCHES "Open MPI|OpenRTE")
-    list(APPEND mpirun --allow-run-as-root --oversubscribe)
+    # When a rank dies mpirun sends the others SIGTERM and, by default, SIGKILL
+    # one second later: on this loaded 2-core machine rank 0 sometimes gets no
+    # core in that second to say which job ran there (docs/mpi.md). Five
+    # seconds give it one; what is checked stays the same.
+    list(APPEND mpirun --allow-run-as-root --oversubscribe --mca odls_base_sigkill_timeout 5)
   endif()
   set(out ${CMAKE_BINARY_DIR}/test-output/pool)
   foreach(np 1 3)

@@ -133,18 +133,18 @@ int main(int argc, char** argv) {
   std::vector<Event> events;
   shakebox::pool::PoolEvents on;
   on.started = [&](int task, int) { events.push_back({true, task}); };
-  on.finished = [&](int task, int) { events.push_back({false, task}); };
+  on.finished = [&](int task, int, const std::string&) { events.push_back({false, task}); };
   on.failed = [&](int task, int rank, const std::string& why) {
     std::fprintf(stderr, "FAIL: %s failed on rank %d: %s\n", tasks[task].name.c_str(), rank,
                  why.c_str());
   };
+  on.stop_prefix = "pool_mpi_check: ";
   shakebox::pool::PoolReport report;
   try {
     report = shakebox::pool::runPool(
         tasks, [&](int task) { return runTask(dir, tasks[task], mpi.rank()); }, on);
-  } catch (const shakebox::pool::PoolStopped& e) {
-    std::fprintf(stderr, "pool_mpi_check: %s\n", e.what());
-    mpi.abandon();
+  } catch (const shakebox::pool::PoolStopped&) {
+    mpi.abandon();  // rank 0 said what ran from the signal handler
     return 1;
   }
   if (mpi.rank() != 0) return 0;
