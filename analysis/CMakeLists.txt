@@ -13,6 +13,7 @@ add_library(shakebox_analysis
   velocity_field.cpp
   flux.cpp
   intruder.cpp
+  rise_speed.cpp
   force_ring.cpp
   ramp.cpp
   h5.cpp

@@ -11,6 +11,7 @@ add_library(shakebox_study STATIC
   plan.cpp
   plan_text.cpp
   report.cpp
+  beyond.cpp
   pool.cpp
   results.cpp
   spec.cpp

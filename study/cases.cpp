@@ -172,6 +172,15 @@ StudyPlan makeStudyPlan(const StudySpec& spec, const std::string& out_dir) {
     }
   }
   sp.plan = planRuns(wanted, out_dir + "/cache");
+  const std::string& headline = spec.beyond.headline;
+  if (headline == "onset_falling_hz" || headline == "hysteresis_hz") {
+    bool back = false;
+    for (const Job& j : sp.plan.jobs) back = back || j.config.box.ramp_back;
+    if (!back)
+      throw ConfigError(spec.beyond.where + ": beyond.headline = \"" + headline +
+                        "\" needs the falling branch of the ramp, but no case sets "
+                        "box.ramp_back = true: set \"box.ramp_back\" = true in [base]");
+  }
   return sp;
 }
 

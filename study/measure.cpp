@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "analysis/flux.h"
+#include "analysis/rise_speed.h"
 #include "core/drive.h"
 #include "core/run.h"
 
@@ -47,6 +48,12 @@ const std::vector<MeasureInfo>& measures() {
          "intruder's waiting time at the bottom: first time its centre is two mean grain "
          "diameters above its start (SPEC 5.3); censored at the run's length when it never is"}},
        true},
+      {Measure::RiseSpeed,
+       "rise_speed_cm_per_s",
+       {{"rise_speed_cm_per_s", "cm/s",
+         "intruder's rise speed: least-squares slope of its height between leaving the bottom "
+         "(the waiting time) and arriving at the top (90 % of the way to its top level, no "
+         "drift after); a run in which it did not get there is left out and counted"}}},
       {Measure::Onset,
        "onset_hz",
        {{"onset_hz", "Hz",
@@ -105,7 +112,9 @@ std::size_t strobePeriods(const Config& c) {
 std::string whyNot(Measure m, const Config& c, const WindowSpec& window) {
   const std::string name = info(m).name;
   const bool intruder = c.intruder.radius_cm > 0.0;
-  if ((m == Measure::Waiting || m == Measure::RingExcess || m == Measure::WhalePeriod) && !intruder)
+  if ((m == Measure::Waiting || m == Measure::RiseSpeed || m == Measure::RingExcess ||
+       m == Measure::WhalePeriod) &&
+      !intruder)
     return name + " needs an intruder, but intruder.radius_cm = " + number(c.intruder.radius_cm) +
            ": set \"intruder.radius_cm\" in [base] or [axes]";
   if (m == Measure::Onset && !(c.box.ramp_s > 0.0))
@@ -155,6 +164,7 @@ analysis::AnalysisOptions analysisOptions(const std::set<Measure>& wanted, const
         o.only.insert(analysis::Measurement::Flux);
         break;
       case Measure::Waiting:
+      case Measure::RiseSpeed:
       case Measure::WhalePeriod:
         o.only.insert(analysis::Measurement::Intruder);
         break;
@@ -183,6 +193,10 @@ Value quantityValue(const std::string& q, const analysis::AnalysisResults& r) {
     const auto& in = r.intruder;
     v.censored = !in.rose;
     v.value = in.rose ? in.waiting_time_s : in.time_s.back() - in.time_s.front();
+  } else if (q == "rise_speed_cm_per_s") {
+    if (!r.has_intruder) return v;
+    const analysis::RiseSpeed s = analysis::riseSpeed(r.intruder);
+    if (s.measured) v.value = s.speed_cm_per_s;
   } else if (q == "onset_hz" || q == "onset_falling_hz" || q == "hysteresis_hz") {
     if (!r.has_ramp) return v;
     const auto& ramp = r.ramp;

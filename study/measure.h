@@ -14,7 +14,16 @@
 
 namespace shakebox::study {
 
-enum class Measure { PeakFlux, FluxDepth, Surface, Waiting, Onset, RingExcess, WhalePeriod };
+enum class Measure {
+  PeakFlux,
+  FluxDepth,
+  Surface,
+  Waiting,
+  RiseSpeed,
+  Onset,
+  RingExcess,
+  WhalePeriod
+};
 
 // One column of results.csv: a quantity a measurement gives.
 struct Quantity {

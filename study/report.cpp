@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "shakebox/version.h"
+#include "study/beyond.h"
 #include "study/write.h"
 
 namespace shakebox::study {
@@ -151,6 +152,7 @@ void writeStudyReport(const std::string& path, const StudyPlan& sp, const StudyR
     md << "**" << failed << " run(s) failed**; the others are aggregated without them (see "
        << "Failed runs).\n\n";
 
+  md << beyondSection(sp, res);
   md << "## Results\n\nPer case over its seeds: mean, sd = standard deviation between "
         "realisations (n − 1), sem = sd/√n, and the 95 % percentile-bootstrap interval of the "
         "mean (exact for n ≤ 9). Waiting times by Kaplan–Meier: a run in which the intruder did "

@@ -16,8 +16,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const std::vector<std::string> kTopKeys = {"name",    "description", "config", "seeds",
-                                           "measure", "window",      "base",   "axes"};
+const std::vector<std::string> kTopKeys = {"name",   "description", "config", "seeds", "measure",
+                                           "window", "base",        "axes",   "beyond"};
+const std::vector<std::string> kBeyondKeys = {"question", "headline"};
 const std::vector<std::string> kWindowKeys = {"skip_periods", "average_periods"};
 
 std::string readFile(const std::string& path, const std::string& what) {
@@ -208,6 +209,54 @@ void checkKeyForm(const std::string& key, const std::string& table, const std::s
                     "' is not section.key: write config keys as \"box.frequency_hz\" = ..." + hint);
 }
 
+// [beyond]: question (a non-empty string) and headline (a quantity of the
+// study's measurements).
+BeyondSpec parseBeyond(const toml::node& node, const std::vector<Measure>& measures,
+                       const std::string& path) {
+  const toml::table* t = node.as_table();
+  if (t == nullptr)
+    throw ConfigError(at(path, node) +
+                      ": 'beyond' must be a table: [beyond] with question = \"...\" and "
+                      "headline = \"<quantity>\"");
+  BeyondSpec b;
+  b.where = at(path, node);
+  std::vector<std::string> known;
+  for (Measure m : measures)
+    for (const Quantity& q : info(m).quantities) known.push_back(q.name);
+  std::string all;
+  for (const auto& k : known) all += (all.empty() ? "" : ", ") + k;
+  for (const auto& [key, value] : *t) {
+    const std::string k(key.str());
+    const std::string where = at(path, value);
+    if (std::find(kBeyondKeys.begin(), kBeyondKeys.end(), k) == kBeyondKeys.end())
+      throw ConfigError(where + ": unknown key beyond." + k + "; did you mean '" +
+                        closestName(k, kBeyondKeys) + "'? (allowed: question, headline)");
+    const auto* text = value.as_string();
+    if (text == nullptr)
+      throw ConfigError(where + ": beyond." + k + " = " + tomlText(value) +
+                        " has the wrong type: expected a string");
+    if (k == "question") {
+      b.question = text->get();
+      if (b.question.find_first_not_of(" \t") == std::string::npos)
+        throw ConfigError(where + ": beyond.question is empty: name the paper's open question");
+    } else {
+      b.headline = text->get();
+      if (std::find(known.begin(), known.end(), b.headline) == known.end())
+        throw ConfigError(where + ": beyond.headline = \"" + b.headline +
+                          "\" is not a quantity of this study's measurements; did you mean \"" +
+                          closestName(b.headline, known) + "\"? (allowed: " + all +
+                          "; add its measurement to measure to head with it)");
+    }
+  }
+  if (b.question.empty())
+    throw ConfigError(b.where +
+                      ": [beyond] needs question = \"...\": the paper's open question it answers");
+  if (b.headline.empty())
+    throw ConfigError(b.where + ": [beyond] needs headline = \"<quantity>\" (allowed: " + all +
+                      ")");
+  return b;
+}
+
 }  // namespace
 
 bool Axis::numeric() const {
@@ -236,7 +285,7 @@ StudySpec parseStudySpec(const std::string& text, const std::string& path) {
                         "mean '" +
                         closestName(k, kTopKeys) +
                         "'? (allowed: name, description, config, seeds, measure, [window], "
-                        "[base], [axes]; config keys go under [base] or [axes])");
+                        "[base], [axes], [beyond]; config keys go under [base] or [axes])");
   }
   auto text_of = [&](const char* key) -> std::string {
     const toml::node* n = root.get(key);
@@ -284,6 +333,8 @@ StudySpec parseStudySpec(const std::string& text, const std::string& path) {
                           "'? (allowed: skip_periods, average_periods)");
     }
   }
+
+  if (const toml::node* b = root.get("beyond")) spec.beyond = parseBeyond(*b, spec.measures, path);
 
   std::set<std::string> base_keys;
   if (const toml::node* b = root.get("base")) {

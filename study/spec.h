@@ -28,6 +28,16 @@ struct Axis {
   bool numeric() const;  // every value is a number
 };
 
+// [beyond]: the open question of the paper a study addresses, and the
+// quantity whose values per case answer it; the report's "Beyond the paper"
+// section (study/beyond.h) states them with n, intervals and caveats.
+struct BeyondSpec {
+  std::string question;
+  std::string headline;  // a quantity of the study's measurements
+  std::string where;     // the table's line, for messages
+  bool present() const { return !headline.empty(); }
+};
+
 struct StudySpec {
   std::string path;  // the study file as given
   std::string text;  // its contents, kept in the outputs
@@ -41,6 +51,7 @@ struct StudySpec {
   std::vector<Measure> measures;  // in the order written
   WindowSpec window;
   std::string measure_where;  // the line of `measure`, for messages
+  BeyondSpec beyond;          // absent: no such section
 };
 
 // Reads and checks a study file; throws ConfigError naming the file, line,

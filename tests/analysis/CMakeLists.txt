@@ -9,6 +9,7 @@ shakebox_test(shakebox_analysis_tests
     test_velocity_field.cpp
     test_flux.cpp
     test_intruder.cpp
+    test_rise_speed.cpp
     test_force_ring.cpp
     test_ramp.cpp
     test_results_io.cpp

@@ -3,6 +3,7 @@
 # end on a tiny box; --check and compare on small studies of a real box.
 shakebox_test(study_tests
   SOURCES
+    beyond_test.cpp
     check_test.cpp
     cli_test.cpp
     plan_test.cpp
