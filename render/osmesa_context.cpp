@@ -5,6 +5,8 @@
 #include <array>
 #include <stdexcept>
 
+#include "render/shared_library.h"
+
 // gcc says __SANITIZE_ADDRESS__; clang answers __has_feature(address_sanitizer).
 #if defined(__SANITIZE_ADDRESS__)
 #define SHAKEBOX_ADDRESS_SANITIZER 1
@@ -26,6 +28,34 @@ extern "C" const char* __lsan_default_suppressions() {
 #endif
 
 namespace shakebox::render {
+
+namespace {
+
+// The five entry points of libOSMesa, opened on the first context
+// (render/shared_library.h says why not at program start).
+struct OsmesaApi {
+  decltype(&::OSMesaCreateContextAttribs) createContextAttribs = nullptr;
+  decltype(&::OSMesaDestroyContext) destroyContext = nullptr;
+  decltype(&::OSMesaGetCurrentContext) getCurrentContext = nullptr;
+  decltype(&::OSMesaMakeCurrent) makeCurrent = nullptr;
+  decltype(&::OSMesaGetProcAddress) getProcAddress = nullptr;
+
+  OsmesaApi() {
+    const SharedLibrary library("libOSMesa.so.8", "libosmesa6");
+    library.bind(createContextAttribs, "OSMesaCreateContextAttribs");
+    library.bind(destroyContext, "OSMesaDestroyContext");
+    library.bind(getCurrentContext, "OSMesaGetCurrentContext");
+    library.bind(makeCurrent, "OSMesaMakeCurrent");
+    library.bind(getProcAddress, "OSMesaGetProcAddress");
+  }
+};
+
+const OsmesaApi& osmesa() {
+  static const OsmesaApi api;
+  return api;
+}
+
+}  // namespace
 
 struct OsmesaContext::Impl {
   OSMesaContext context = nullptr;
@@ -51,7 +81,7 @@ OsmesaContext::OsmesaContext() : impl_(std::make_unique<Impl>()) {
                             OSMESA_CONTEXT_MINOR_VERSION,
                             3,
                             0};
-  impl_->context = OSMesaCreateContextAttribs(attributes, nullptr);
+  impl_->context = osmesa().createContextAttribs(attributes, nullptr);
   if (impl_->context == nullptr) {
     throw std::runtime_error(
         "OSMesa could not create an OpenGL 3.3 core-profile context (Mesa's software renderer, "
@@ -60,27 +90,28 @@ OsmesaContext::OsmesaContext() : impl_(std::make_unique<Impl>()) {
   try {
     makeCurrent();
   } catch (...) {
-    OSMesaDestroyContext(impl_->context);
+    osmesa().destroyContext(impl_->context);
     throw;
   }
 }
 
 OsmesaContext::~OsmesaContext() {
   // Unbind first, so that Mesa can free the buffer it made for our surface.
-  if (OSMesaGetCurrentContext() == impl_->context) {
-    OSMesaMakeCurrent(nullptr, nullptr, GL_UNSIGNED_BYTE, 0, 0);
+  const OsmesaApi& api = osmesa();
+  if (api.getCurrentContext() == impl_->context) {
+    api.makeCurrent(nullptr, nullptr, GL_UNSIGNED_BYTE, 0, 0);
   }
-  OSMesaDestroyContext(impl_->context);
+  api.destroyContext(impl_->context);
 }
 
 void OsmesaContext::makeCurrent() {
-  if (!OSMesaMakeCurrent(impl_->context, impl_->buffer.data(), GL_UNSIGNED_BYTE, 1, 1)) {
+  if (!osmesa().makeCurrent(impl_->context, impl_->buffer.data(), GL_UNSIGNED_BYTE, 1, 1)) {
     throw std::runtime_error("OSMesaMakeCurrent failed");
   }
 }
 
 GlProc OsmesaContext::proc(const char* name) const {
-  return reinterpret_cast<GlProc>(OSMesaGetProcAddress(name));
+  return reinterpret_cast<GlProc>(osmesa().getProcAddress(name));
 }
 
 }  // namespace shakebox::render

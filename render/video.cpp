@@ -9,13 +9,7 @@
 #include <filesystem>
 #include <stdexcept>
 
-extern "C" {
-#include <libavcodec/avcodec.h>
-#include <libavformat/avformat.h>
-#include <libavutil/imgutils.h>
-#include <libavutil/opt.h>
-#include <libswscale/swscale.h>
-}
+#include "render/ffmpeg_api.h"
 
 namespace shakebox::render {
 
@@ -23,7 +17,7 @@ namespace {
 
 std::string avError(int code) {
   char text[AV_ERROR_MAX_STRING_SIZE] = {};
-  av_strerror(code, text, sizeof text);
+  ffmpeg().av_strerror(code, text, sizeof text);
   return text;
 }
 
@@ -63,79 +57,79 @@ struct VideoWriter::Impl {
   bool header_written = false, finished = false;
 
   ~Impl() {
-    if (sws) sws_freeContext(sws);
-    if (packet) av_packet_free(&packet);
-    if (frame) av_frame_free(&frame);
-    if (codec) avcodec_free_context(&codec);
+    if (sws) ffmpeg().sws_freeContext(sws);
+    if (packet) ffmpeg().av_packet_free(&packet);
+    if (frame) ffmpeg().av_frame_free(&frame);
+    if (codec) ffmpeg().avcodec_free_context(&codec);
     if (fmt) {
-      if (fmt->pb) avio_closep(&fmt->pb);
-      avformat_free_context(fmt);
+      if (fmt->pb) ffmpeg().avio_closep(&fmt->pb);
+      ffmpeg().avformat_free_context(fmt);
     }
     if (!finished && !temp_path.empty()) std::remove(temp_path.c_str());
   }
 
   void open() {
     const char* muxer = format == VideoFormat::Mp4 ? "mp4" : "gif";
-    int rc = avformat_alloc_output_context2(&fmt, nullptr, muxer, temp_path.c_str());
+    int rc = ffmpeg().avformat_alloc_output_context2(&fmt, nullptr, muxer, temp_path.c_str());
     if (rc < 0 || fmt == nullptr) fail(path, std::string("no ") + muxer + " muxer", rc);
     const AVCodec* encoder = nullptr;
     if (format == VideoFormat::Mp4) {
-      encoder = avcodec_find_encoder_by_name("libx264");
-      if (encoder == nullptr) encoder = avcodec_find_encoder(AV_CODEC_ID_H264);
+      encoder = ffmpeg().avcodec_find_encoder_by_name("libx264");
+      if (encoder == nullptr) encoder = ffmpeg().avcodec_find_encoder(AV_CODEC_ID_H264);
       if (encoder == nullptr)
         fail(path, "this FFmpeg has no H.264 encoder (Debian's libavcodec59 has libx264)");
     } else {
-      encoder = avcodec_find_encoder(AV_CODEC_ID_GIF);
+      encoder = ffmpeg().avcodec_find_encoder(AV_CODEC_ID_GIF);
       if (encoder == nullptr) fail(path, "this FFmpeg has no GIF encoder");
     }
-    codec = avcodec_alloc_context3(encoder);
+    codec = ffmpeg().avcodec_alloc_context3(encoder);
     codec->width = width;
     codec->height = height;
-    const AVRational rate = av_d2q(options.fps, 100000);
+    const AVRational rate = ffmpeg().av_d2q(options.fps, 100000);
     codec->time_base = av_inv_q(rate);
     codec->framerate = rate;
     codec->pix_fmt = format == VideoFormat::Mp4 ? AV_PIX_FMT_YUV420P : AV_PIX_FMT_PAL8;
     if (format == VideoFormat::Mp4) {
       codec->gop_size = std::max(1, static_cast<int>(std::lround(2 * options.fps)));
-      av_opt_set(codec->priv_data, "preset", "fast", 0);
-      av_opt_set_int(codec->priv_data, "crf", options.crf, 0);
+      ffmpeg().av_opt_set(codec->priv_data, "preset", "fast", 0);
+      ffmpeg().av_opt_set_int(codec->priv_data, "crf", options.crf, 0);
     }
     if (fmt->oformat->flags & AVFMT_GLOBALHEADER) codec->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
-    rc = avcodec_open2(codec, encoder, nullptr);
+    rc = ffmpeg().avcodec_open2(codec, encoder, nullptr);
     if (rc < 0) fail(path, std::string("cannot open the ") + encoder->name + " encoder", rc);
-    stream = avformat_new_stream(fmt, nullptr);
+    stream = ffmpeg().avformat_new_stream(fmt, nullptr);
     stream->time_base = codec->time_base;
     stream->avg_frame_rate = rate;
-    avcodec_parameters_from_context(stream->codecpar, codec);
-    rc = avio_open(&fmt->pb, temp_path.c_str(), AVIO_FLAG_WRITE);
+    ffmpeg().avcodec_parameters_from_context(stream->codecpar, codec);
+    rc = ffmpeg().avio_open(&fmt->pb, temp_path.c_str(), AVIO_FLAG_WRITE);
     if (rc < 0) fail(path, "cannot open " + temp_path, rc);
     AVDictionary* mux_options = nullptr;
-    if (format == VideoFormat::Mp4) av_dict_set(&mux_options, "movflags", "+faststart", 0);
-    rc = avformat_write_header(fmt, &mux_options);
-    av_dict_free(&mux_options);
+    if (format == VideoFormat::Mp4) ffmpeg().av_dict_set(&mux_options, "movflags", "+faststart", 0);
+    rc = ffmpeg().avformat_write_header(fmt, &mux_options);
+    ffmpeg().av_dict_free(&mux_options);
     if (rc < 0) fail(path, "cannot write the header", rc);
     header_written = true;
-    frame = av_frame_alloc();
+    frame = ffmpeg().av_frame_alloc();
     frame->format = codec->pix_fmt;
     frame->width = width;
     frame->height = height;
-    rc = av_frame_get_buffer(frame, 0);
+    rc = ffmpeg().av_frame_get_buffer(frame, 0);
     if (rc < 0) fail(path, "cannot allocate a frame", rc);
-    packet = av_packet_alloc();
+    packet = ffmpeg().av_packet_alloc();
     if (format == VideoFormat::Mp4) {
-      sws = sws_getContext(width, height, AV_PIX_FMT_RGBA, width, height, AV_PIX_FMT_YUV420P,
-                           SWS_BICUBIC, nullptr, nullptr, nullptr);
+      sws = ffmpeg().sws_getContext(width, height, AV_PIX_FMT_RGBA, width, height,
+                                    AV_PIX_FMT_YUV420P, SWS_BICUBIC, nullptr, nullptr, nullptr);
       if (sws == nullptr) fail(path, "no RGBA -> YUV 4:2:0 conversion");
     }
   }
 
   void drain(bool flush) {
-    int rc = avcodec_send_frame(codec, flush ? nullptr : frame);
+    int rc = ffmpeg().avcodec_send_frame(codec, flush ? nullptr : frame);
     if (rc < 0) fail(path, "the encoder refused a frame", rc);
-    while ((rc = avcodec_receive_packet(codec, packet)) == 0) {
-      av_packet_rescale_ts(packet, codec->time_base, stream->time_base);
+    while ((rc = ffmpeg().avcodec_receive_packet(codec, packet)) == 0) {
+      ffmpeg().av_packet_rescale_ts(packet, codec->time_base, stream->time_base);
       packet->stream_index = stream->index;
-      rc = av_interleaved_write_frame(fmt, packet);
+      rc = ffmpeg().av_interleaved_write_frame(fmt, packet);
       if (rc < 0) fail(path, "cannot write a packet", rc);
     }
     if (rc != AVERROR(EAGAIN) && rc != AVERROR_EOF) fail(path, "the encoder failed", rc);
@@ -172,7 +166,7 @@ VideoWriter::VideoWriter(const std::string& path, int width, int height,
   m.width = width;
   m.height = height;
   m.temp_path = path + ".part";
-  av_log_set_level(AV_LOG_ERROR);
+  ffmpeg().av_log_set_level(AV_LOG_ERROR);
   m.open();
 }
 
@@ -184,12 +178,12 @@ void VideoWriter::addFrame(const Image& image) {
     throw std::invalid_argument("movie frame of " + std::to_string(image.width()) + "x" +
                                 std::to_string(image.height()) + " pixels, the movie is " +
                                 std::to_string(m.width) + "x" + std::to_string(m.height));
-  const int rc = av_frame_make_writable(m.frame);
+  const int rc = ffmpeg().av_frame_make_writable(m.frame);
   if (rc < 0) fail(m.path, "frame not writable", rc);
   if (m.format == VideoFormat::Mp4) {
     const std::uint8_t* src[1] = {image.bytes().data()};
     const int stride[1] = {4 * m.width};
-    sws_scale(m.sws, src, stride, 0, m.height, m.frame->data, m.frame->linesize);
+    ffmpeg().sws_scale(m.sws, src, stride, 0, m.height, m.frame->data, m.frame->linesize);
   } else {
     m.toPalette(image);
   }
@@ -202,9 +196,9 @@ void VideoWriter::finish() {
   Impl& m = *impl_;
   if (m.finished) return;
   m.drain(true);
-  const int rc = av_write_trailer(m.fmt);
+  const int rc = ffmpeg().av_write_trailer(m.fmt);
   if (rc < 0) fail(m.path, "cannot write the trailer", rc);
-  avio_closep(&m.fmt->pb);
+  ffmpeg().avio_closep(&m.fmt->pb);
   std::error_code ec;
   std::filesystem::rename(m.temp_path, m.path, ec);
   if (ec) fail(m.path, "cannot rename " + m.temp_path + " into place: " + ec.message());
@@ -225,7 +219,7 @@ DecodedVideo decodeVideo(const std::string& path) {
                               (code != 0 ? ": " + avError(code) : std::string()));
   };
   AVFormatContext* fmt = nullptr;
-  int rc = avformat_open_input(&fmt, path.c_str(), nullptr, nullptr);
+  int rc = ffmpeg().avformat_open_input(&fmt, path.c_str(), nullptr, nullptr);
   if (rc < 0) throw bad("cannot open", rc);
   struct Cleanup {
     AVFormatContext** fmt;
@@ -234,56 +228,56 @@ DecodedVideo decodeVideo(const std::string& path) {
     AVPacket* packet = nullptr;
     SwsContext* sws = nullptr;
     ~Cleanup() {
-      if (sws) sws_freeContext(sws);
-      if (packet) av_packet_free(&packet);
-      if (frame) av_frame_free(&frame);
-      if (codec) avcodec_free_context(&codec);
-      avformat_close_input(fmt);
+      if (sws) ffmpeg().sws_freeContext(sws);
+      if (packet) ffmpeg().av_packet_free(&packet);
+      if (frame) ffmpeg().av_frame_free(&frame);
+      if (codec) ffmpeg().avcodec_free_context(&codec);
+      ffmpeg().avformat_close_input(fmt);
     }
   } c{&fmt};
-  rc = avformat_find_stream_info(fmt, nullptr);
+  rc = ffmpeg().avformat_find_stream_info(fmt, nullptr);
   if (rc < 0) throw bad("no stream information", rc);
   const AVCodec* decoder = nullptr;
-  const int index = av_find_best_stream(fmt, AVMEDIA_TYPE_VIDEO, -1, -1, &decoder, 0);
+  const int index = ffmpeg().av_find_best_stream(fmt, AVMEDIA_TYPE_VIDEO, -1, -1, &decoder, 0);
   if (index < 0 || decoder == nullptr) throw bad("no video stream", index);
   AVStream* stream = fmt->streams[index];
-  c.codec = avcodec_alloc_context3(decoder);
-  avcodec_parameters_to_context(c.codec, stream->codecpar);
-  rc = avcodec_open2(c.codec, decoder, nullptr);
+  c.codec = ffmpeg().avcodec_alloc_context3(decoder);
+  ffmpeg().avcodec_parameters_to_context(c.codec, stream->codecpar);
+  rc = ffmpeg().avcodec_open2(c.codec, decoder, nullptr);
   if (rc < 0) throw bad("cannot open the decoder", rc);
   DecodedVideo out;
   out.codec = decoder->name;
   const AVRational rate =
       stream->avg_frame_rate.num != 0 ? stream->avg_frame_rate : stream->r_frame_rate;
   out.fps = rate.den != 0 ? av_q2d(rate) : 0.0;
-  c.frame = av_frame_alloc();
-  c.packet = av_packet_alloc();
+  c.frame = ffmpeg().av_frame_alloc();
+  c.packet = ffmpeg().av_packet_alloc();
   auto receive = [&]() {
-    while (avcodec_receive_frame(c.codec, c.frame) == 0) {
+    while (ffmpeg().avcodec_receive_frame(c.codec, c.frame) == 0) {
       Image image(c.frame->width, c.frame->height);
-      c.sws = sws_getCachedContext(c.sws, c.frame->width, c.frame->height,
-                                   static_cast<AVPixelFormat>(c.frame->format), c.frame->width,
-                                   c.frame->height, AV_PIX_FMT_RGBA, SWS_BICUBIC | SWS_ACCURATE_RND,
-                                   nullptr, nullptr, nullptr);
+      c.sws = ffmpeg().sws_getCachedContext(
+          c.sws, c.frame->width, c.frame->height, static_cast<AVPixelFormat>(c.frame->format),
+          c.frame->width, c.frame->height, AV_PIX_FMT_RGBA, SWS_BICUBIC | SWS_ACCURATE_RND, nullptr,
+          nullptr, nullptr);
       std::uint8_t* dst[1] = {image.bytes().data()};
       const int stride[1] = {4 * image.width()};
-      sws_scale(c.sws, c.frame->data, c.frame->linesize, 0, c.frame->height, dst, stride);
+      ffmpeg().sws_scale(c.sws, c.frame->data, c.frame->linesize, 0, c.frame->height, dst, stride);
       for (std::size_t i = 3; i < image.bytes().size(); i += 4) image.bytes()[i] = 255;
       out.frames.push_back(std::move(image));
     }
   };
-  while (av_read_frame(fmt, c.packet) >= 0) {
+  while (ffmpeg().av_read_frame(fmt, c.packet) >= 0) {
     if (c.packet->stream_index == index) {
-      rc = avcodec_send_packet(c.codec, c.packet);
+      rc = ffmpeg().avcodec_send_packet(c.codec, c.packet);
       if (rc < 0 && rc != AVERROR(EAGAIN)) {
-        av_packet_unref(c.packet);
+        ffmpeg().av_packet_unref(c.packet);
         throw bad("corrupt packet", rc);
       }
       receive();
     }
-    av_packet_unref(c.packet);
+    ffmpeg().av_packet_unref(c.packet);
   }
-  avcodec_send_packet(c.codec, nullptr);
+  ffmpeg().avcodec_send_packet(c.codec, nullptr);
   receive();
   return out;
 }

@@ -11,6 +11,7 @@ shakebox_test(render_tests
     movie_test.cpp
     plot_test.cpp
     png_test.cpp
+    shared_library_test.cpp
     snapshot_test.cpp
     support.cpp
     text_test.cpp
