@@ -28,6 +28,46 @@ bool inCentre(double x_mean, double box_width_cm, double half_width_cm) {
 
 }  // namespace
 
+bool FlowBands::rises(double x_cm) const {
+  if (rising.empty()) return false;
+  const double w = column_cm * static_cast<double>(rising.size());
+  const double x = x_cm - w * std::floor(x_cm / w);
+  const auto c = std::min(static_cast<std::size_t>(x / column_cm), rising.size() - 1);
+  return rising[c] != 0;
+}
+
+FlowBands flowBands(const StrobeSeries& series, const Window& window, double column_cm,
+                    bool include_intruder) {
+  validate(series);
+  if (!(column_cm > 0.0))
+    throw Error("flow band column width must be > 0 cm, got " + std::to_string(column_cm));
+  if (window.first_period + window.periods > series.periods())
+    throw Error("flow bands: window outside the strobe series");
+  const double w = series.box_width_cm;
+  const auto columns = static_cast<std::size_t>(std::max(1.0, std::round(w / column_cm)));
+  FlowBands bands;
+  bands.column_cm = w / static_cast<double>(columns);
+  std::vector<double> sum(columns, 0.0);
+  bands.samples.assign(columns, 0);
+  for (std::size_t p = window.first_period; p < window.first_period + window.periods; ++p)
+    for (std::size_t n = 0; n < series.particles(); ++n) {
+      if (!countsAsGrain(series.species[n], include_intruder)) continue;
+      const double x = meanX(series, p, n);
+      if (!(x >= 0.0) || !(x <= w)) continue;
+      const auto c = std::min(static_cast<std::size_t>(x / bands.column_cm), columns - 1);
+      sum[c] += series.y(p + 1, n) - series.y(p, n);
+      ++bands.samples[c];
+    }
+  bands.rising.assign(columns, 0);
+  bands.mean_dy_cm.assign(columns, 0.0);
+  for (std::size_t c = 0; c < columns; ++c) {
+    if (bands.samples[c] == 0) continue;
+    bands.mean_dy_cm[c] = sum[c] / static_cast<double>(bands.samples[c]);
+    bands.rising[c] = bands.mean_dy_cm[c] > 0.0;
+  }
+  return bands;
+}
+
 double frameSurfaceHeight(const StrobeSeries& series, std::size_t strobe,
                           const SurfaceOptions& options) {
   if (!(options.column_cm > 0.0)) {
@@ -94,7 +134,16 @@ FluxProfile fluxProfile(const StrobeSeries& series, const Window& window,
   }
   FluxProfile out;
   out.box_width_cm = series.box_width_cm;
-  out.centre_half_width_cm = halfWidthOrDefault(options.centre_half_width_cm, series.box_width_cm);
+  const bool by_flow = series.periodic_x;
+  FlowBands bands;
+  if (by_flow) {
+    bands = flowBands(series, window, options.flow_column_cm, options.include_intruder);
+    out.bands_by_flow = true;
+    out.flow_column_cm = bands.column_cm;
+  } else {
+    out.centre_half_width_cm =
+        halfWidthOrDefault(options.centre_half_width_cm, series.box_width_cm);
+  }
   out.surface = surface;
   out.include_intruder = options.include_intruder;
   out.periods = window.periods;
@@ -111,8 +160,9 @@ FluxProfile fluxProfile(const StrobeSeries& series, const Window& window,
       if (!countsAsGrain(series.species[n], options.include_intruder)) continue;
       const double y0 = series.y(p, n), y1 = series.y(p + 1, n);
       if (y0 == y1) continue;
-      const double x_mean = 0.5 * (series.x(p, n) + series.x(p + 1, n));
-      const bool centre = inCentre(x_mean, series.box_width_cm, out.centre_half_width_cm);
+      const double x_mean = meanX(series, p, n);
+      const bool centre = by_flow ? bands.rises(x_mean)
+                                  : inCentre(x_mean, series.box_width_cm, out.centre_half_width_cm);
       for (std::size_t k = 0; k < lines; ++k) {
         const int c = crossing(y0, y1, out.height_cm[k]);
         if (c == 0) continue;
@@ -149,15 +199,24 @@ FluxProfile fluxProfile(const StrobeSeries& series, const Window& window,
 std::vector<double> planeFluxPerPeriod(const StrobeSeries& series, double plane_cm,
                                        double centre_half_width_cm, bool include_intruder) {
   validate(series);
-  const double half = halfWidthOrDefault(centre_half_width_cm, series.box_width_cm);
+  const bool by_flow = series.periodic_x;
+  const double half = by_flow ? 0.0 : halfWidthOrDefault(centre_half_width_cm, series.box_width_cm);
+  FlowBands bands;
+  if (by_flow) {
+    Window all;
+    all.periods = series.periods();
+    bands = flowBands(series, all, FluxOptions{}.flow_column_cm, include_intruder);
+  }
   std::vector<double> flux(series.periods(), 0.0);
   for (std::size_t p = 0; p < series.periods(); ++p) {
     for (std::size_t n = 0; n < series.particles(); ++n) {
       if (!countsAsGrain(series.species[n], include_intruder)) continue;
       const int c = crossing(series.y(p, n), series.y(p + 1, n), plane_cm);
       if (c == 0) continue;
-      const double x_mean = 0.5 * (series.x(p, n) + series.x(p + 1, n));
-      flux[p] += inCentre(x_mean, series.box_width_cm, half) ? c : -c;
+      const double x_mean = meanX(series, p, n);
+      const bool centre =
+          by_flow ? bands.rises(x_mean) : inCentre(x_mean, series.box_width_cm, half);
+      flux[p] += centre ? c : -c;
     }
   }
   return flux;

@@ -2,6 +2,7 @@
 // SPEC §5.2: the surface height and the convective flux Φ(D) through 80
 // height lines; and the per-period flux through one plane used by the ramp.
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include "analysis/results.h"
@@ -44,11 +45,32 @@ struct FluxOptions {
   double centre_half_width_cm = 0.0;  // 0 = W/4
   std::size_t blocks = 5;             // for the standard error
   bool include_intruder = false;
+  double flow_column_cm = 4.0;  // periodic x: width of the columns of FlowBands
 };
+
+// Bands without side walls (periodic x), where "centre" and "wall" mean
+// nothing: the box width is cut into round(W / column_cm) equal columns
+// (at least 1), and a column is "rising" when the mean vertical
+// displacement per period of the counted grains whose mean x over the
+// period lies in it, over all periods of the window, is > 0; the others
+// (sinking or empty) are "sinking". The rising columns play the centre's
+// part in the flux, the sinking ones the walls': with walls, where the
+// centre rises and the walls' bands sink, both definitions agree.
+struct FlowBands {
+  double column_cm = 0.0;             // the columns' actual width, W / columns
+  std::vector<std::uint8_t> rising;   // per column
+  std::vector<double> mean_dy_cm;     // per column: mean y(p+1) - y(p); 0 when empty
+  std::vector<std::int64_t> samples;  // per column
+  bool rises(double x_cm) const;      // the column of x (wrapped into [0, W)) rises
+};
+FlowBands flowBands(const StrobeSeries& series, const Window& window, double column_cm,
+                    bool include_intruder);
 
 // For each counted particle and period p of the window: its band is decided by
 // its mean x over the period, (x(p) + x(p+1)) / 2: central when
-// |x - W/2| < half width, else a wall band. j_centre and j_walls sum
+// |x - W/2| < half width, else a wall band. With periodic x (no walls) the
+// central band is the rising columns of flowBands over the window, the wall
+// band the sinking ones, and the mean x is taken by the minimum image. j_centre and j_walls sum
 // crossing(y(p), y(p+1), D) over the band's grains; Φ = (j_centre - j_walls)
 // / periods. The standard error comes from blockEstimate over the per-period
 // values of Φ.
@@ -57,7 +79,7 @@ FluxProfile fluxProfile(const StrobeSeries& series, const Window& window,
 
 // Convective flux through one plane for each period p = 0 .. periods()-1 of the
 // whole series: (centre up - centre down) - (walls up - walls down), bands as
-// in fluxProfile.
+// in fluxProfile (with periodic x: flowBands over the whole series).
 std::vector<double> planeFluxPerPeriod(const StrobeSeries& series, double plane_cm,
                                        double centre_half_width_cm, bool include_intruder);
 

@@ -45,6 +45,7 @@ StrobeSeries loadStrobes(const traj::Reader& reader, std::size_t strobe_offset,
                          std::vector<std::string>& warnings) {
   StrobeSeries s;
   s.box_width_cm = reader.boxWidth_cm();
+  s.periodic_x = reader.periodicX();
   if (!std::isfinite(s.box_width_cm) || !(s.box_width_cm > 0.0)) {
     throw MissingInput(reader.path() + ": missing or invalid " + std::string(traj::path::kBox) +
                        "/edges (the box width is needed)");

@@ -92,6 +92,10 @@ struct FluxProfile {
   std::size_t periods = 0;
   double box_width_cm = 0.0;
   double centre_half_width_cm = 0.0;  // central band |x - W/2| < this; walls = the rest
+  // Periodic x (no walls): "centre" = the rising columns, "walls" = the
+  // sinking ones (analysis/flux.h, FlowBands), columns this wide.
+  bool bands_by_flow = false;
+  double flow_column_cm = 0.0;
   SurfaceHeight surface;
   bool include_intruder = false;
 };

@@ -94,6 +94,10 @@ void writeFlux(const Location& root, const FluxProfile& f) {
   setAttribute(l, "surface_given", f.surface.given);
   setAttribute(l, "surface_definition", f.surface.definition);
   setAttribute(l, "include_intruder", f.include_intruder);
+  if (f.bands_by_flow) {  // (only then: files of a box with walls keep their bytes)
+    setAttribute(l, "bands", "rising and sinking columns (periodic x)");
+    setAttribute(l, "flow_column_cm", f.flow_column_cm);
+  }
 }
 
 void writeIntruder(const Location& root, const IntruderResult& r) {
@@ -348,6 +352,8 @@ FluxProfile readFlux(const Location& root) {
   f.surface.given = boolAttr(l, "surface_given");
   f.surface.definition = h5::stringAttribute(l, "surface_definition");
   f.include_intruder = boolAttr(l, "include_intruder");
+  f.bands_by_flow = h5::hasAttribute(l, "flow_column_cm");
+  if (f.bands_by_flow) f.flow_column_cm = h5::doubleAttribute(l, "flow_column_cm");
   return f;
 }
 

@@ -1,11 +1,26 @@
 #include "analysis/strobe.h"
 
+#include <cmath>
 #include <string>
 
 #include "analysis/error.h"
 #include "traj/layout.h"
 
 namespace shakebox::analysis {
+
+double displacementX(const StrobeSeries& series, std::size_t p, std::size_t i) {
+  const double dx = series.x(p + 1, i) - series.x(p, i);
+  if (!series.periodic_x) return dx;
+  const double w = series.box_width_cm;
+  return dx - w * std::nearbyint(dx / w);
+}
+
+double meanX(const StrobeSeries& series, std::size_t p, std::size_t i) {
+  if (!series.periodic_x) return 0.5 * (series.x(p, i) + series.x(p + 1, i));
+  const double w = series.box_width_cm;
+  const double x = series.x(p, i) + 0.5 * displacementX(series, p, i);
+  return x - w * std::floor(x / w);
+}
 
 void validate(const StrobeSeries& series) {
   const std::size_t n = series.particles();

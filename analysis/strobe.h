@@ -13,6 +13,9 @@ namespace shakebox::analysis {
 
 struct StrobeSeries {
   double box_width_cm = 0.0;
+  // x periodic with period box_width_cm (box.sides = "periodic"): x of the
+  // frames wrapped into [0, W), no side walls.
+  bool periodic_x = false;
   std::vector<double> radius_cm;      // [N]
   std::vector<std::int32_t> species;  // [N], traj::Species values
   std::vector<double> time_s;         // [S] time of each strobe frame
@@ -29,6 +32,13 @@ struct StrobeSeries {
   double x(std::size_t s, std::size_t i) const { return position_cm[s][2 * i]; }
   double y(std::size_t s, std::size_t i) const { return position_cm[s][2 * i + 1]; }
 };
+
+// Particle i's x displacement over period p (strobe p to p + 1) and its
+// mean x over it. With periodic x both by the minimum image, the mean
+// wrapped into [0, W): a grain that crossed the seam moved a little, not
+// across the box.
+double displacementX(const StrobeSeries& series, std::size_t p, std::size_t i);
+double meanX(const StrobeSeries& series, std::size_t p, std::size_t i);
 
 // Throws analysis::Error when the arrays disagree in size.
 void validate(const StrobeSeries& series);

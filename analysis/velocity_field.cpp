@@ -61,9 +61,9 @@ VelocityField velocityField(const StrobeSeries& series, const Window& window,
     const auto& r1 = series.position_cm[p + 1];
     for (std::size_t n = 0; n < series.particles(); ++n) {
       if (!countsAsGrain(series.species[n], options.include_intruder)) continue;
-      const double vx = (r1[2 * n] - r0[2 * n]) / dt;
+      const double vx = displacementX(series, p, n) / dt;
       const double vy = (r1[2 * n + 1] - r0[2 * n + 1]) / dt;
-      const double mx = 0.5 * (r0[2 * n] + r1[2 * n]);
+      const double mx = meanX(series, p, n);
       const double my = 0.5 * (r0[2 * n + 1] + r1[2 * n + 1]);
       const long i = binOf(mx, f.x_edges_cm, f.cell_cm);
       const long j = binOf(my, f.y_edges_cm, f.cell_cm);

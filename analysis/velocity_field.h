@@ -23,7 +23,8 @@ std::vector<double> gridEdges(double extent_cm, double cell_cm);
 // velocity (r(p+1) - r(p)) / (t(p+1) - t(p)), binned at the mean position
 // (r(p) + r(p+1)) / 2 over the grid [0, W] x [0, height]. A sample exactly on
 // the top or right edge goes to the last cell; outside the grid it is counted
-// in samples_outside.
+// in samples_outside. With periodic x, displacement and mean x by the
+// minimum image (strobe.h: displacementX, meanX).
 VelocityField velocityField(const StrobeSeries& series, const Window& window,
                             const FieldOptions& options);
 

@@ -10,8 +10,9 @@
 
 namespace shakebox::bench {
 
-Config benchConfig() {
+Config benchConfig(Sides sides) {
   Config c;
+  c.box.sides = sides;
   c.intruder.radius_cm = 4.0;
   c.box.frequency_hz = 2.8;
   // As the figure recipes (figures/recipes/base.toml): the paper's soft bed
@@ -47,6 +48,8 @@ System wideBox(const System& box, const Config& config, long grains) {
   const long copies =
       std::max(1L, std::lround(static_cast<double>(grains) / static_cast<double>(per_box)));
   if (copies == 1) return box;
+  if (box.container.periodic)
+    throw ConfigError("--sides periodic times the paper box alone (--grains 950)");
   return repeatSideBySide(box, static_cast<int>(copies), config.box.width_cm);
 }
 

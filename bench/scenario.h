@@ -10,8 +10,9 @@
 
 namespace shakebox::bench {
 
-// The scenario's config (the paper's defaults otherwise).
-Config benchConfig();
+// The scenario's config (the paper's defaults otherwise), with side walls
+// or periodic sides.
+Config benchConfig(Sides sides = Sides::Walls);
 
 // Steps of one drive period (7143 at 2.8 Hz and 5e-5 s).
 long stepsPerPeriod(const Config& config);
@@ -23,7 +24,8 @@ long stepsPerPeriod(const Config& config);
 System settledBox(const Config& config, const std::string& from_path, double settle_s);
 
 // `box` repeated side by side to about `grains` grains (the intruder in the
-// first copy only); the box itself where that is one copy.
+// first copy only); the box itself where that is one copy. A periodic box
+// is not repeated (throws ConfigError).
 System wideBox(const System& box, const Config& config, long grains);
 
 }  // namespace shakebox::bench

@@ -51,6 +51,7 @@ struct Options {
   double settle_s = 5.0;
   double skin_cm = 0.0;     // 0: the engine's default
   int steps_in_flight = 0;  // 0: the engine's default
+  bool periodic = false;    // --sides periodic: the paper box without side walls
   bool json = false;
 };
 
@@ -59,7 +60,8 @@ struct Options {
 class Boxes {
  public:
   explicit Boxes(const Options& o)
-      : config_(benchConfig()), settled_(settledBox(config_, o.from_path, o.settle_s)) {}
+      : config_(benchConfig(o.periodic ? Sides::Periodic : Sides::Walls)),
+        settled_(settledBox(config_, o.from_path, o.settle_s)) {}
   const Config& config() const { return config_; }
   const System& of(long grains) {
     auto at = wide_.find(grains);
@@ -158,8 +160,9 @@ double largest(const std::vector<double>& v) {
 void registerCases(Boxes& boxes, const Options& o) {
   for (const long grains : o.grains)
     for (const int threads : o.threads) {
-      const std::string name =
-          "paper_box/grains:" + std::to_string(grains) + "/threads:" + std::to_string(threads);
+      const std::string name = std::string(o.periodic ? "periodic_box" : "paper_box") +
+                               "/grains:" + std::to_string(grains) +
+                               "/threads:" + std::to_string(threads);
       benchmark::RegisterBenchmark(name.c_str(),
                                    [&boxes, &o, grains, threads](benchmark::State& state) {
                                      timeCase(state, boxes, o, grains, threads);
@@ -202,6 +205,11 @@ void addOptions(CLI::App& app, Options& o) {
                  "Steps one thread takes at a time in one sweep over memory in wide boxes "
                  "(default: the engine's; 1: one at a time; results do not depend on it)")
       ->check(CLI::Range(1, 16));
+  app.add_option_function<std::string>(
+         "--sides", [&o](const std::string& sides) { o.periodic = sides == "periodic"; },
+         "Side boundaries: walls (default) or periodic (the same grains, x wrapping round; one "
+         "box only)")
+      ->check(CLI::IsMember({"walls", "periodic"}));
   app.add_flag("--json", o.json, "Google Benchmark's JSON on stdout instead of the console table");
 }
 

@@ -70,6 +70,8 @@ void saveCheckpoint(const std::string& path, const Checkpoint& c) {
   r.put("container",
         std::vector<double>{s.container.width_cm, s.container.wall_height_cm, s.container.x_min_cm,
                             s.container.x_max_cm, s.container.y_min_cm});
+  // Only where set: a checkpoint with side walls keeps the bytes it had.
+  if (s.container.periodic) r.putInt("container_periodic", 1);
 
   const SimulationState& m = c.simulation;
   r.putInt("step", m.step);
@@ -154,6 +156,7 @@ Checkpoint loadCheckpoint(const std::string& path) {
   s.container.x_min_cm = box[2];
   s.container.x_max_cm = box[3];
   s.container.y_min_cm = box[4];
+  s.container.periodic = r.has("container_periodic") && r.integer("container_periodic") != 0;
 
   SimulationState& m = c.simulation;
   m.step = r.integer("step");

@@ -283,6 +283,10 @@ constexpr auto kKeys = std::to_array<Key>({
     {"box", "ramp_s", FloatKey{&field<&C::box, &BoxConfig::ramp_s>, closed(0, kMaxTimeS)}},
     {"box", "ramp_back", BoolKey{&field<&C::box, &BoxConfig::ramp_back>}},
     {"box", "walls", BoolKey{&field<&C::box, &BoxConfig::walls>}},
+    {"box", "sides",
+     EnumKey{&enumGet<&C::box, &BoxConfig::sides>,
+             &enumSet<&C::box, &BoxConfig::sides>,
+             {"walls", "periodic"}}},
     {"box", "wall_radius_cm",
      FloatKey{&field<&C::box, &BoxConfig::wall_radius_cm>, aboveUpTo(0, kMaxRadiusCm)}},
     {"box", "wall_mass",
@@ -570,6 +574,22 @@ class Parser {
     if (c_.intruder.x_cm && !(*c_.intruder.x_cm < b.width_cm)) {
       fail("intruder.x_cm", tomlFloat(*c_.intruder.x_cm),
            "> 0 and < box.width_cm (here " + displayNumber(b.width_cm) + ")");
+    }
+    if (b.sides == Sides::Periodic) {
+      // The floor that spans the period is made of particles: without them
+      // nothing holds the grains up.
+      if (!b.walls)
+        fail(order("box.walls") > order("box.sides") ? "box.walls" : "box.sides", "box.walls",
+             "false", "true when box.sides = \"periodic\" (the floor is made of particles)");
+      // One image of the intruder must not reach round the period to the
+      // grains beside its other side.
+      const double d = 2.0 * c_.intruder.radius_cm;
+      if (d > 0.5 * b.width_cm)
+        fail(order("box.width_cm") > order("intruder.radius_cm") ? "box.width_cm"
+                                                                 : "intruder.radius_cm",
+             "intruder.radius_cm", tomlFloat(c_.intruder.radius_cm),
+             "a diameter of at most box.width_cm / 2 (here " + displayNumber(0.5 * b.width_cm) +
+                 " cm) when box.sides = \"periodic\"");
     }
     if (b.amplitude_cm > 0 && !(b.frequency_hz > 0)) {
       fail("box.frequency_hz", tomlFloat(b.frequency_hz),

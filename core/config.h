@@ -22,6 +22,9 @@ class ConfigError : public std::runtime_error {
 
 enum class MassRule { Paper, Disk };         // m = 2πR²ρ (as printed) or πR²ρ
 enum class WallMass { Particle, Infinite };  // m_eff with a wall particle
+// Side walls of particles, or x periodic with period W (the floor still of
+// particles, spanning exactly the period).
+enum class Sides { Walls, Periodic };
 
 struct BoxConfig {
   double width_cm = 60.0;  // inner width W between the side walls' faces
@@ -34,6 +37,7 @@ struct BoxConfig {
   double ramp_s = 0.0;        // duration of the linear ramp; 0 = constant f
   bool ramp_back = false;     // after the ramp, ramp back to frequency_hz over ramp_s
   bool walls = true;          // floor and side walls made of particles
+  Sides sides = Sides::Walls;
   double wall_radius_cm = 1.0;
   WallMass wall_mass = WallMass::Particle;
 };

@@ -38,9 +38,10 @@ class CellGrid {
     for (std::size_t p = 0; p < s.size(); ++p)
       cells_[key(cellOf(s.x_cm[p]), cellOf(s.y_cm[p]))].push_back(p);
   }
+  // f(q) for the particles q in the cells around the point (x, y).
   template <typename F>
-  void forNeighbours(std::size_t p, F&& f) const {
-    const std::int64_t cx = cellOf(s_.x_cm[p]), cy = cellOf(s_.y_cm[p]);
+  void forNeighbours(double x, double y, F&& f) const {
+    const std::int64_t cx = cellOf(x), cy = cellOf(y);
     for (std::int64_t dx = -1; dx <= 1; ++dx)
       for (std::int64_t dy = -1; dy <= 1; ++dy) {
         const auto it = cells_.find(key(cx + dx, cy + dy));
@@ -69,12 +70,16 @@ void checkOverlaps(const System& s, double max_overlap_ratio, const std::string&
   const CellGrid grid(s, 2.0 * r_max);
   std::vector<std::string> found;
   std::size_t pairs = 0;
+  // With periodic sides (x in [0, W)) a pair also meets across the seam:
+  // p's image at x + W meets the particles beside x = W (each such pair
+  // once, from the one beside x = 0), its image at x - W the wall
+  // particles beside x = 0 (walls are never p).
+  const double period = s.container.present && s.container.periodic ? s.container.width_cm : 0.0;
   for (std::size_t p = 0; p < s.dynamic; ++p) {
     if (p % 65536 == 0 && stopped(stop))
       throw files::Interrupted("interrupted while checking the particles of " + source);
-    grid.forNeighbours(p, [&](std::size_t q) {
-      if (q == p || (q < s.dynamic && q < p)) return;  // each pair once; walls after grains
-      const double dx = s.x_cm[q] - s.x_cm[p], dy = s.y_cm[q] - s.y_cm[p];
+    auto test = [&](std::size_t q, double shift_cm) {
+      const double dx = s.x_cm[q] - (s.x_cm[p] + shift_cm), dy = s.y_cm[q] - s.y_cm[p];
       const double d = std::hypot(dx, dy);
       const double overlap = s.radius_cm[p] + s.radius_cm[q] - d;
       const double smaller = std::min(s.radius_cm[p], s.radius_cm[q]);
@@ -86,7 +91,19 @@ void checkOverlaps(const System& s, double max_overlap_ratio, const std::string&
                         ", " + fmt(s.y_cm[p]) + ") cm");
       else
         found.push_back(name(p) + " and " + name(q) + " overlap by " + fmt(overlap) +
-                        " cm = " + fmt(overlap / smaller) + " of the smaller radius");
+                        " cm = " + fmt(overlap / smaller) + " of the smaller radius" +
+                        (shift_cm != 0.0 ? " (across the periodic seam x = 0 = W)" : ""));
+    };
+    grid.forNeighbours(s.x_cm[p], s.y_cm[p], [&](std::size_t q) {
+      if (q == p || (q < s.dynamic && q < p)) return;  // each pair once; walls after grains
+      test(q, 0.0);
+    });
+    if (period == 0.0) continue;
+    grid.forNeighbours(s.x_cm[p] + period, s.y_cm[p], [&](std::size_t q) {
+      if (q != p) test(q, period);
+    });
+    grid.forNeighbours(s.x_cm[p] - period, s.y_cm[p], [&](std::size_t q) {
+      if (q >= s.dynamic) test(q, -period);
     });
   }
   if (pairs == 0) return;
@@ -192,8 +209,9 @@ std::vector<Contradiction> contradictions(const System& s, const Config& c, cons
     out.push_back({"box.wall_radius_cm", fmt(c.box.wall_radius_cm),
                    "wall particles of radius " + fmt(n.wall_r_max), fmt(n.wall_r_max)});
   // Side walls are whole particles: the height they reach is the key's
-  // value rounded up to the spacing of their particles.
-  if (n.walls > 0 && c.box.wall_height_cm && s.container.present &&
+  // value rounded up to the spacing of their particles (periodic sides have
+  // none: the height is the key's, as given).
+  if (n.walls > 0 && c.box.wall_height_cm && s.container.present && !s.container.periodic &&
       !near(builtWallHeight_cm(*c.box.wall_height_cm, n.wall_r_max), s.container.wall_height_cm))
     out.push_back({"box.wall_height_cm", fmt(*c.box.wall_height_cm),
                    "walls " + fmt(s.container.wall_height_cm) + " cm high",

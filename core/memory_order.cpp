@@ -7,7 +7,8 @@
 namespace shakebox {
 
 const std::vector<std::uint32_t>& SpatialOrder::sort(const double* x, const double* y,
-                                                     std::size_t n, double strip_cm) {
+                                                     std::size_t n, double strip_cm,
+                                                     bool fold_columns) {
   std::vector<std::uint32_t>& order = order_;
   order.resize(n);
   std::iota(order.begin(), order.end(), 0u);
@@ -33,11 +34,20 @@ const std::vector<std::uint32_t>& SpatialOrder::sort(const double* x, const doub
   // A grain absurdly far away (the run is about to stop on it) shares the
   // last strip rather than overflowing the count.
   const double last_strip = 4294967295.0;
+  auto stripOf = [&](double v) {
+    return static_cast<std::uint32_t>(std::min(std::floor((v - lo) / strip_cm), last_strip));
+  };
   for (std::size_t p = 0; p < n; ++p)
-    keys[p] = {
-        along[p],
-        static_cast<std::uint32_t>(std::min(std::floor((across[p] - lo) / strip_cm), last_strip)),
-        static_cast<std::uint32_t>(p)};
+    keys[p] = {along[p], stripOf(across[p]), static_cast<std::uint32_t>(p)};
+  if (fold_columns && columns) {
+    // Column s of `strips` goes to 2s in the first half, 2 (strips − 1 − s)
+    // + 1 in the second.
+    const std::uint64_t strips = std::uint64_t{stripOf(x_hi)} + 1;
+    for (Key& k : keys) {
+      const std::uint64_t s = k.strip;
+      k.strip = static_cast<std::uint32_t>(2 * s < strips ? 2 * s : 2 * (strips - 1 - s) + 1);
+    }
+  }
   std::sort(keys.begin(), keys.end(), [](const Key& a, const Key& b) {
     if (a.strip != b.strip) return a.strip < b.strip;
     if (a.along != b.along) return a.along < b.along;

@@ -11,6 +11,13 @@
 // about one strip's worth of particles apart in memory, whatever the width.
 // The order depends on the positions only (ties broken by the current
 // index), so it is the same on any thread count and for any skin.
+//
+// With periodic sides the first and the last column touch across the seam.
+// Taken in order they would lie a whole box apart in memory, and every
+// step in flight would wait for the whole step before it (the pairs of the
+// first block would reach the last); so the columns are folded: 0, n−1, 1,
+// n−2, 2, ..., each column between two neighbours of its own, none more
+// than two columns away from one it touches.
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -25,9 +32,11 @@ inline constexpr std::int64_t kResortEveryStep = 4096;
 class SpatialOrder {
  public:
   // order[k] is the current index of the particle that goes to place k,
-  // for particles [0, n). Allocates only when n grows.
+  // for particles [0, n). Allocates only when n grows. fold_columns: fold
+  // the columns as above (where the strips are columns; x wrapped into the
+  // period).
   const std::vector<std::uint32_t>& sort(const double* x_cm, const double* y_cm, std::size_t n,
-                                         double strip_cm);
+                                         double strip_cm, bool fold_columns = false);
 
  private:
   struct Key {

@@ -1,6 +1,7 @@
 #include "core/neighbor.h"
 
 #include "core/cpu.h"
+#include "core/periodic.h"
 
 #include <immintrin.h>
 #include <omp.h>
@@ -8,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 namespace shakebox {
 
@@ -18,6 +20,15 @@ std::size_t cellAlong(double p, double lo, double cell, std::size_t cells) {
   const double f = std::floor((p - lo) / cell);
   return static_cast<std::size_t>(std::clamp(f, 0.0, static_cast<double>(cells - 1)));
 }
+// d, a difference of two coordinates wrapped into [0, period), brought to
+// its minimum image. Odd in d to the bit (IEEE rounding is symmetric), so a
+// pair's test is the same with its two particles swapped.
+inline double minimumImage(double d, double period, double half) {
+  d -= d > half ? period : 0.0;
+  d += d < -half ? period : 0.0;
+  return d;
+}
+
 }  // namespace
 
 void NeighborList::configure(const std::vector<double>& radius_cm,
@@ -55,10 +66,16 @@ namespace {
 // swapped (R_a + R_b = R_b + R_a, (x_a − x_b)² = (x_b − x_a)²). The tests
 // are combined bitwise, not with && (which GCC turned into branches that
 // mispredict: the build's j > i is a coin toss).
+// With kFoldX (kFoldY) the x (y) difference is taken by its minimum image
+// in a period wrapped round (both coordinates in [0, period)).
+template <bool kFoldX = false, bool kFoldY = false>
 inline unsigned listable(double xa, double ya, double ra, bool fixed_a, double xb, double yb,
-                         double rb, bool fixed_b, double skin) {
+                         double rb, bool fixed_b, double skin, double period = 0.0,
+                         double half = 0.0) {
   const double reach = ra + rb + skin;
-  const double dx = xa - xb, dy = ya - yb;
+  double dx = xa - xb, dy = ya - yb;
+  if constexpr (kFoldX) dx = minimumImage(dx, period, half);
+  if constexpr (kFoldY) dy = minimumImage(dy, period, half);
   return static_cast<unsigned>(!(fixed_a && fixed_b)) &
          static_cast<unsigned>(!(dx * dx + dy * dy >= reach * reach));
 }
@@ -136,26 +153,105 @@ NeighborList::Largest NeighborList::largestDisplacements(const double* x, const 
   return lane[0];
 }
 
-void NeighborList::findLargePairs(const double* x, const double* y, double xmin, double ymin,
-                                  double cell, std::size_t nx, std::size_t ny) {
+namespace {
+// The cells an interval [from, to] of one axis touches, on a grid from lo
+// with `cells` cells of size `cell`: clamped to the grid, or, on an axis
+// that wraps round, as at most two runs [first[r], last[r]] that together
+// meet each cell once.
+struct CellRuns {
+  std::size_t first[2] = {0, 0}, last[2] = {0, 0};
+  int count = 1;
+};
+CellRuns cellRuns(double from, double to, double lo, double cell, std::size_t cells, bool wraps) {
+  CellRuns runs;
+  if (!wraps) {
+    runs.first[0] = cellAlong(from, lo, cell, cells);
+    runs.last[0] = cellAlong(to, lo, cell, cells);
+    return runs;
+  }
+  const double f = std::floor((from - lo) / cell), t = std::floor((to - lo) / cell);
+  const auto n = static_cast<long long>(cells);
+  if (!(t - f + 1.0 < static_cast<double>(cells))) {  // all of them (or a NaN)
+    runs.last[0] = cells - 1;
+    return runs;
+  }
+  const auto a = static_cast<std::size_t>(((static_cast<long long>(f) % n) + n) % n);
+  const auto b = static_cast<std::size_t>(((static_cast<long long>(t) % n) + n) % n);
+  runs.first[0] = a;
+  if (a <= b) {
+    runs.last[0] = b;
+  } else {
+    runs.last[0] = cells - 1;
+    runs.first[1] = 0;
+    runs.last[1] = b;
+    runs.count = 2;
+  }
+  return runs;
+}
+
+// How many cells of at least `cell` a wrapping axis of length `period`
+// holds: 1, or 3 and more (two columns would be each other's left and right
+// neighbour, and the stencil would meet them twice).
+std::size_t wrappingCells(double period, double cell) {
+  const double fit = std::floor(period / cell);
+  return fit >= 3.0 ? static_cast<std::size_t>(fit) : 1;
+}
+}  // namespace
+
+void NeighborList::setPeriod(double period_cm) {
+  if (period_cm < 0.0 || !std::isfinite(period_cm))
+    throw std::invalid_argument("NeighborList::setPeriod: the period must be finite and >= 0");
+  if (period_cm > 0.0 && !(period_cm > 2.0 * largestPairReach_cm()))
+    throw std::invalid_argument(
+        "NeighborList::setPeriod: a period of " + std::to_string(period_cm) +
+        " cm is not more than twice the largest reach of a pair (R_i + R_j + 2 skin = " +
+        std::to_string(largestPairReach_cm()) + " cm): a pair could meet two images");
+  period_cm_ = period_cm;
+  x_at_build_.clear();
+}
+
+double NeighborList::largestPairReach_cm() const {
+  // The two largest radii among the particles that move, and the largest of
+  // the fixed ones (two fixed particles never pair).
+  double first = 0.0, second = 0.0, fixed = 0.0;
+  for (std::size_t p = 0; p < radius_.size(); ++p) {
+    if (fixed_[p]) {
+      fixed = std::max(fixed, radius_[p]);
+      continue;
+    }
+    second = std::max(second, std::min(first, radius_[p]));
+    first = std::max(first, radius_[p]);
+  }
+  return first + std::max(second, fixed) + 2.0 * skin_cm_;
+}
+
+void NeighborList::findLargePairs(const double* x, const double* y, const Grid& grid) {
   large_pairs_.clear();
+  const double period = grid.period, half = 0.5 * grid.period;
+  const bool fold_x = grid.wrap == Wrap::kGridX, fold_y = grid.wrap == Wrap::kGridY;
   auto keep = [&](std::uint32_t i, std::uint32_t j) {
     if (fixed_[i] && fixed_[j]) return;
     const double reach = radius_[i] + radius_[j] + skin_cm_;
-    const double dx = x[i] - x[j], dy = y[i] - y[j];
+    double dx = x[i] - x[j], dy = y[i] - y[j];
+    if (fold_x) dx = minimumImage(dx, period, half);
+    if (fold_y) dy = minimumImage(dy, period, half);
     if (dx * dx + dy * dy >= reach * reach) return;
     large_pairs_.emplace_back(std::min(i, j), std::max(i, j));
   };
+  const std::size_t nx = grid.nx, ny = grid.ny;
   if (!ordinary_.empty())
     for (std::uint32_t big : large_) {
       const double reach = radius_[big] + ordinary_max_radius_ + skin_cm_;
-      const std::size_t x0 = cellAlong(x[big] - reach, xmin, cell, nx);
-      const std::size_t x1 = cellAlong(x[big] + reach, xmin, cell, nx);
-      const std::size_t y0 = cellAlong(y[big] - reach, ymin, cell, ny);
-      const std::size_t y1 = cellAlong(y[big] + reach, ymin, cell, ny);
-      for (std::size_t yy = y0; yy <= y1; ++yy)
-        for (std::uint32_t k = cell_start_[yy * nx + x0]; k < cell_start_[yy * nx + x1 + 1]; ++k)
-          keep(big, cell_items_[k]);
+      const CellRuns columns =
+          cellRuns(x[big] - reach, x[big] + reach, grid.x_lo, grid.cell_x, nx, fold_x);
+      const CellRuns rows =
+          cellRuns(y[big] - reach, y[big] + reach, grid.y_lo, grid.cell_y, ny, fold_y);
+      for (int r = 0; r < rows.count; ++r)
+        for (std::size_t yy = rows.first[r]; yy <= rows.last[r]; ++yy)
+          for (int c = 0; c < columns.count; ++c)
+            for (std::uint32_t k = cell_start_[yy * nx + columns.first[c]];
+                 k < cell_start_[yy * nx + columns.last[c] + 1]; ++k)
+              keep(big, cell_items_[k]);
     }
   for (std::size_t a = 0; a < large_.size(); ++a)
     for (std::size_t b = a + 1; b < large_.size(); ++b) keep(large_[a], large_[b]);
@@ -169,8 +265,13 @@ void NeighborList::build(const double* x, const double* y, double frame_dy, int 
   y_at_build_.resize(n);
   first_.clear();
   second_.clear();
+  image_shift_.clear();
   if (n == 0) return;
 
+  // With a period the grid is built on x wrapped into it.
+  const bool periodic = period_cm_ > 0.0;
+  if (periodic) wrapped_x_.resize(n);
+  const double* place_x = periodic ? wrapped_x_.data() : x;
   // The copies, the bounding box and (below) each particle's cell go on the
   // threads: per particle, or a box per part merged (the one-thread box).
   const int team = n >= kThreadedFrom ? std::max(1, threads) : 1;
@@ -183,15 +284,20 @@ void NeighborList::build(const double* x, const double* y, double frame_dy, int 
     for (std::size_t p = n * part / parts; p < n * (part + 1) / parts; ++p) {
       x_at_build_[p] = x[p];
       y_at_build_[p] = y[p] - frame_dy;
+      if (periodic) wrapped_x_[p] = wrapIntoPeriod(x[p], period_cm_);
     }
     Bounds box;
     for (std::size_t k = ordinary * part / parts; k < ordinary * (part + 1) / parts; ++k)
-      box.add(x[ordinary_[k]], y[ordinary_[k]]);
+      box.add(place_x[ordinary_[k]], y[ordinary_[k]]);
     bounds_of_part_[part] = box;
   }
   Bounds box;
   for (const Bounds& b : bounds_of_part_) box.add(b);
   double xmin = box.xmin, xmax = box.xmax, ymin = box.ymin, ymax = box.ymax;
+  if (periodic && !ordinary_.empty()) {
+    xmin = 0.0;  // the period, whatever the grains fill of it
+    xmax = period_cm_;
+  }
   // The grid's rows (its cells numbered along grid_x, row after row) run
   // along the cloud's shorter side, as the particles do in memory
   // (core/memory_order.h): a wide box's cells then go column by column, and
@@ -199,27 +305,41 @@ void NeighborList::build(const double* x, const double* y, double frame_dy, int 
   // (10^6 grains: 1.9x faster, bench/micro BM_NeighborRebuild/1053). The
   // pairs met and kept are the same either way: listable() is symmetric in
   // the two coordinates.
-  const double* grid_x = x;
+  const double* grid_x = place_x;
   const double* grid_y = y;
+  Grid grid;
+  grid.period = period_cm_;
+  grid.wrap = periodic ? Wrap::kGridX : Wrap::kNone;
   if (xmax - xmin >= ymax - ymin) {
     std::swap(grid_x, grid_y);
     std::swap(xmin, ymin);
     std::swap(xmax, ymax);
+    if (periodic) grid.wrap = Wrap::kGridY;
   }
+  const bool wrap_x = grid.wrap == Wrap::kGridX, wrap_y = grid.wrap == Wrap::kGridY;
   double cell = cell_cm_;
-  std::size_t nx = 1, ny = 1;
+  std::size_t nx = wrap_x ? wrappingCells(period_cm_, cell) : 1;
+  std::size_t ny = wrap_y ? wrappingCells(period_cm_, cell) : 1;
   if (!ordinary_.empty() && std::isfinite(xmax - xmin) && std::isfinite(ymax - ymin)) {
     // A grain flung far away must not make the grid huge: grow the cells
     // until the grid has at most a few cells per particle.
     const std::size_t max_cells = 4 * n + 64;
     for (;;) {
-      nx = static_cast<std::size_t>((xmax - xmin) / cell) + 1;
-      ny = static_cast<std::size_t>((ymax - ymin) / cell) + 1;
+      nx = wrap_x ? wrappingCells(period_cm_, cell)
+                  : static_cast<std::size_t>((xmax - xmin) / cell) + 1;
+      ny = wrap_y ? wrappingCells(period_cm_, cell)
+                  : static_cast<std::size_t>((ymax - ymin) / cell) + 1;
       if (nx * ny <= max_cells) break;
       cell *= 2.0;
     }
   }
   if (!std::isfinite(xmin) || !std::isfinite(ymin)) xmin = ymin = 0.0;  // caller reports NaN
+  grid.nx = nx;
+  grid.ny = ny;
+  grid.x_lo = wrap_x ? 0.0 : xmin;
+  grid.y_lo = wrap_y ? 0.0 : ymin;
+  grid.cell_x = wrap_x ? period_cm_ / static_cast<double>(nx) : cell;
+  grid.cell_y = wrap_y ? period_cm_ / static_cast<double>(ny) : cell;
   const std::size_t cells = nx * ny;
 
   // Counting sort of the ordinary particles into cells, in index order.
@@ -229,21 +349,43 @@ void NeighborList::build(const double* x, const double* y, double frame_dy, int 
 #pragma omp parallel for num_threads(team) schedule(static) if (team > 1)
   for (std::size_t k = 0; k < ordinary; ++k) {
     const std::uint32_t p = ordinary_[k];
-    cell_of_[p] = static_cast<std::uint32_t>(cellAlong(grid_y[p], ymin, cell, ny) * nx +
-                                             cellAlong(grid_x[p], xmin, cell, nx));
+    cell_of_[p] = static_cast<std::uint32_t>(cellAlong(grid_y[p], grid.y_lo, grid.cell_y, ny) * nx +
+                                             cellAlong(grid_x[p], grid.x_lo, grid.cell_x, nx));
   }
   for (std::uint32_t p : ordinary_) ++cell_start_[cell_of_[p] + 1];
   for (std::size_t c = 0; c < cells; ++c) cell_start_[c + 1] += cell_start_[c];
   cell_items_.resize(ordinary_.size());
   fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
   for (std::uint32_t p : ordinary_) cell_items_[fill_[cell_of_[p]]++] = p;
-  findLargePairs(grid_x, grid_y, xmin, ymin, cell, nx, ny);
+  findLargePairs(grid_x, grid_y, grid);
 
-  buildHalfStencil(grid_x, grid_y, nx, ny, threads);
+  switch (grid.wrap) {
+    case Wrap::kNone:
+      buildHalfStencil<Wrap::kNone>(grid_x, grid_y, grid, threads);
+      break;
+    case Wrap::kGridX:
+      buildHalfStencil<Wrap::kGridX>(grid_x, grid_y, grid, threads);
+      break;
+    case Wrap::kGridY:
+      buildHalfStencil<Wrap::kGridY>(grid_x, grid_y, grid, threads);
+      break;
+  }
+  if (periodic) computeImageShifts(x, threads);
 }
 
-void NeighborList::buildHalfStencil(const double* x, const double* y, std::size_t nx,
-                                    std::size_t ny, int threads) {
+void NeighborList::computeImageShifts(const double* x, int threads) {
+  const std::size_t pairs = first_.size();
+  image_shift_.resize(pairs);
+  const int team = radius_.size() >= kThreadedFrom ? std::max(1, threads) : 1;
+  const double period = period_cm_;
+#pragma omp parallel for num_threads(team) schedule(static) if (team > 1)
+  for (std::size_t k = 0; k < pairs; ++k)
+    image_shift_[k] = period * std::nearbyint((x[first_[k]] - x[second_[k]]) / period);
+}
+
+template <NeighborList::Wrap kWrap>
+void NeighborList::buildHalfStencil(const double* x, const double* y, const Grid& grid,
+                                    int threads) {
   // Every particle against the later ones of its own cell, all of the cell
   // to its right and the three cells above: each two neighbouring cells are
   // met once. listable() is the same to the bit with the roles of the two
@@ -251,8 +393,13 @@ void NeighborList::buildHalfStencil(const double* x, const double* y, std::size_
   // advances by the test's outcome: no branch per candidate, whose outcome
   // is a coin toss). Threads take runs of whole rows of cells with about
   // equal numbers of particles; the canonical order below makes the list
-  // independent of how they were cut.
-  const double skin = skin_cm_;
+  // independent of how they were cut. On an axis that wraps round (of 3
+  // cells or more) the last column's right neighbour is the first, the
+  // last row's row above the first, and pairs are tested by their minimum
+  // image.
+  constexpr bool kWrapX = kWrap == Wrap::kGridX, kWrapY = kWrap == Wrap::kGridY;
+  const std::size_t nx = grid.nx, ny = grid.ny;
+  const double skin = skin_cm_, period = grid.period, half = 0.5 * grid.period;
   const auto parts = static_cast<std::size_t>(std::max(1, threads));
   if (part_low_.size() < parts) {
     part_low_.resize(parts);
@@ -274,6 +421,7 @@ void NeighborList::buildHalfStencil(const double* x, const double* y, std::size_
     }
     return lo;
   };
+  const bool wraps_x = kWrapX && nx >= 3, wraps_y = kWrapY && ny >= 3;
 
 #pragma omp parallel for num_threads(static_cast <int>(parts)) schedule(static, 1) if (parts > 1)
   for (std::size_t part = 0; part < parts; ++part) {
@@ -294,12 +442,28 @@ void NeighborList::buildHalfStencil(const double* x, const double* y, std::size_
       for (std::size_t cx = 0; cx < nx; ++cx) {
         const std::size_t c = cy * nx + cx;
         // The own cell's later items and the cell to the right are one run
-        // of cell_items_; the three cells above another.
-        const std::uint32_t same_row_end = cell_start_[cx + 1 < nx ? c + 2 : c + 1];
-        const bool above = cy + 1 < ny;
-        const std::size_t up = (cy + 1) * nx;
-        const std::uint32_t above_begin = above ? cell_start_[up + (cx > 0 ? cx - 1 : 0)] : 0;
-        const std::uint32_t above_end = above ? cell_start_[up + std::min(cx + 1, nx - 1) + 1] : 0;
+        // of cell_items_ (a second run where the right one wraps round to
+        // the row's first); the three cells above another (or two, where
+        // they wrap round).
+        const bool right_wraps = wraps_x && cx + 1 == nx;
+        const std::uint32_t same_row_end = cell_start_[cx + 1 < nx && !right_wraps ? c + 2 : c + 1];
+        const std::size_t row_first = cy * nx;
+        const std::uint32_t wrapped_begin = right_wraps ? cell_start_[row_first] : 0;
+        const std::uint32_t wrapped_end = right_wraps ? cell_start_[row_first + 1] : 0;
+        const bool above = cy + 1 < ny || wraps_y;
+        const std::size_t up = (cy + 1 < ny ? cy + 1 : 0) * nx;
+        std::uint32_t above_begin[2] = {0, 0}, above_end[2] = {0, 0};
+        if (above && wraps_x && (cx == 0 || cx + 1 == nx)) {
+          const std::size_t left = cx == 0 ? nx - 1 : cx - 1;  // the runs [left, nx), [0, right]
+          const std::size_t right = cx == 0 ? 1 : 0;
+          above_begin[0] = cell_start_[up + left];
+          above_end[0] = cell_start_[up + nx];
+          above_begin[1] = cell_start_[up];
+          above_end[1] = cell_start_[up + right + 1];
+        } else if (above) {
+          above_begin[0] = cell_start_[up + (cx > 0 ? cx - 1 : 0)];
+          above_end[0] = cell_start_[up + std::min(cx + 1, nx - 1) + 1];
+        }
         for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
           const std::uint32_t p = cell_items_[k];
           const double xp = x[p], yp = y[p], rp = radius_[p];
@@ -310,15 +474,17 @@ void NeighborList::buildHalfStencil(const double* x, const double* y, std::size_
             std::uint32_t* high = met_high.data();
             for (std::uint32_t e = begin; e < end; ++e) {
               const std::uint32_t q = cell_items_[e];
-              const unsigned keep =
-                  listable(xp, yp, rp, fixed_p, x[q], y[q], radius_[q], fixed_[q] != 0, skin);
+              const unsigned keep = listable<kWrapX, kWrapY>(
+                  xp, yp, rp, fixed_p, x[q], y[q], radius_[q], fixed_[q] != 0, skin, period, half);
               low[m] = std::min(p, q);
               high[m] = std::max(p, q);
               m += keep;
             }
           };
           scan(k + 1, same_row_end);
-          scan(above_begin, above_end);
+          if (right_wraps) scan(wrapped_begin, wrapped_end);
+          scan(above_begin[0], above_end[0]);
+          if (above_end[1] > above_begin[1]) scan(above_begin[1], above_end[1]);
         }
       }
     part_kept_[part] = m;
@@ -424,6 +590,9 @@ void NeighborList::restore(const State& state) {
   first_ = state.first;
   second_ = state.second;
   builds_ = state.builds;
+  // The shifts follow from the positions at the build, as build() made them.
+  image_shift_.clear();
+  if (period_cm_ > 0.0) computeImageShifts(x_at_build_.data(), 1);
 }
 
 }  // namespace shakebox

@@ -12,6 +12,14 @@
 // second. Each particle thus meets its touching neighbours in ascending id
 // order whatever the skin, the cell grid, the moment of the last rebuild or
 // the thread count, and so do the force sums that follow the list.
+//
+// With a period in x (periodic side boundaries, setPeriod) the positions
+// given are the engine's unwrapped ones: the grid is built on them wrapped
+// into [0, W), wrapping round in x, and every pair is found once, by its
+// minimum image. Each listed pair then carries the multiple of W by which
+// its x separation exceeds the minimum image at the build (imageShift());
+// while the list lasts no pair moves by half a period, so
+// x_i − x_j − imageShift()[k] is its minimum-image separation.
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
@@ -50,6 +58,16 @@ class NeighborList {
   // other (the walls, which move rigidly together).
   void configure(const std::vector<double>& radius_cm, const std::vector<std::uint8_t>& fixed,
                  double skin_cm);
+  // The period of x, cm (0: none, the default; kept through configure()).
+  // A pair must be listed by one image only: a period of at most twice the
+  // largest reach of a pair, R_i + R_j + 2 skin (two skins: the pair may
+  // close by one before the list is rebuilt), throws std::invalid_argument.
+  // Drops the list.
+  void setPeriod(double period_cm);
+  double period_cm() const { return period_cm_; }
+  // The largest R_i + R_j + 2 skin over the pairs that may be listed (not
+  // both fixed): a period must exceed twice it.
+  double largestPairReach_cm() const;
   // `frame_dy_cm` is a vertical shift common to all particles (the box
   // offset): distances do not depend on it, so displacements are measured
   // after removing it, and a bed that moves with the box needs no rebuild.
@@ -76,6 +94,9 @@ class NeighborList {
   std::size_t pairCount() const { return first_.size(); }
   const std::vector<std::uint32_t>& first() const { return first_; }
   const std::vector<std::uint32_t>& second() const { return second_; }
+  // With a period: per listed pair, W · round((x_first − x_second) / W) at
+  // the build (x as given, unwrapped); empty without a period.
+  const std::vector<double>& imageShift() const { return image_shift_; }
   std::size_t builds() const { return builds_; }
   // Median of (second − first) over the listed pairs whose second is below
   // `below` (the grains): how far apart in memory the pair loop's partners
@@ -87,17 +108,30 @@ class NeighborList {
   double ordinaryMaxRadius_cm() const { return ordinary_max_radius_; }
 
  private:
+  // Which of the grid's two axes wraps round (the period of x, on whichever
+  // axis x lies).
+  enum class Wrap : std::uint8_t { kNone, kGridX, kGridY };
+  // The cell grid of one build: cells numbered along grid x, row after row
+  // (grid x is the physical x or y: see build()). A wrapping axis spans
+  // exactly the period, in 1 or at least 3 cells (with 2 the stencil would
+  // meet the two columns twice).
+  struct Grid {
+    double x_lo = 0.0, y_lo = 0.0, cell_x = 0.0, cell_y = 0.0, period = 0.0;
+    std::size_t nx = 1, ny = 1;
+    Wrap wrap = Wrap::kNone;
+  };
   // Pairs of the large particles (search of the cells in their reach), each
   // as (min, max) id, sorted.
-  void findLargePairs(const double* x, const double* y, double xmin, double ymin, double cell,
-                      std::size_t nx, std::size_t ny);
+  void findLargePairs(const double* x, const double* y, const Grid& grid);
   // The ordinary pairs and the large ones in canonical order, each two
   // neighbouring cells met once, on `threads` (build()).
-  void buildHalfStencil(const double* x, const double* y, std::size_t nx, std::size_t ny,
-                        int threads);
+  template <Wrap kWrap>
+  void buildHalfStencil(const double* x, const double* y, const Grid& grid, int threads);
   // Of buildHalfStencil: the parts' candidates into first_ and second_ in
   // canonical order (a counting sort on the first id, partners sorted).
   void putInCanonicalOrder(std::size_t parts);
+  // imageShift() of the list, from the unwrapped x of the build.
+  void computeImageShifts(const double* x_cm, int threads);
   // From this many particles the build's per-particle passes go on the
   // threads (below, a team costs more than it saves).
   static constexpr std::size_t kThreadedFrom = 16384;
@@ -123,7 +157,10 @@ class NeighborList {
   std::vector<std::uint8_t> fixed_, large_flag_;
   std::vector<std::uint32_t> ordinary_, large_;
   double skin_cm_ = 0.0, cell_cm_ = 0.0, ordinary_max_radius_ = 0.0;
+  double period_cm_ = 0.0;
   std::vector<double> x_at_build_, y_at_build_;  // y with the frame shift removed
+  std::vector<double> wrapped_x_;                // with a period: x in [0, W) at the build
+  std::vector<double> image_shift_;
   std::vector<std::uint32_t> cell_start_, cell_items_, cell_of_, fill_;
   std::vector<std::uint32_t> first_, second_;
   std::vector<std::pair<std::uint32_t, std::uint32_t>> large_pairs_;

@@ -9,6 +9,7 @@
 #include "core/initial_checks.h"
 #include "core/initial_csv.h"
 #include "core/rng.h"
+#include "core/simulation.h"
 #include "traj/box_frame.h"
 #include "traj/reader.h"
 
@@ -168,6 +169,21 @@ std::vector<std::size_t> partition(System& s) {
 // More wall particles than any run can afford: refused before allocating them.
 constexpr double kMaxWallParticles = 1e7;
 
+// Periodic sides: a floor of touching particles spanning exactly the period,
+// n of them W / n apart (at most 2r: no grain slips through), at
+// x = (k + 1/2) W / n.
+void addPeriodicFloor(System& s, double width, double r) {
+  const double count = std::ceil(width / (2.0 * r) - 1e-9);
+  if (!(count <= kMaxWallParticles))
+    throw ConfigError("box.wall_radius_cm = " + fmt(r) + " with box.width_cm = " + fmt(width) +
+                      " makes " + fmt(count) + " floor particles: allowed at most " +
+                      fmt(kMaxWallParticles) + "; raise box.wall_radius_cm or lower box.width_cm");
+  const auto n = static_cast<std::size_t>(std::max(1.0, count));
+  for (std::size_t k = 0; k < n; ++k)
+    addParticle(s, (static_cast<double>(k) + 0.5) * width / static_cast<double>(n), -r, 0, 0, 0, r,
+                kWall);
+}
+
 void addWalls(System& s, double width, double height, double r) {
   const double spacing = 2.0 * r;
   // Floor from corner to corner; the spacing is at most 2r so that no grain
@@ -192,9 +208,12 @@ void addWalls(System& s, double width, double height, double r) {
   }
 }
 
-void setContainerFromWalls(System& s, const Config& c) {
+// `height`: with periodic sides, the height the side walls would have had
+// (the trajectory's box edge), there being none.
+void setContainerFromWalls(System& s, const Config& c, double height) {
   Container& box = s.container;
   box.present = false;
+  box.periodic = c.box.sides == Sides::Periodic;
   double xmin = INFINITY, xmax = -INFINITY, ymin = INFINITY, ymax = -INFINITY, rmax = 0;
   for (std::size_t p = 0; p < s.size(); ++p) {
     if (s.species[p] != kWall) continue;
@@ -205,20 +224,61 @@ void setContainerFromWalls(System& s, const Config& c) {
     ymax = std::max(ymax, s.y_cm[p]);
     rmax = std::max(rmax, s.radius_cm[p]);
   }
-  if (!box.present) return;
+  if (!box.present) {
+    box.periodic = false;
+    return;
+  }
   box.width_cm = c.box.width_cm;
   box.wall_height_cm = ymax + rmax;
   box.x_min_cm = xmin - rmax;
   box.x_max_cm = xmax + rmax;
   box.y_min_cm = ymin - rmax;
+  if (box.periodic) {
+    box.wall_height_cm = height;
+    box.x_min_cm = 0.0;
+    box.x_max_cm = c.box.width_cm;
+  }
 }
 
-// Bad input, not a run gone bad: a dynamic particle placed outside the walls.
+// Periodic sides: a period W must hold each pair once, with room for the
+// pair list's skin on both sides (NeighborList::setPeriod):
+// W > 2 (R_a + R_b + 2 skin) for the two largest particles that may touch.
+void checkPeriod(const System& s, const Config& c) {
+  if (!s.container.periodic) return;
+  double first = 0.0, second = 0.0, wall = 0.0;
+  for (std::size_t p = 0; p < s.size(); ++p) {
+    if (s.species[p] == kWall) {
+      wall = std::max(wall, s.radius_cm[p]);
+      continue;
+    }
+    second = std::max(second, std::min(first, s.radius_cm[p]));
+    first = std::max(first, s.radius_cm[p]);
+  }
+  const double skin = SimulationOptions{}.skin_cm;
+  const double pair = first + std::max(second, wall);
+  const double needed = 2.0 * (pair + 2.0 * skin);
+  if (!(c.box.width_cm > needed))
+    throw ConfigError("box.width_cm = " + fmt(c.box.width_cm) +
+                      " is too small for box.sides = \"periodic\": the largest pair of " +
+                      "particles (R = " + fmt(first) + " and " + fmt(std::max(second, wall)) +
+                      " cm) needs a period of more than 2 (R_a + R_b + 2 x the pair list's skin " +
+                      fmt(skin) + " cm) = " + fmt(needed) + " cm, so that it meets one image only");
+}
+
+// Bad input, not a run gone bad: a dynamic particle placed outside the walls
+// (with periodic sides: outside the period [0, W), or below the floor).
 void checkInside(const System& s, const std::string& source, const ParticleName& name) {
   const Container& box = s.container;
   if (!box.present) return;
   for (std::size_t p = 0; p < s.dynamic; ++p) {
     const double x = s.x_cm[p], y = s.y_cm[p];
+    if (box.periodic) {
+      if (!(x >= 0.0 && x < box.width_cm && y >= box.y_min_cm))
+        throw ConfigError(source + ": " + name(p) + " at (" + fmt(x) + ", " + fmt(y) +
+                          ") cm lies outside the periodic box (x in [0, " + fmt(box.width_cm) +
+                          ") cm, the period; y >= " + fmt(box.y_min_cm) + " cm)");
+      continue;
+    }
     if (x < box.x_min_cm || x > box.x_max_cm || y < box.y_min_cm)
       throw ConfigError(source + ": " + name(p) + " at (" + fmt(x) + ", " + fmt(y) +
                         ") cm lies outside the box (x in [" + fmt(box.x_min_cm) + ", " +
@@ -269,10 +329,18 @@ System systemFromCsv(const Config& c, const files::InputOptions& options) {
                 in.omega_rad_per_s[p], in.radius_cm[p], static_cast<std::int32_t>(in.kind[p]));
     has_walls = has_walls || in.kind[p] == traj::Species::Wall;
   }
-  if (!has_walls && c.box.walls) addWalls(s, c.box.width_cm, height, c.box.wall_radius_cm);
+  const bool periodic = c.box.sides == Sides::Periodic;
+  if (has_walls && periodic)
+    throw ConfigError(c.initial.csv +
+                      ": holds wall particles, but with box.sides = \"periodic\" the floor is "
+                      "built by shakebox (spanning the period); leave the walls out of the file");
+  if (!has_walls && periodic) addPeriodicFloor(s, c.box.width_cm, c.box.wall_radius_cm);
+  if (!has_walls && c.box.walls && !periodic)
+    addWalls(s, c.box.width_cm, height, c.box.wall_radius_cm);
   const std::vector<std::size_t> from = partition(s);
   assignMasses(s, c);
-  setContainerFromWalls(s, c);
+  setContainerFromWalls(s, c, height);
+  checkPeriod(s, c);
   const ParticleName name = [&](std::size_t p) {
     return from[p] < in.size() ? "line " + std::to_string(in.line[from[p]])
                                : "generated wall particle " + std::to_string(p);
@@ -287,6 +355,8 @@ System buildSystem(const Config& c, const files::InputOptions& options) {
   if (!c.initial.csv.empty()) return systemFromCsv(c, options);
   System s;
   const double wall_r = c.box.wall_radius_cm;
+  const bool periodic = c.box.sides == Sides::Periodic;
+  double wall_height = 0.0;
   {
     const double mean_r2 = (c.grains.radius_min_cm * c.grains.radius_min_cm +
                             c.grains.radius_min_cm * c.grains.radius_max_cm +
@@ -295,7 +365,12 @@ System buildSystem(const Config& c, const files::InputOptions& options) {
     const double area =
         M_PI * (c.grains.count * mean_r2 + c.intruder.radius_cm * c.intruder.radius_cm);
     const double height = c.box.wall_height_cm.value_or(defaultWallHeight_cm(area, c.box.width_cm));
-    if (c.box.walls) addWalls(s, c.box.width_cm, height, wall_r);
+    wall_height = height;
+    if (periodic) {
+      addPeriodicFloor(s, c.box.width_cm, wall_r);
+    } else if (c.box.walls) {
+      addWalls(s, c.box.width_cm, height, wall_r);
+    }
     const double r_max = c.grains.radius_max_cm;
     const double gap = 0.1 * r_max;
     const double spacing = 2.0 * r_max + gap;
@@ -311,8 +386,8 @@ System buildSystem(const Config& c, const files::InputOptions& options) {
       // Default: resting on one row of grains, the lattice's first row fitting
       // under it (one row lower, y = R1, puts it on the floor: claim 8).
       big_y = c.intruder.y_cm.value_or(big_r + 2.2 * c.grains.radius_max_cm);
-      if (c.box.walls &&
-          (big_x - big_r < 0.0 || big_x + big_r > c.box.width_cm || big_y - big_r < 0.0))
+      const bool outside_x = !periodic && (big_x - big_r < 0.0 || big_x + big_r > c.box.width_cm);
+      if (c.box.walls && (outside_x || big_y - big_r < 0.0))
         throw ConfigError("intruder at (" + fmt(big_x) + ", " + fmt(big_y) + ") cm with radius " +
                           fmt(big_r) + " cm does not fit in the box (width " + fmt(c.box.width_cm) +
                           " cm, floor at y = 0)");
@@ -323,7 +398,8 @@ System buildSystem(const Config& c, const files::InputOptions& options) {
     int placed = 0;
     for (long row = 0; placed < c.grains.count; ++row) {
       const double y = gap + r_max + spacing * static_cast<double>(row);
-      if (c.box.walls && y + r_max > height)
+      // (No side walls with periodic sides: nothing to stay below.)
+      if (c.box.walls && !periodic && y + r_max > height)
         throw ConfigError(
             std::to_string(c.grains.count) + " grains do not fit in the box: " +
             std::to_string(placed) + " placed below the wall top at " + fmt(height) +
@@ -340,7 +416,8 @@ System buildSystem(const Config& c, const files::InputOptions& options) {
   }
   partition(s);
   assignMasses(s, c);
-  setContainerFromWalls(s, c);
+  setContainerFromWalls(s, c, wall_height);
+  checkPeriod(s, c);
   checkInside(s, "generated packing",
               [](std::size_t p) { return "particle " + std::to_string(p); });
   return s;
@@ -424,6 +501,17 @@ System systemFromTrajectory(const std::string& path, const Config& c,
     throw ConfigError("--from " + path + ": the packing was made in a box " + fmt(width) +
                       " cm wide but box.width_cm = " + fmt(c.box.width_cm) +
                       "; set --set box.width_cm=" + fmt(width));
+  // Side walls in the file and a period asked for (or the other way round)
+  // would run a box that is neither: the walls' particles would stand in
+  // the period, or grains with no walls would leave the box.
+  const bool periodic = c.box.sides == Sides::Periodic;
+  if (walls && reader->periodicX() != periodic) {
+    const char* file_sides = reader->periodicX() ? "periodic" : "walls";
+    throw ConfigError("--from " + path + ": the packing was made with box.sides = \"" + file_sides +
+                      "\" but box.sides = \"" + (periodic ? "periodic" : "walls") +
+                      "\"; set --set box.sides=" + file_sides +
+                      " (a box of the other kind needs a packing of its own)");
+  }
   System s;
   for (std::size_t p = 0; p < radius.size(); ++p) {
     if (species[p] < kGrain || species[p] > kWall)
@@ -435,7 +523,8 @@ System systemFromTrajectory(const std::string& path, const Config& c,
   }
   const std::vector<std::size_t> from = partition(s);
   assignMasses(s, c);
-  setContainerFromWalls(s, c);
+  setContainerFromWalls(s, c, reader->wallHeight_cm());
+  checkPeriod(s, c);
   // The config must describe the particles it runs, so that the resolved
   // config written into the new trajectory is true.
   const ParticleName name = [&](std::size_t p) { return "particle " + std::to_string(from[p]); };

@@ -16,7 +16,10 @@ TouchingChunk::TouchingChunk(std::size_t capacity)
 
 namespace {
 
-// Pairs [begin, count) one at a time: the reference.
+// Pairs [begin, count) one at a time: the reference. kPeriodic takes each
+// pair's image shift off its x separation (x_i − x_j − 0 is x_i − x_j to
+// the bit, but without a period there is no shift to load).
+template <bool kPeriodic>
 void touchingForcesPortable(const ContactLaw& law, const PairKernelInput& in, TouchingChunk& c,
                             std::size_t begin, std::size_t count, WorstOverlap& worst) {
   const std::uint32_t* pi = c.i();
@@ -28,7 +31,9 @@ void touchingForcesPortable(const ContactLaw& law, const PairKernelInput& in, To
                          in.vy_cm_per_s[i], in.spin_rad_per_s[i], in.radius_cm[i]};
     const ContactBody bj{in.x_cm[j],        in.y_cm[j],           in.vx_cm_per_s[j],
                          in.vy_cm_per_s[j], in.spin_rad_per_s[j], in.radius_cm[j]};
-    const double dx = bi.x_cm - bj.x_cm, dy = bi.y_cm - bj.y_cm;
+    double dx = bi.x_cm - bj.x_cm;
+    if constexpr (kPeriodic) dx -= in.image_shift_x_cm[pair[t]];
+    const double dy = bi.y_cm - bj.y_cm;
     const ContactForce f =
         contactForceTouching(law, bi, bj, in.m_eff_of_pair_g[pair[t]], dx, dy, dx * dx + dy * dy);
     const double ratio = f.overlap_cm / std::min(bi.radius_cm, bj.radius_cm);
@@ -61,6 +66,7 @@ __attribute__((target("avx2"))) inline __m256d load4(const double* base,
 // ξ > worst·min R, above the rounded test value), and the division, which
 // would otherwise be a fourth of the divider's work, is done for the few
 // groups that pass. Returns where the whole groups of four end.
+template <bool kPeriodic>
 __attribute__((target("avx2"))) std::size_t touchingForcesAvx2(const ContactLaw& law,
                                                                const PairKernelInput& in,
                                                                TouchingChunk& c, std::size_t count,
@@ -80,7 +86,8 @@ __attribute__((target("avx2"))) std::size_t touchingForcesAvx2(const ContactLaw&
   for (; t + 4 <= count; t += 4) {
     const __m256d ri = load4(in.radius_cm, pi + t);
     const __m256d rj = load4(in.radius_cm, pj + t);
-    const __m256d dx = _mm256_sub_pd(load4(in.x_cm, pi + t), load4(in.x_cm, pj + t));
+    __m256d dx = _mm256_sub_pd(load4(in.x_cm, pi + t), load4(in.x_cm, pj + t));
+    if constexpr (kPeriodic) dx = _mm256_sub_pd(dx, load4(in.image_shift_x_cm, c.pair() + t));
     const __m256d dy = _mm256_sub_pd(load4(in.y_cm, pi + t), load4(in.y_cm, pj + t));
     const __m256d d2 = _mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy));
     const __m256d m_eff = load4(in.m_eff_of_pair_g, c.pair() + t);
@@ -141,6 +148,7 @@ __attribute__((target("avx2"))) std::size_t touchingForcesAvx2(const ContactLaw&
 }
 
 // Pairs [begin, end) of the list one at a time: the reference.
+template <bool kPeriodic>
 std::size_t selectTouchingPortable(const PairKernelInput& in, const std::uint32_t* first,
                                    const std::uint32_t* second, std::size_t begin, std::size_t end,
                                    TouchingChunk& c, std::size_t m) {
@@ -154,7 +162,9 @@ std::size_t selectTouchingPortable(const PairKernelInput& in, const std::uint32_
   // no branch (a mispredicted one per pair cost more than the test).
   for (std::size_t k = begin; k < end; ++k) {
     const std::uint32_t i = first[k], j = second[k];
-    const double dx = x[i] - x[j], dy = y[i] - y[j];
+    double dx = x[i] - x[j];
+    if constexpr (kPeriodic) dx -= in.image_shift_x_cm[k];
+    const double dy = y[i] - y[j];
     const double reach = radius[i] + radius[j];
     pair[m] = static_cast<std::uint32_t>(k);
     pi[m] = i;
@@ -187,6 +197,7 @@ constexpr LeftPack kLeftPack;
 // lanes packed to the front and stored four at a time (the chunk's slack
 // takes what is not counted). Returns where the whole groups end; *m is
 // advanced by the touching pairs.
+template <bool kPeriodic>
 __attribute__((target("avx2"))) std::size_t selectTouchingAvx2(
     const PairKernelInput& in, const std::uint32_t* first, const std::uint32_t* second,
     std::size_t begin, std::size_t end, TouchingChunk& c, std::size_t* m_io) {
@@ -197,7 +208,8 @@ __attribute__((target("avx2"))) std::size_t selectTouchingAvx2(
   const __m128i step = _mm_setr_epi32(0, 1, 2, 3);
   std::size_t k = begin;
   for (; k + 4 <= end; k += 4) {
-    const __m256d dx = _mm256_sub_pd(load4(in.x_cm, first + k), load4(in.x_cm, second + k));
+    __m256d dx = _mm256_sub_pd(load4(in.x_cm, first + k), load4(in.x_cm, second + k));
+    if constexpr (kPeriodic) dx = _mm256_sub_pd(dx, _mm256_loadu_pd(in.image_shift_x_cm + k));
     const __m256d dy = _mm256_sub_pd(load4(in.y_cm, first + k), load4(in.y_cm, second + k));
     const __m256d reach =
         _mm256_add_pd(load4(in.radius_cm, first + k), load4(in.radius_cm, second + k));
@@ -232,9 +244,14 @@ std::size_t selectTouching(const PairKernelInput& in, const std::uint32_t* first
     throw std::invalid_argument("selectTouching: more pairs than the chunk holds");
   if (avx2 && !cpuHasAvx2()) throw std::invalid_argument("selectTouching: this CPU has no AVX2");
   std::size_t m = 0;
+  if (in.image_shift_x_cm != nullptr) {
+    const std::size_t done =
+        avx2 ? selectTouchingAvx2<true>(in, first, second, begin, end, chunk, &m) : begin;
+    return selectTouchingPortable<true>(in, first, second, done, end, chunk, m);
+  }
   const std::size_t done =
-      avx2 ? selectTouchingAvx2(in, first, second, begin, end, chunk, &m) : begin;
-  return selectTouchingPortable(in, first, second, done, end, chunk, m);
+      avx2 ? selectTouchingAvx2<false>(in, first, second, begin, end, chunk, &m) : begin;
+  return selectTouchingPortable<false>(in, first, second, done, end, chunk, m);
 }
 
 void touchingForces(const ContactLaw& law, const PairKernelInput& in, TouchingChunk& chunk,
@@ -247,8 +264,13 @@ void touchingForces(const ContactLaw& law, const PairKernelInput& in, TouchingCh
   if (count > chunk.capacity())
     throw std::invalid_argument("touchingForces: more pairs than the chunk holds");
   if (avx2 && !cpuHasAvx2()) throw std::invalid_argument("touchingForces: this CPU has no AVX2");
-  const std::size_t done = avx2 ? touchingForcesAvx2(law, in, chunk, count, worst) : 0;
-  touchingForcesPortable(law, in, chunk, done, count, worst);
+  if (in.image_shift_x_cm != nullptr) {
+    const std::size_t done = avx2 ? touchingForcesAvx2<true>(law, in, chunk, count, worst) : 0;
+    touchingForcesPortable<true>(law, in, chunk, done, count, worst);
+    return;
+  }
+  const std::size_t done = avx2 ? touchingForcesAvx2<false>(law, in, chunk, count, worst) : 0;
+  touchingForcesPortable<false>(law, in, chunk, done, count, worst);
 }
 
 }  // namespace shakebox

@@ -22,6 +22,10 @@ struct PairKernelInput {
   const double* spin_rad_per_s;
   const double* radius_cm;
   const double* m_eff_of_pair_g;  // m_i m_j / (m_i + m_j)
+  // Periodic sides: by index in the pair list, the multiple of the period to
+  // take off x_i − x_j for the minimum image (NeighborList::imageShift());
+  // null without a period.
+  const double* image_shift_x_cm = nullptr;
 };
 
 // Up to capacity() touching pairs as structure of arrays: what the caller

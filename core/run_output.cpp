@@ -32,6 +32,7 @@ traj::WriterSetup writerSetup(const Config& c, const System& system) {
   setup.species = system.species;
   setup.box_width_cm = system.container.present ? c.box.width_cm : 0.0;
   setup.wall_height_cm = system.container.wall_height_cm;
+  setup.periodic_x = system.container.present && system.container.periodic;
   setup.forces = c.output.forces;
   setup.contacts = c.output.contacts;
   setup.intruder_track = system.intruder() >= 0;
@@ -90,7 +91,7 @@ void RunTrajectory::writeTrack(const Simulation& sim, long intruder, double ener
   if (intruder >= 0) {
     std::vector<double>& pos = buffers_[0];
     std::vector<double>& vel = buffers_[1];
-    sim.positions(pos);
+    sim.unwrappedPositions(pos);  // the track unwrapped
     sim.velocities(vel);
     const auto p = static_cast<std::size_t>(intruder);
     s.intruder_position_cm[0] = pos[2 * p];

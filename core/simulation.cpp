@@ -1,6 +1,7 @@
 #include "core/simulation.h"
 
 #include "core/fpu.h"
+#include "core/periodic.h"
 
 #include <omp.h>
 
@@ -39,10 +40,14 @@ Simulation::Simulation(const System& system, const SimulationOptions& options)
   for (std::size_t p = dynamic_; p < n_; ++p) fixed_[p] = 1;
   // The strip of the memory order is set by the radii alone (not the skin).
   neighbors_.configure(system_.radius_cm, fixed_, options_.skin_cm);
+  if (system_.container.present && system_.container.periodic) {
+    period_cm_ = system_.container.width_cm;
+    neighbors_.setPeriod(period_cm_);
+  }
   strip_cm_ = 2.0 * neighbors_.ordinaryMaxRadius_cm();
   id_of_place_.resize(n_);
   const std::vector<std::uint32_t>& order =
-      sorter_.sort(system_.x_cm.data(), system_.y_cm.data(), dynamic_, strip_cm_);
+      spatialOrder(system_.x_cm.data(), system_.y_cm.data(), dynamic_);
   for (std::size_t p = 0; p < n_; ++p)
     id_of_place_[p] = p < dynamic_ ? order[p] : static_cast<std::uint32_t>(p);
   placeConstants();
@@ -145,6 +150,16 @@ void Simulation::placeConstants() {
     inv_inertia_[p] = system_.inv_inertia_per_g_cm2[id];
   }
   neighbors_.configure(radius_, fixed_, options_.skin_cm);
+}
+
+const std::vector<std::uint32_t>& Simulation::spatialOrder(const double* x_cm, const double* y_cm,
+                                                           std::size_t n) {
+  if (period_cm_ == 0.0) return sorter_.sort(x_cm, y_cm, n, strip_cm_);
+  // The order of places in the box: x wrapped into the period, the columns
+  // folded so that the two beside the seam lie close in memory.
+  wrapped_x_.resize(n);
+  for (std::size_t p = 0; p < n; ++p) wrapped_x_[p] = wrapIntoPeriod(x_cm[p], period_cm_);
+  return sorter_.sort(wrapped_x_.data(), y_cm, n, strip_cm_, true);
 }
 
 void Simulation::reorder(const std::vector<std::uint32_t>& order) {
@@ -346,8 +361,8 @@ void Simulation::threadedForces(int buffer) {
   if (!parts_fresh_) assignParts();
   const std::uint32_t* first = neighbors_.first().data();
   const std::uint32_t* second = neighbors_.second().data();
-  const PairKernelInput in{px_.data(), at.y,           pvx_.data(),       at.vy,
-                           pw_.data(), radius_.data(), pair_m_eff_.data()};
+  const PairKernelInput in{px_.data(), at.y,           pvx_.data(),        at.vy,
+                           pw_.data(), radius_.data(), pair_m_eff_.data(), imageShifts()};
   const ContactLaw law = options_.law;
   double* block_normal = block_normal_[buffer].data();
   double* block_shear = block_shear_[buffer].data();
@@ -478,8 +493,8 @@ void Simulation::pairForces(int buffer, std::size_t begin, std::size_t end, std:
   // (touchingForces), and the forces are added in pair order, with the
   // dissipation sums in the same loop, where their latency hides. A pair
   // apart adds exact zeros, which change no sum: skipped.
-  const PairKernelInput in{px_.data(), at.y,           pvx_.data(),       at.vy,
-                           pw_.data(), radius_.data(), pair_m_eff_.data()};
+  const PairKernelInput in{px_.data(), at.y,           pvx_.data(),        at.vy,
+                           pw_.data(), radius_.data(), pair_m_eff_.data(), imageShifts()};
   TouchingChunk& c = touching_[slot];
   double* fx = f.x;
   double* fy = f.y;
@@ -588,7 +603,9 @@ Simulation::StateProblem Simulation::stateProblem(double x_cm, double y_box_cm, 
       !std::isfinite(vy) || !std::isfinite(spin))
     return StateProblem::kNotFinite;
   const Container& box = system_.container;
-  if (box.present && (x_cm < box.x_min_cm || x_cm > box.x_max_cm || y_box_cm < box.y_min_cm))
+  // (With periodic sides x has no bounds: it is kept unwrapped.)
+  if (box.present &&
+      (y_box_cm < box.y_min_cm || (!box.periodic && (x_cm < box.x_min_cm || x_cm > box.x_max_cm))))
     return StateProblem::kOutsideBox;
   return StateProblem::kNone;
 }
@@ -601,7 +618,7 @@ void Simulation::stepKeeping(bool keep_corrected) {
   if (step_ > 0 && step_ % kResortEveryStep == 0) {
     ++state_changes_;  // whether or not the order changes
     const std::vector<std::uint32_t>& order =
-        sorter_.sort(gx_.r[0].data(), gy_.r[0].data(), dynamic, strip_cm_);
+        spatialOrder(gx_.r[0].data(), gy_.r[0].data(), dynamic);
     if (!isIdentity(order)) reorder(order);
   }
   // The dynamic particles' predicted state is in place (from the previous
@@ -690,6 +707,9 @@ void Simulation::checkState() const {
       m << "the state became NaN or infinite at t = " << time_s() << " s (step " << step_
         << "), first at " << speciesName(system_.species[id_of_place_[p]]) << " id "
         << id_of_place_[p];
+    else if (box.periodic)
+      m << describe(p) << " fell through the floor (y >= " << box.y_min_cm
+        << ") at t = " << time_s() << " s (step " << step_ << ")";
     else
       m << describe(p) << " left the box (x in [" << box.x_min_cm << ", " << box.x_max_cm
         << "], y >= " << box.y_min_cm << ") at t = " << time_s() << " s (step " << step_ << ")";
@@ -697,11 +717,12 @@ void Simulation::checkState() const {
   }
 }
 
-void Simulation::positions(std::vector<double>& xy) const {
+void Simulation::positionsOf(std::vector<double>& xy, bool wrap_x) const {
   xy.resize(2 * n_);
   const double offset = drive_.offset_cm(time_s());
+  const bool wrap = period_cm_ > 0.0 && wrap_x;
   for (std::size_t p = 0; p < dynamic_; ++p) {
-    xy[2 * id_of_place_[p]] = cx_[p];
+    xy[2 * id_of_place_[p]] = wrap ? wrapIntoPeriod(cx_[p], period_cm_) : cx_[p];
     xy[2 * id_of_place_[p] + 1] = cy_[p];
   }
   for (std::size_t p = dynamic_; p < n_; ++p) {
@@ -737,7 +758,7 @@ System Simulation::currentSystem() const {
   System s = system_;
   for (std::size_t p = 0; p < dynamic_; ++p) {
     const std::size_t id = id_of_place_[p];
-    s.x_cm[id] = cx_[p];
+    s.x_cm[id] = period_cm_ > 0.0 ? wrapIntoPeriod(cx_[p], period_cm_) : cx_[p];
     s.y_cm[id] = cy_[p];
     s.angle_rad[id] = ca_[p];
     s.vx_cm_per_s[id] = cvx_[p];
@@ -789,12 +810,14 @@ Energies Simulation::energies() const {
       y = system_.y_cm[p] + offset;
     }
   };
+  const std::vector<double>& shift = neighbors_.imageShift();
   for (std::size_t k = 0; k < neighbors_.pairCount(); ++k) {
     const std::uint32_t i = neighbors_.first()[k], j = neighbors_.second()[k];
     double xi, yi, xj, yj;
     at(i, xi, yi);
     at(j, xj, yj);
-    const double overlap = radius_[i] + radius_[j] - std::hypot(xi - xj, yi - yj);
+    const double dx = shift.empty() ? xi - xj : xi - xj - shift[k];
+    const double overlap = radius_[i] + radius_[j] - std::hypot(dx, yi - yj);
     if (overlap > 0.0)
       e.potential_elastic_erg += 0.5 * options_.law.stiffness_g_per_s2 * overlap * overlap;
   }

@@ -170,7 +170,13 @@ class Simulation {
   std::size_t size() const { return system_.size(); }
 
   // Current state of all particles in id order, lab frame, interleaved x,y.
-  void positions(std::vector<double>& xy) const;
+  // With periodic sides x is wrapped into the period [0, W).
+  void positions(std::vector<double>& xy) const { positionsOf(xy, true); }
+  // The same with x as each particle has travelled since it was placed,
+  // unwrapped (the intruder's track); positions() without periodic sides.
+  void unwrappedPositions(std::vector<double>& xy) const { positionsOf(xy, false); }
+  // The period of x, cm; 0 without periodic sides.
+  double period_cm() const { return period_cm_; }
   void velocities(std::vector<double>& xy) const;
   void angles(std::vector<double>& out) const;
   void spins(std::vector<double>& out) const;
@@ -338,6 +344,18 @@ class Simulation {
   std::vector<std::uint8_t> fixed_;  // the walls, which never interact with each other
   double strip_cm_ = 0.0;            // of the memory order: one ordinary grain's diameter
   SpatialOrder sorter_;
+  // Periodic sides: the period of x (0: none) and, for the memory order, x
+  // wrapped into it.
+  double period_cm_ = 0.0;
+  std::vector<double> wrapped_x_;
+  void positionsOf(std::vector<double>& xy, bool wrap_x) const;
+  // The order of places for the first n dynamic particles at (x, y).
+  const std::vector<std::uint32_t>& spatialOrder(const double* x_cm, const double* y_cm,
+                                                 std::size_t n);
+  // The pair list's image shifts, or null without a period.
+  const double* imageShifts() const {
+    return period_cm_ > 0.0 ? neighbors_.imageShift().data() : nullptr;
+  }
   std::vector<double> reorder_scratch_;
   std::vector<std::uint32_t> reorder_ids_;
   SimulationOptions options_;

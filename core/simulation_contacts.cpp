@@ -38,15 +38,20 @@ void Simulation::touchingPairs(ContactsAt at, std::vector<PairContact>& out) con
   NeighborList fresh;
   if (!neighbors_.built() || neighbors_.needsRebuild(x.data(), y.data(), offset)) {
     fresh.configure(radius_, fixed_, options_.skin_cm);
+    if (period_cm_ > 0.0) fresh.setPeriod(period_cm_);
     fresh.build(x.data(), y.data(), offset, 1);
     list = &fresh;
   }
   const bool own_masses = list == &neighbors_ && pair_m_eff_.size() == list->pairCount();
   const std::uint32_t* first = list->first().data();
   const std::uint32_t* second = list->second().data();
+  // With periodic sides the branch is the minimum image, as in the step.
+  const std::vector<double>& shift = list->imageShift();
   for (std::size_t k = 0; k < list->pairCount(); ++k) {
     const std::uint32_t i = first[k], j = second[k];
-    const double dx = x[i] - x[j], dy = y[i] - y[j];
+    double dx = x[i] - x[j];
+    if (!shift.empty()) dx -= shift[k];
+    const double dy = y[i] - y[j];
     const double reach = radius_[i] + radius_[j];
     const double d2 = dx * dx + dy * dy;
     if (!(d2 < reach * reach)) continue;

@@ -12,11 +12,14 @@ namespace shakebox {
 
 struct Container {
   bool present = false;   // false: free particles, nothing to leave
-  double width_cm = 0.0;  // inner width (0 when absent)
+  double width_cm = 0.0;  // inner width (0 when absent); the period when periodic
   double wall_height_cm = 0.0;
   // A dynamic particle whose centre leaves this rectangle (box frame) has
-  // escaped and stops the run.
+  // escaped and stops the run; with periodic sides only y_min counts.
   double x_min_cm = 0.0, x_max_cm = 0.0, y_min_cm = 0.0;
+  // No side walls: x wraps round with period width_cm (box.sides =
+  // "periodic"); particles are given, and reported, with x in [0, width_cm).
+  bool periodic = false;
 };
 
 struct System {

@@ -27,6 +27,7 @@ const std::vector<KeyTreatment>& keyTreatments() {
       {"box.ramp_s", T::Expressed, "the drive's cycles(t), piecewise as core/drive.cpp"},
       {"box.ramp_back", T::Expressed, "the drive's cycles(t), piecewise as core/drive.cpp"},
       {"box.walls", T::Expressed, "wall particles (type 3) or none"},
+      {"box.sides", T::Expressed, "\"walls\": the side walls' particles; \"periodic\" is refused"},
       {"box.wall_radius_cm", T::Expressed, "the wall particles' diameter"},
       {"box.wall_mass", T::Expressed,
        "\"particle\": the wall's own mass in m_eff; \"infinite\": fix freeze on the walls"},
@@ -73,7 +74,10 @@ std::vector<std::string> refusals(const Config& config) {
     if (std::find(known.begin(), known.end(), key.qualified()) == known.end())
       out.push_back(key.qualified() + ": the LAMMPS export does not know this key yet, so it " +
                     "cannot say that the deck expresses it (lammps/export.cpp keyTreatments)");
-  (void)config;
+  if (config.box.sides == Sides::Periodic)
+    out.push_back(
+        "box.sides = \"periodic\": the deck builds a box with side walls; periodic x "
+        "(boundary p) with a floor spanning the period is not written yet");
   return out;
 }
 

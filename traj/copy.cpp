@@ -16,6 +16,7 @@ WriterSetup setupLike(const Reader& in) {
   const double width = in.boxWidth_cm(), height = in.wallHeight_cm();
   s.box_width_cm = std::isfinite(width) ? width : 0.0;
   s.wall_height_cm = std::isfinite(height) ? height : 0.0;
+  s.periodic_x = in.periodicX();
   s.forces = in.has(std::string(path::kForce) + "/value");
   s.contacts = in.hasContacts();
   s.intruder_track = in.has(std::string(path::kIntruderPosition) + "/value");

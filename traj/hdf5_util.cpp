@@ -199,6 +199,39 @@ std::string readStringAttribute(hid_t object, const char* name) {
   return buffer;
 }
 
+std::vector<std::string> readStringArrayAttribute(hid_t object, const char* name) {
+  QuietErrors quiet;
+  if (H5Aexists(object, name) <= 0) return {};
+  Handle attr(H5Aopen(object, name, H5P_DEFAULT));
+  Handle space(H5Aget_space(attr.get()));
+  Handle type(H5Aget_type(attr.get()));
+  if (!space.valid() || H5Tget_class(type.get()) != H5T_STRING) return {};
+  const hssize_t count = H5Sget_simple_extent_npoints(space.get());
+  if (count <= 0 || count > 64) return {};
+  const auto n = static_cast<std::size_t>(count);
+  std::vector<std::string> values;
+  if (H5Tis_variable_str(type.get()) > 0) {
+    Handle memtype(H5Tcopy(H5T_C_S1));
+    H5Tset_size(memtype.get(), H5T_VARIABLE);
+    std::vector<char*> text(n, nullptr);
+    if (H5Aread(attr.get(), memtype.get(), text.data()) < 0) return {};
+    for (char* t : text) {
+      values.emplace_back(t != nullptr ? t : "");
+      if (t != nullptr) H5free_memory(t);
+    }
+    return values;
+  }
+  const std::size_t width = H5Tget_size(type.get());
+  Handle memtype(H5Tcopy(type.get()));
+  std::vector<char> buffer(width * n + 1, '\0');
+  if (H5Aread(attr.get(), memtype.get(), buffer.data()) < 0) return {};
+  for (std::size_t i = 0; i < n; ++i) {
+    std::string v(&buffer[i * width], width);
+    values.push_back(v.substr(0, v.find('\0')));
+  }
+  return values;
+}
+
 void writeScalarString(hid_t parent, const char* name, const std::string& value) {
   Handle type = stringType(value.size() + 1);
   Handle space(H5Screate(H5S_SCALAR));

@@ -86,6 +86,10 @@ std::string readStringAttribute(hid_t object, const char* name);
 // with the enumeration itself as the memory type.
 Handle enumType(hid_t base, const std::vector<std::string>& names);
 
+// All strings of a string attribute (fixed or variable length, at most 64);
+// empty when absent or not strings.
+std::vector<std::string> readStringArrayAttribute(hid_t object, const char* name);
+
 void writeScalarString(hid_t parent, const char* name, const std::string& value);
 // A scalar string dataset (fixed or variable length); "" when absent, not a
 // string, or not exactly one value.

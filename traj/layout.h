@@ -4,7 +4,10 @@
 //
 //   /h5md                         attrs version = [1,1]; groups author (name), creator (name,
 //   version) /particles/all/box            attrs dimension = 2, boundary = ["none","none"];
-//                                 dataset edges [2] = inner width, wall height (cm)
+//                                 dataset edges [2] = inner width, wall height (cm).
+//                                 Periodic sides: boundary = ["periodic","none"], x of
+//                                 the frames wrapped into [0, width); the intruder track
+//                                 unwrapped (as far as the intruder travelled)
 //   /particles/all/position       step [n] int64, time [n] s, value [n][N][2] cm   (lab frame)
 //   /particles/all/velocity       ... value [n][N][2] cm s-1
 //   /particles/all/angle          ... value [n][N] rad (counter-clockwise)

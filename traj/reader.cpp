@@ -184,6 +184,7 @@ struct Reader::Impl {
   std::vector<std::int64_t> id;
   double width = std::numeric_limits<double>::quiet_NaN();
   double height = std::numeric_limits<double>::quiet_NaN();
+  bool periodic_x = false;
   FileState state;
   // Of /connectivity/contacts: where each complete frame's rows start (one
   // more entry than frames); empty without contacts.
@@ -401,6 +402,11 @@ void Reader::Impl::load() {
     if (e.size() >= 1) r.width = e[0];
     if (e.size() >= 2) r.height = e[1];
   }
+  if (r.exists(path::kBox)) {
+    Handle box(H5Gopen2(r.file.get(), path::kBox, H5P_DEFAULT));
+    const auto boundary = h5::readStringArrayAttribute(box.get(), "boundary");
+    r.periodic_x = !boundary.empty() && boundary[0] == "periodic";
+  }
 
   // Frames count as complete only when every per-frame group holds them
   // (and, in a file its writer did not close or one cut short, when their
@@ -525,6 +531,9 @@ double Reader::boxWidth_cm() const {
 }
 double Reader::wallHeight_cm() const {
   return impl_->height;
+}
+bool Reader::periodicX() const {
+  return impl_->periodic_x;
 }
 
 bool Reader::has(const std::string& object_path) const {

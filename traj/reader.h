@@ -71,6 +71,9 @@ class Reader {
   const std::vector<std::int64_t>& id() const;
   double boxWidth_cm() const;    // from /particles/all/box/edges; NaN when absent
   double wallHeight_cm() const;  // idem
+  // x periodic with period boxWidth_cm() (box boundary[0] = "periodic"):
+  // frame positions are wrapped into [0, W), the intruder track is not.
+  bool periodicX() const;
 
   // True when an object (group or dataset) exists at the absolute path.
   bool has(const std::string& object_path) const;

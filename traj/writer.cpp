@@ -228,7 +228,8 @@ Writer::Writer(const std::string& path, const WriterSetup& setup) : impl_(new Im
     Handle particles(H5Gopen2(f, path::kParticles, H5P_DEFAULT));
     Handle box = h5::createGroup(particles.get(), "box");
     h5::writeIntAttribute(box.get(), "dimension", 2);
-    h5::writeStringArrayAttribute(box.get(), "boundary", {"none", "none"});
+    h5::writeStringArrayAttribute(box.get(), "boundary",
+                                  {setup.periodic_x ? "periodic" : "none", "none"});
     const std::array<double, 2> edges{setup.box_width_cm, setup.wall_height_cm};
     writeArray<double>(box.get(), "edges", H5T_NATIVE_DOUBLE, edges, "cm",
                        "inner width of the box and height of its walls", path);

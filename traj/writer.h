@@ -22,6 +22,7 @@ struct WriterSetup {
   std::span<const std::int32_t> species;
   double box_width_cm = 0.0;
   double wall_height_cm = 0.0;
+  bool periodic_x = false;      // box boundary ["periodic", "none"]: x wraps with period W
   bool forces = false;          // create /particles/all/force
   bool contacts = false;        // create /connectivity/contacts
   bool intruder_track = false;  // create /observables/intruder_*

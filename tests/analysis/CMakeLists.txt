@@ -16,6 +16,7 @@ shakebox_test(shakebox_analysis_tests
     test_analyze_file.cpp
     test_consistency.cpp
     test_summary_table.cpp
+    test_periodic_bands.cpp
   LIBS shakebox::analysis)
 # The file-level tests build a foreign HDF5 file with analysis/h5.h.
 target_include_directories(shakebox_analysis_tests_objects SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})

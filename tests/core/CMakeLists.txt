@@ -3,11 +3,13 @@ shakebox_test(core_tests
           config_test.cpp initial_csv_test.cpp pair_order_test.cpp memory_order_test.cpp
           pair_kernel_test.cpp shared_prefix_test.cpp flight_scheduler_test.cpp
           run_cli_test.cpp energy_audit_test.cpp resume_test.cpp
-          contacts_test.cpp
+          contacts_test.cpp periodic_test.cpp
           cli_habits_test.cpp
   LIBS shakebox::core shakebox::traj
   THREADED PairOrder.* StepsInFlight.* FlightScheduler.* Advance.* TouchingPairs.* RunCommand.OneAndTwoThreadsGiveIdenticalBytes
-           RunCommand.MoreThreadsThanCpusRunOnOnePerCpu)
+           RunCommand.MoreThreadsThanCpusRunOnOnePerCpu
+           PeriodicEngine.StepsInFlightAndThreadsGiveTheBytesOfOneStepAtATime
+           PeriodicEngine.OneAndTwoThreadsGiveIdenticalBytes PeriodicNeighbors.* Shapes/PeriodicNeighbors.*)
 # contacts_test compares trajectories dataset by dataset.
 target_include_directories(core_tests_objects SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(core_tests_objects PRIVATE ${HDF5_DEFINITIONS})

@@ -704,6 +704,7 @@ TEST(Config, ToTomlWritesSectionsAndKeysInOrder) {
       "ramp_s = 0.0",
       "ramp_back = false",
       "walls = true",
+      "sides = \"walls\"",
       "wall_radius_cm = 1.0",
       "wall_mass = \"particle\"",
       "[grains]",

@@ -48,6 +48,9 @@ TEST(ExportKeys, EveryConfigKeyHasADecisionAndNoOther) {
   }
   EXPECT_EQ(decided, config_keys);
   EXPECT_TRUE(refusals(parseConfig("", "test.toml")).empty());
+  const auto periodic = refusals(parseConfig("[box]\nsides = \"periodic\"\n", "test.toml"));
+  ASSERT_EQ(periodic.size(), 1u);
+  EXPECT_NE(periodic[0].find("box.sides"), std::string::npos) << periodic[0];
 }
 
 TEST(Export, DataFileHoldsShakeboxsParticles) {
