@@ -235,6 +235,14 @@ TEST(ShippedStudies, EveryExamplePlans) {
   const StudyPlan depth = makeStudyPlan(loadStudySpec(dir + "/start-depth.toml"), "/tmp/s");
   EXPECT_GE(depth.spec.seeds.size(), 8u);
   EXPECT_EQ(depth.spec.axes.at(0).key, "intruder.y_cm");
+  for (const char* name : {"/periodic-vs-walls.toml", "/periodic-small.toml"}) {
+    const StudyPlan sides = makeStudyPlan(loadStudySpec(dir + name), "/tmp/s");
+    std::size_t periodic = 0, walls = 0;
+    for (const auto& job : sides.plan.jobs)
+      (job.config.box.sides == Sides::Periodic ? periodic : walls) += 1;
+    EXPECT_GE(periodic, 3u) << name;
+    EXPECT_EQ(periodic, walls) << name;
+  }
 }
 
 }  // namespace
