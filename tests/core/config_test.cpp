@@ -830,10 +830,10 @@ TEST(ConfigDocs, EveryKeyIsDocumentedWithItsDefault) {
         << key << " = " << value;
     EXPECT_EQ(toToml(parsed), toToml(defaults)) << "default of " << section << "." << key;
   }
-  EXPECT_EQ(keys, 38);
+  EXPECT_EQ(keys, 39);
   std::size_t documented = 0;
   for (const auto& [s, keys_in_section] : rows) documented += keys_in_section.size();
-  EXPECT_EQ(documented, 38u) << "docs list keys that do not exist";
+  EXPECT_EQ(documented, 39u) << "docs list keys that do not exist";
 }
 
 }  // namespace
