@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <sstream>
 #include <string>
 
 #include "analysis/error.h"
@@ -34,6 +35,17 @@ bool FlowBands::rises(double x_cm) const {
   const double x = x_cm - w * std::floor(x_cm / w);
   const auto c = std::min(static_cast<std::size_t>(x / column_cm), rising.size() - 1);
   return rising[c] != 0;
+}
+
+std::string fluxBandsDescription(const FluxProfile& flux) {
+  std::ostringstream out;
+  out.precision(3);
+  if (flux.bands_by_flow)
+    out << "bands by flow: rising columns (centre) and sinking ones (walls), "
+        << flux.flow_column_cm << " cm wide";
+  else
+    out << "central band |x - W/2| < " << flux.centre_half_width_cm << " cm";
+  return out.str();
 }
 
 FlowBands flowBands(const StrobeSeries& series, const Window& window, double column_cm,

@@ -3,6 +3,7 @@
 // height lines; and the per-period flux through one plane used by the ramp.
 #include <cstddef>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "analysis/results.h"
@@ -82,6 +83,11 @@ FluxProfile fluxProfile(const StrobeSeries& series, const Window& window,
 // in fluxProfile (with periodic x: flowBands over the whole series).
 std::vector<double> planeFluxPerPeriod(const StrobeSeries& series, double plane_cm,
                                        double centre_half_width_cm, bool include_intruder);
+
+// How the profile's bands were cut, for a console line: "central band
+// |x - W/2| < 15 cm", or with periodic x "bands by flow: rising columns
+// (centre) and sinking ones (walls), 4 cm wide".
+std::string fluxBandsDescription(const FluxProfile& flux);
 
 // The peak of a flux profile and how deep the rolls reach: the largest Φ,
 // its standard error and height, and the lowest line D down to which Φ stays

@@ -6,6 +6,8 @@
 #include <cstdarg>
 #include <cstdio>
 
+#include "analysis/flux.h"
+
 namespace shakebox::analysis {
 
 std::string format(const char* fmt, ...) {
@@ -80,11 +82,11 @@ std::vector<std::string> describe(const AnalysisResults& r) {
     for (std::size_t i = 1; i < f.phi_particles_per_period.size(); ++i) {
       if (std::abs(f.phi_particles_per_period[i]) > std::abs(f.phi_particles_per_period[k])) k = i;
     }
-    out.push_back(
-        format("flux: %zu lines, largest |Phi| = %.3g +- %.2g particles/period at D = "
-               "%.3g cm (central band |x - W/2| < %.3g cm)",
-               f.height_cm.size(), f.phi_particles_per_period[k],
-               f.phi_stderr_particles_per_period[k], f.height_cm[k], f.centre_half_width_cm));
+    out.push_back(format(
+        "flux: %zu lines, largest |Phi| = %.3g +- %.2g particles/period at D = "
+        "%.3g cm (%s)",
+        f.height_cm.size(), f.phi_particles_per_period[k], f.phi_stderr_particles_per_period[k],
+        f.height_cm[k], fluxBandsDescription(f).c_str()));
   }
   if (r.has_intruder) {
     const IntruderResult& in = r.intruder;

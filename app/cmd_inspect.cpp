@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "analysis/flux.h"
 #include "analysis/intruder.h"
 #include "analysis/load.h"
 #include "analysis/results_io.h"
@@ -325,9 +326,8 @@ void inspectAnalysis(const InspectArgs& args) {
   }
   if (args.flux) {
     const auto& f = r.flux;
-    std::printf(
-        "# flux Phi(D) over %zu periods, surface %.4g cm, central band |x - W/2| < %.4g cm\n",
-        f.periods, f.surface.mean_cm, f.centre_half_width_cm);
+    std::printf("# flux Phi(D) over %zu periods, surface %.4g cm, %s\n", f.periods,
+                f.surface.mean_cm, analysis::fluxBandsDescription(f).c_str());
     std::printf("%10s %14s %14s %14s %14s\n", "D_cm", "phi_per_period", "phi_stderr", "j_centre",
                 "j_walls");
     for (std::size_t k = 0; k < f.height_cm.size(); ++k) {

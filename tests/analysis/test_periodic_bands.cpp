@@ -8,6 +8,7 @@
 #include <numeric>
 
 #include "analysis/flux.h"
+#include "analysis/summary.h"
 #include "analysis/velocity_field.h"
 #include "tests/analysis/synthetic.h"
 
@@ -90,6 +91,25 @@ TEST(PeriodicBands, FluxCountsRisingColumnsAsCentreAndSinkingOnesAsWalls) {
   const FluxProfile w = fluxProfile(walls, wholeWindow(walls), FluxOptions{}, given(80.0));
   EXPECT_FALSE(w.bands_by_flow);
   EXPECT_EQ(total(w.j_centre_count), 18 - 2 * 17);
+}
+
+// The console summary names the bands used, not a central half width that
+// is not there (it printed "|x - W/2| < 0 cm").
+TEST(PeriodicBands, SummarySaysTheBandsAreByFlow) {
+  const StrobeSeries s = rollAcrossTheSeam(true);
+  AnalysisResults r;
+  r.has_flux = true;
+  r.flux = fluxProfile(s, wholeWindow(s), FluxOptions{}, given(80.0));
+  std::string line;
+  for (const std::string& l : describe(r))
+    if (l.rfind("flux:", 0) == 0) line = l;
+  EXPECT_NE(line.find("bands by flow: rising columns (centre) and sinking ones (walls), 4 cm wide"),
+            std::string::npos)
+      << line;
+  EXPECT_EQ(line.find("W/2"), std::string::npos) << line;
+  const StrobeSeries walls = rollAcrossTheSeam(false);
+  r.flux = fluxProfile(walls, wholeWindow(walls), FluxOptions{}, given(80.0));
+  EXPECT_EQ(fluxBandsDescription(r.flux), "central band |x - W/2| < 10 cm");
 }
 
 TEST(PeriodicBands, PlaneFluxUsesTheFlowBandsOfTheWholeSeries) {
