@@ -14,6 +14,7 @@
 // drive (the bed pressed onto the floor or flying), and the first period
 // after settling is dearer than later ones (a denser bed).
 #include <benchmark/benchmark.h>
+#include <time.h>
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -88,10 +89,26 @@ struct BuildTimer : StepCounts {
   }
 };
 
-double secondsOf(Simulation& sim, long steps) {
+// The process's CPU time, s (all its threads): on a loaded machine the
+// wall clock times the other programs too, the CPU time this one alone.
+double processCpu_s() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+struct Timed {
+  double wall_s = 0.0, cpu_s = 0.0;
+};
+
+Timed secondsOf(Simulation& sim, long steps) {
+  const double cpu_start = processCpu_s();
   const auto start = std::chrono::steady_clock::now();
   sim.advance(steps);
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  Timed t;
+  t.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  t.cpu_s = processCpu_s() - cpu_start;
+  return t;
 }
 
 // One repetition: a fresh engine, its warm-up, the timed steps, the
@@ -107,11 +124,17 @@ void timeOnce(benchmark::State& state, const System& system, SimulationOptions o
   sim.advance(o.warm_up);  // caches, pair-list capacity
   const double bytes = residentBytes() - memory_before;
   const BuildTimer before = watched;
-  const double seconds = secondsOf(sim, steps);
+  const Timed timed = secondsOf(sim, steps);
+  const double seconds = timed.wall_s;
   state.SetIterationTime(seconds);
   const double particles = static_cast<double>(system.size());
   auto& c = state.counters;
   c["particle_steps_per_s"] = static_cast<double>(steps) * particles / seconds;
+  // By CPU time (comparable on a loaded machine; the threads' CPU summed),
+  // and per grain-step (boxes of the same grains with and without side walls).
+  c["particle_steps_per_cpu_s"] = static_cast<double>(steps) * particles / timed.cpu_s;
+  c["grain_steps_per_cpu_s"] =
+      static_cast<double>(steps) * static_cast<double>(grains) / timed.cpu_s;
   c["steps_per_s"] = static_cast<double>(steps) / seconds;
   c["particles"] = particles;
   c["dynamic"] = static_cast<double>(system.dynamic);
