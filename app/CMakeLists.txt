@@ -14,6 +14,7 @@ add_executable(shakebox
   compare_files.cpp
   compare_report.cpp
   cmd_study.cpp
+  ranks.cpp
 )
 target_include_directories(shakebox PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(shakebox PRIVATE shakebox::core shakebox::traj shakebox::analysis

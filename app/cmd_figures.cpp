@@ -1,11 +1,14 @@
 // shakebox figures [--profile quick|paper] [-o DIR] [--jobs N] [--only fig3,...] [--check DIR]
-//                  [--plan]
+//                  [--plan [--ranks N]]
 // The main job: recipes -> runs (cached) -> analyses -> figures -> report.md;
 // with --check, then compares the figures and analysis files with DIR's.
+// Under mpirun or srun the runs go over the ranks (app/ranks.h,
+// docs/mpi.md); rank 0 analyses and draws as without MPI.
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <set>
 #include <sstream>
@@ -14,6 +17,7 @@
 #include "app/commands.h"
 #include "app/compare_files.h"
 #include "app/json.h"
+#include "app/ranks.h"
 #include "figures/claims.h"
 #include "figures/draw.h"
 #include "figures/plan.h"
@@ -35,6 +39,7 @@ struct FiguresArgs {
   std::string recipes_dir = SHAKEBOX_FIGURES_DIR;
   std::string check_dir;  // expected figures and analysis files, when --check
   bool plan_only = false;
+  int ranks = 0;  // --plan --ranks N
   compare::Options compare;
   bool json = false;
 };
@@ -77,67 +82,92 @@ void checkOutputFolder(const FiguresArgs& args) {
 
 void execute(const FiguresArgs& args) {
   const auto start = std::chrono::steady_clock::now();
-  if (!args.check_dir.empty() &&
-      !compare::checkFolderUsable("shakebox figures", args.check_dir, args.output)) {
-    throw CommandExit{2};
-  }
-  std::vector<std::string> recipes;
-  for (const std::string& item : args.only) {
-    std::stringstream list(item);
-    for (std::string name; std::getline(list, name, ',');) {
-      if (name.empty()) continue;
-      const auto& m = figureRecipes();
-      if (auto it = m.find(name); it != m.end()) {
-        recipes.insert(recipes.end(), it->second.begin(), it->second.end());
-      } else {
-        recipes.push_back(name);  // a recipe name; makePlan checks it
-      }
-    }
-  }
-  const int workers = args.jobs > 0
+  const std::unique_ptr<Ranks> ranks = Ranks::join("shakebox figures", args.jobs);
+  const bool master = !ranks || ranks->master();
+  const int workers = ranks ? ranks->workers()
+                      : args.jobs > 0
                           ? args.jobs
                           : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   figures::Plan plan;
-  try {
-    checkOutputFolder(args);
-    plan = figures::makePlan(args.recipes_dir, args.profile, args.output + "/cache", recipes);
-  } catch (const ConfigError& e) {
-    std::fprintf(stderr, "shakebox figures: error: %s\n", e.what());
-    throw CommandExit{2};
-  } catch (const files::Error& e) {
-    std::fprintf(stderr, "shakebox figures: error: %s\n", e.what());
-    throw CommandExit{2};
-  }
+  eachRank(ranks.get(), [&] {
+    if (args.ranks > 0 && !args.plan_only) {
+      sayError("shakebox figures", "--ranks " + std::to_string(args.ranks) +
+                                       " only predicts and needs --plan; to run on N ranks: "
+                                       "mpirun -np N shakebox figures ...");
+      throw CommandExit{2};
+    }
+    if (master && !args.check_dir.empty() &&
+        !compare::checkFolderUsable("shakebox figures", args.check_dir, args.output)) {
+      throw CommandExit{2};
+    }
+    std::vector<std::string> recipes;
+    for (const std::string& item : args.only) {
+      std::stringstream list(item);
+      for (std::string name; std::getline(list, name, ',');) {
+        if (name.empty()) continue;
+        const auto& m = figureRecipes();
+        if (auto it = m.find(name); it != m.end()) {
+          recipes.insert(recipes.end(), it->second.begin(), it->second.end());
+        } else {
+          recipes.push_back(name);  // a recipe name; makePlan checks it
+        }
+      }
+    }
+    try {
+      checkOutputFolder(args);
+      plan = figures::makePlan(args.recipes_dir, args.profile, args.output + "/cache", recipes);
+    } catch (const ConfigError& e) {
+      sayError("shakebox figures", e.what());
+      throw CommandExit{2};
+    } catch (const files::Error& e) {
+      sayError("shakebox figures", e.what());
+      throw CommandExit{2};
+    }
+  });
   if (args.plan_only) {
+    if (!master) return;
     std::printf("figures, profile %s -> %s\n\n%s", args.profile.c_str(), args.output.c_str(),
                 study::planText(plan, workers).c_str());
+    const int predict_ranks = args.ranks > 0 ? args.ranks : ranks ? ranks->size() : 0;
+    if (predict_ranks > 0) std::printf("%s", ranksPlanText(plan, predict_ranks).c_str());
     return;
   }
-  std::filesystem::create_directories(args.output + "/cache");
+  if (ranks)
+    ranks->checkCacheWritable("shakebox figures", args.output + "/cache");
+  else
+    std::filesystem::create_directories(args.output + "/cache");
   std::size_t runs = 0;
   for (const auto& j : plan.jobs) runs += j.kind == figures::Job::Kind::Run;
-  std::fprintf(
-      stderr,
-      "shakebox figures: profile %s, %zu jobs (%zu packings, %zu runs), %d at a time -> %s\n",
-      args.profile.c_str(), plan.jobs.size(), plan.jobs.size() - runs, runs, workers,
-      args.output.c_str());
+  if (master)
+    std::fprintf(stderr,
+                 "shakebox figures: profile %s, %zu jobs (%zu packings, %zu runs), %d at a "
+                 "time%s -> %s\n",
+                 args.profile.c_str(), plan.jobs.size(), plan.jobs.size() - runs, runs, workers,
+                 ranks ? ranks->description().c_str() : "", args.output.c_str());
   std::mutex log_mutex;
   auto log = [&](const std::string& line) {
     std::lock_guard<std::mutex> lock(log_mutex);
     std::fprintf(stderr, "%s\n", line.c_str());
   };
-  study::PoolOptions pool;
-  pool.workers = workers;
-  pool.log = log;
-  const auto outcomes = study::runPlan(plan, pool);
+  std::vector<study::JobOutcome> outcomes;
+  if (ranks) {
+    outcomes = ranks->run("shakebox figures", plan, log);
+    if (!master) return;
+  } else {
+    study::PoolOptions pool;
+    pool.workers = workers;
+    pool.log = log;
+    outcomes = study::runPlan(plan, pool);
+  }
   log("analysing...");
   const figures::Study study = figures::analysePlan(plan, outcomes, args.output + "/analysis", log);
   log("drawing...");
   const auto drawn = figures::drawFigures(study, args.output);
   figures::ReportContext ctx;
   ctx.figures_dir = args.recipes_dir;
-  ctx.command = "shakebox figures --profile " + args.profile + " -o " + args.output + " --jobs " +
-                std::to_string(workers);
+  ctx.command = (ranks ? "mpirun -np " + std::to_string(ranks->size()) + " " : std::string()) +
+                "shakebox figures --profile " + args.profile + " -o " + args.output +
+                (ranks ? std::string() : " --jobs " + std::to_string(workers));
   ctx.workers = workers;
   ctx.total_wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -210,6 +240,10 @@ void addFiguresCommand(CLI::App& app) {
                 "The summary (figures, claims' verdicts, report) as one JSON object on stdout");
   cmd->add_flag("--plan", args->plan_only,
                 "Print the runs, their cost and the estimated time, and exit without running");
+  cmd->add_option("--ranks", args->ranks,
+                  "With --plan: also the makespan predicted on this many MPI ranks (rank 0 hands "
+                  "out, the others run; docs/mpi.md)")
+      ->check(CLI::Range(1, 1000000));
   cmd->callback([args] { execute(*args); });
 }
 

@@ -1,16 +1,21 @@
-// shakebox study STUDY.toml -o DIR [--jobs N] [--plan] [--check EXPECTED]
+// shakebox study STUDY.toml -o DIR [--jobs N] [--plan [--ranks N]] [--check EXPECTED]
 // Ensembles and parameter sweeps: the study file's cases x seeds -> runs
 // (planned, cached, resumed) -> analyses -> results.csv, summary.csv,
 // summary.h5, figures and report.md (docs/studies.md); with --check, then
 // compares them with EXPECTED's (app/compare_files.h, docs/compare.md).
+// Under mpirun or srun the runs go over the ranks (app/ranks.h,
+// docs/mpi.md); rank 0 analyses and writes as without MPI.
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
+#include <memory>
 #include <mutex>
 #include <thread>
 
 #include "app/commands.h"
 #include "app/compare_files.h"
+#include "app/ranks.h"
 #include "study/cases.h"
 #include "study/draw.h"
 #include "study/plan_text.h"
@@ -31,12 +36,13 @@ struct StudyArgs {
   std::string output;
   int jobs = 0;
   bool plan_only = false;
+  int ranks = 0;          // --plan --ranks N
   std::string check_dir;  // expected results, when --check
   compare::Options compare;
 };
 
 [[noreturn]] void refuseStudy(const std::string& message) {
-  std::fprintf(stderr, "shakebox study: error: %s\n", message.c_str());
+  sayError("shakebox study", message);
   throw CommandExit{2};
 }
 
@@ -86,29 +92,46 @@ void printPlan(const study::StudyPlan& sp, int workers) {
 
 void execute(const StudyArgs& args) {
   const auto start = std::chrono::steady_clock::now();
-  const int workers = args.jobs > 0
+  const std::unique_ptr<Ranks> ranks = Ranks::join("shakebox study", args.jobs);
+  const bool master = !ranks || ranks->master();
+  const int workers = ranks ? ranks->workers()
+                      : args.jobs > 0
                           ? args.jobs
                           : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   study::StudyPlan sp;
-  try {
-    sp = study::makeStudyPlan(study::loadStudySpec(args.study_path), args.output);
-  } catch (const ConfigError& e) {
-    refuseStudy(e.what());
-  }
-  checkOutputs(sp, args.output);
-  if (!args.check_dir.empty() &&
-      !compare::checkFolderUsable("shakebox study", args.check_dir, args.output))
-    throw CommandExit{2};
+  eachRank(ranks.get(), [&] {
+    if (args.ranks > 0 && !args.plan_only)
+      refuseStudy("--ranks " + std::to_string(args.ranks) +
+                  " only predicts and needs --plan; to run on N ranks: mpirun -np N shakebox "
+                  "study ...");
+    try {
+      sp = study::makeStudyPlan(study::loadStudySpec(args.study_path), args.output);
+    } catch (const ConfigError& e) {
+      refuseStudy(e.what());
+    }
+    checkOutputs(sp, args.output);
+    if (master && !args.check_dir.empty() &&
+        !compare::checkFolderUsable("shakebox study", args.check_dir, args.output))
+      throw CommandExit{2};
+  });
   if (args.plan_only) {
+    if (!master) return;
     printPlan(sp, workers);
+    const int predict_ranks = args.ranks > 0 ? args.ranks : ranks ? ranks->size() : 0;
+    if (predict_ranks > 0) std::printf("%s", ranksPlanText(sp.plan, predict_ranks).c_str());
     return;
   }
-  try {
-    study::checkDiskSpace(sp.plan, args.output);
-  } catch (const ConfigError& e) {
-    refuseStudy(e.what());
-  }
-  {
+  eachRank(ranks.get(), [&] {
+    if (!master) return;  // one check of the shared folder
+    try {
+      study::checkDiskSpace(sp.plan, args.output);
+    } catch (const ConfigError& e) {
+      refuseStudy(e.what());
+    }
+  });
+  if (ranks) {
+    ranks->checkCacheWritable("shakebox study", sp.plan.cache_dir);
+  } else {
     std::error_code ec;
     fs::create_directories(sp.plan.cache_dir, ec);
     if (ec)
@@ -122,15 +145,23 @@ void execute(const StudyArgs& args) {
   };
   std::size_t runs = 0;
   for (const auto& j : sp.plan.jobs) runs += j.kind == study::Job::Kind::Run;
-  std::fprintf(stderr,
-               "shakebox study: %s, %zu case(s) x %zu seed(s): %zu jobs (%zu packings, %zu runs), "
-               "%d at a time -> %s\n",
-               sp.spec.name.c_str(), sp.cases.size(), sp.spec.seeds.size(), sp.plan.jobs.size(),
-               sp.plan.jobs.size() - runs, runs, workers, args.output.c_str());
-  study::PoolOptions pool;
-  pool.workers = workers;
-  pool.log = log;
-  const auto outcomes = study::runPlan(sp.plan, pool);
+  if (master)
+    std::fprintf(stderr,
+                 "shakebox study: %s, %zu case(s) x %zu seed(s): %zu jobs (%zu packings, %zu "
+                 "runs), %d at a time%s -> %s\n",
+                 sp.spec.name.c_str(), sp.cases.size(), sp.spec.seeds.size(), sp.plan.jobs.size(),
+                 sp.plan.jobs.size() - runs, runs, workers,
+                 ranks ? ranks->description().c_str() : "", args.output.c_str());
+  std::vector<study::JobOutcome> outcomes;
+  if (ranks) {
+    outcomes = ranks->run("shakebox study", sp.plan, log);
+    if (!master) return;
+  } else {
+    study::PoolOptions pool;
+    pool.workers = workers;
+    pool.log = log;
+    outcomes = study::runPlan(sp.plan, pool);
+  }
   const double simulate_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   log("analysing...");
@@ -145,8 +176,10 @@ void execute(const StudyArgs& args) {
   for (const auto& f : figures)
     log(f.drawn ? "  " + out + "/" + f.file : "  not drawn: " + f.file + " (" + f.why_not + ")");
   study::ReportContext ctx;
-  ctx.command =
-      "shakebox study " + args.study_path + " -o " + out + " --jobs " + std::to_string(workers);
+  ctx.command = ranks ? "mpirun -np " + std::to_string(ranks->size()) + " shakebox study " +
+                            args.study_path + " -o " + out
+                      : "shakebox study " + args.study_path + " -o " + out + " --jobs " +
+                            std::to_string(workers);
   ctx.workers = workers;
   ctx.simulate_wall_s = simulate_s;
   ctx.total_wall_s =
@@ -179,6 +212,10 @@ void addStudyCommand(CLI::App& app) {
       ->check(CLI::Range(1, 256));
   cmd->add_flag("--plan", args->plan_only,
                 "Print the runs, their cost and the estimated time, and exit without running");
+  cmd->add_option("--ranks", args->ranks,
+                  "With --plan: also the makespan predicted on this many MPI ranks (rank 0 hands "
+                  "out, the others run; docs/mpi.md)")
+      ->check(CLI::Range(1, 1000000));
   addCheckOptions(*cmd, args->check_dir, args->compare);
   cmd->callback([args] { execute(*args); });
 }

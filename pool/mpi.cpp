@@ -1,6 +1,7 @@
 #include "pool/mpi.h"
 
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <stdexcept>
 #include <thread>
@@ -52,6 +53,12 @@ void largestOnEveryRank(std::vector<int>& values) {
                 MPI_COMM_WORLD);
 }
 
+void abortEveryRank(int code) {
+  std::fflush(nullptr);
+  MPI_Abort(MPI_COMM_WORLD, code);
+  std::_Exit(code);  // MPI_Abort does not return; in case it does
+}
+
 void sleepingBarrier() {
   MPI_Request request;
   MPI_Ibarrier(MPI_COMM_WORLD, &request);
@@ -88,6 +95,10 @@ bool onEveryRank(bool ok) {
 }
 void broadcast(std::vector<int>&) {}
 void largestOnEveryRank(std::vector<int>&) {}
+void abortEveryRank(int code) {
+  std::fflush(nullptr);
+  std::_Exit(code);
+}
 void sleepingBarrier() {}
 
 MpiSession::MpiSession(int*, char***) {

@@ -23,6 +23,9 @@ void broadcast(std::vector<int>& values);
 // Element by element, the largest of every rank's values, on every rank
 // (each rank passes as many).
 void largestOnEveryRank(std::vector<int>& values);
+// Ends every rank of the job now with `code` (MPI_Abort): for a rank that
+// failed alone while the others wait for it.
+[[noreturn]] void abortEveryRank(int code);
 // Waits for every rank without Open MPI's full-speed polling (a barrier
 // tested with sleeps): the workers wait so while rank 0 analyses.
 void sleepingBarrier();

@@ -56,6 +56,14 @@ double measuredSpeed(const std::string& cache_dir) {
   return rates[rates.size() / 2];
 }
 
+void recordSpeed(const std::string& cache_dir, const JobOutcome& r, int workers) {
+  if (r.particle_steps <= 0 || r.wall_s < 0.5) return;
+  std::ofstream out(cache_dir + "/speed.tsv", std::ios::app);
+  char line[96];
+  std::snprintf(line, sizeof line, "%.6g %.4g %d\n", r.particle_steps, r.wall_s, workers);
+  out << line;
+}
+
 double calibrateSpeed(const Config& config, double seconds) {
   const System system = buildSystem(config);
   Simulation sim(system, simulationOptions(config, 1));
@@ -138,6 +146,7 @@ JobOutcome runJob(const Plan& plan, std::size_t k, const std::function<void(doub
                   result.particle_steps / std::max(1e-9, s.wall_seconds));
     result.summary = line;
     result.max_overlap_ratio = s.max_overlap_ratio;
+    result.resumed_at_step = s.resumed_at_step;
   } catch (const std::exception& e) {
     result.failure = e.what();
   }
@@ -289,12 +298,7 @@ class Pool {
 
   // Under the mutex: one line per simulated job, for --plan's estimates.
   void recordSpeed(const JobOutcome& r) {
-    if (r.particle_steps <= 0 || r.wall_s < 0.5) return;
-    std::ofstream out(plan_.cache_dir + "/speed.tsv", std::ios::app);
-    char line[96];
-    std::snprintf(line, sizeof line, "%.6g %.4g %d\n", r.particle_steps, r.wall_s,
-                  options_.workers);
-    out << line;
+    study::recordSpeed(plan_.cache_dir, r, options_.workers);
   }
 
   const Plan& plan_;

@@ -5,6 +5,7 @@
 // its hash, so that a second call finds it and an interrupted call resumes
 // (a run cut short goes on from its checkpoint). Another executor (an MPI
 // pool) takes the same Plan and returns the same outcomes.
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
@@ -20,7 +21,8 @@ struct JobOutcome {
   std::string failure;  // why not ok
   std::string summary;  // one line: particles, steps, frames
   double max_overlap_ratio = 0.0;
-  double particle_steps = 0.0;  // simulated by this call
+  double particle_steps = 0.0;        // simulated by this call
+  std::int64_t resumed_at_step = -1;  // shaking step it went on from a checkpoint; -1: not
 };
 
 struct PoolOptions {
@@ -50,6 +52,10 @@ std::vector<JobOutcome> runPlan(const Plan& plan, const PoolOptions& options);
 // largest such sum over the jobs that start from it (the longest chain
 // first keeps the workers busy to the end).
 std::vector<double> chainCost(const Plan& plan);
+
+// Appends the job's speed to cache_dir/speed.tsv (what measuredSpeed reads)
+// when it simulated for long enough to tell; `workers`: jobs running at once.
+void recordSpeed(const std::string& cache_dir, const JobOutcome& outcome, int workers);
 
 // Measured speed of this machine: particle-steps per second of one worker,
 // from the jobs this cache has run (cache_dir/speed.tsv, written by
