@@ -50,8 +50,10 @@ if(SHAKEBOX_MPI)
   set_tests_properties(pool.mpi.study_same pool.mpi.study_dies pool.mpi.study_single
                        PROPERTIES FIXTURES_REQUIRED mpi_study)
   if(SHAKEBOX_SANITIZE)
-    # Open MPI keeps its allocations to the end of the process: LeakSanitizer
-    # would report them as leaks of every MPI program.
+    # Open MPI leaves allocations behind in MPI_Finalize, many of them made by
+    # components it has dlclose()d by then: LeakSanitizer reports them from
+    # "<unknown module>", which no suppression by library name can match. .ci/run
+    # leaves pool.mpi.study_* out of its sanitized pass (minutes of engine).
     set_tests_properties(pool.mpi.np1 pool.mpi.np3 pool.mpi.worker_dies ${study_tests} PROPERTIES
                          ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
   endif()
