@@ -34,7 +34,7 @@ bool stopped(const std::atomic<bool>* stop) {
 // that touch lie in the same or neighbouring cells.
 class CellGrid {
  public:
-  CellGrid(const System& s, double cell_cm) : s_(s), cell_(cell_cm) {
+  CellGrid(const System& s, double cell_cm) : cell_(cell_cm) {
     for (std::size_t p = 0; p < s.size(); ++p)
       cells_[key(cellOf(s.x_cm[p]), cellOf(s.y_cm[p]))].push_back(p);
   }
@@ -55,7 +55,6 @@ class CellGrid {
   static std::int64_t key(std::int64_t cx, std::int64_t cy) {
     return cx * 2'000'003 + cy;  // cells are never 2e6 apart in a box of at most 1e5 cm
   }
-  const System& s_;
   double cell_;
   std::unordered_map<std::int64_t, std::vector<std::size_t>> cells_;
 };
