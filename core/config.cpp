@@ -591,6 +591,7 @@ class Parser {
              "a diameter of at most box.width_cm / 2 (here " + displayNumber(0.5 * b.width_cm) +
                  " cm) when box.sides = \"periodic\"");
     }
+    checkIntruderBetweenWalls();
     if (b.amplitude_cm > 0 && !(b.frequency_hz > 0)) {
       fail("box.frequency_hz", tomlFloat(b.frequency_hz),
            "> 0 when box.amplitude_cm > 0 (here " + displayNumber(b.amplitude_cm) + ")");
@@ -783,6 +784,23 @@ class Parser {
     const auto it = origins_.find(qualified);
     return it == origins_.end() ? file_ : it->second.where;
   }
+  // Between side walls the intruder must fit: radius_cm <= x_cm <= W - radius_cm.
+  void checkIntruderBetweenWalls() const {
+    const double r = c_.intruder.radius_cm, w = c_.box.width_cm;
+    if (!c_.box.walls || c_.box.sides == Sides::Periodic || !c_.intruder.x_cm || !(r > 0.0))
+      return;
+    const double x = *c_.intruder.x_cm;
+    if (x >= r && x <= w - r) return;
+    // Blame whichever of the three was set last.
+    std::string blame = "intruder.x_cm";
+    for (const char* other : {"intruder.radius_cm", "box.width_cm"})
+      if (order(other) > order(blame)) blame = other;
+    fail(blame, "intruder.x_cm", tomlFloat(x),
+         "intruder.radius_cm..box.width_cm - intruder.radius_cm with side walls, so that the "
+         "intruder fits between them (here " +
+             displayNumber(r) + ".." + displayNumber(w - r) + ")");
+  }
+
   // An out-of-range error for `qualified` (whose value may be a default),
   // located where `blame` was set.
   [[noreturn]] void fail(const std::string& blame, const std::string& qualified,

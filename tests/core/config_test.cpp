@@ -475,6 +475,29 @@ TEST(Config, IntruderXOutsideTheBoxIsRefused) {
   EXPECT_EQ(parseConfig("[intruder]\nx_cm = 59.5\n", "c").intruder.x_cm, 59.5);
 }
 
+TEST(Config, AnIntruderMustFitBetweenTheWalls) {
+  EXPECT_EQ(parseError("[intruder]\nradius_cm = 4.0\nx_cm = 3.0\n"),
+            "cfg.toml:3: intruder.x_cm = 3.0 is out of range: allowed "
+            "intruder.radius_cm..box.width_cm - intruder.radius_cm with side walls, so that the "
+            "intruder fits between them (here 4..56)");
+  // Blamed on the key set last: here a larger radius.
+  EXPECT_EQ(parseError("[intruder]\nx_cm = 57.0\n", {"intruder.radius_cm=4"}),
+            "--set intruder.radius_cm=4: intruder.x_cm = 57.0 is out of range: allowed "
+            "intruder.radius_cm..box.width_cm - intruder.radius_cm with side walls, so that the "
+            "intruder fits between them (here 4..56)");
+  const Config touching = parseConfig("[intruder]\nradius_cm = 4.0\nx_cm = 4.0\n", "c");
+  EXPECT_EQ(touching.intruder.x_cm, 4.0);
+  EXPECT_EQ(parseConfig("[intruder]\nradius_cm = 4.0\nx_cm = 56\n", "c").intruder.x_cm, 56.0);
+  // Without side walls any x inside the width.
+  EXPECT_EQ(
+      parseConfig("[box]\nsides = \"periodic\"\n[intruder]\nradius_cm = 4.0\nx_cm = 1.0\n", "c")
+          .intruder.x_cm,
+      1.0);
+  EXPECT_EQ(parseConfig("[box]\nwalls = false\n[intruder]\nradius_cm = 4.0\nx_cm = 1.0\n", "c")
+                .intruder.x_cm,
+            1.0);
+}
+
 TEST(Config, FrequencyMustBePositiveWhenTheBoxShakes) {
   EXPECT_EQ(parseError("[box]\nfrequency_hz = 0.0\n"),
             "cfg.toml:2: box.frequency_hz = 0.0 is out of range: allowed > 0 when "
