@@ -16,6 +16,7 @@ add_library(shakebox_analysis
   rise_speed.cpp
   force_ring.cpp
   ramp.cpp
+  rolls.cpp
   h5.cpp
   descriptions.cpp
   results_io.cpp

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 
+#include "analysis/error.h"
 #include "analysis/flux.h"
 #include "analysis/rise_speed.h"
 #include "core/drive.h"
@@ -22,7 +23,12 @@ std::string number(double v) {
 
 bool strobeBased(Measure m) {
   return m == Measure::PeakFlux || m == Measure::FluxDepth || m == Measure::Surface ||
-         m == Measure::RingExcess;
+         m == Measure::RingExcess || m == Measure::Rolls;
+}
+
+// Until box.sides lands every box has walls.
+bool isPeriodic(const Config&) {
+  return false;
 }
 
 }  // namespace
@@ -77,6 +83,20 @@ const std::vector<MeasureInfo>& measures() {
          "the highest autocorrelation maximum after its first zero (SPEC 5.3)"},
         {"whale_regularity", "1",
          "the autocorrelation at that lag: 1 strictly periodic, near 0 irregular"}}},
+      {Measure::Rolls,
+       "roll_count",
+       {{"roll_count", "1",
+         "convection rolls: sign changes of the period-averaged vertical velocity along the "
+         "middle fifth of the packing's height, between lobes beyond the noise threshold "
+         "(analysis/README.md)"},
+        {"roll_width_cm", "cm",
+         "mean width of those rolls, W / roll_count (they tile the line; empty without rolls)"},
+        {"roll_width_max_cm", "cm",
+         "the widest roll: distance between the |vy|-weighted centres of the up- and downflow "
+         "beside it (a wall stands for the flow along it)"},
+        {"roll_mode", "1",
+         "rolls of the line's dominant Fourier mode: k of cos(k pi x/W) with walls, 2m of "
+         "exp(2 pi i m x/W) periodic; empty without rolls"}}},
   };
   return all;
 }
@@ -163,6 +183,10 @@ analysis::AnalysisOptions analysisOptions(const std::set<Measure>& wanted, const
       case Measure::Surface:
         o.only.insert(analysis::Measurement::Flux);
         break;
+      case Measure::Rolls:
+        o.only.insert(analysis::Measurement::Flux);
+        o.only.insert(analysis::Measurement::Field);
+        break;
       case Measure::Waiting:
       case Measure::RiseSpeed:
       case Measure::WhalePeriod:
@@ -180,8 +204,33 @@ analysis::AnalysisOptions analysisOptions(const std::set<Measure>& wanted, const
   return o;
 }
 
-Value quantityValue(const std::string& q, const analysis::AnalysisResults& r) {
+analysis::Rolls runRolls(const analysis::AnalysisResults& r, const Config& config) {
+  if (!r.has_flux || !r.has_velocity_field)
+    throw analysis::Error("rolls need the run's velocity field and surface height");
+  const double surface_cm = analysis::fluxPeak(r.flux).surface_cm;
+  analysis::RollOptions o;
+  o.line_y_cm = 0.5 * surface_cm;
+  o.band_cm = 0.2 * surface_cm;
+  o.periodic = isPeriodic(config);
+  return analysis::measureRolls(r.velocity_field, o);
+}
+
+Value quantityValue(const std::string& q, const analysis::AnalysisResults& r,
+                    const Config& config) {
   Value v{kNaN, false};
+  if (q == "roll_count" || q == "roll_width_cm" || q == "roll_width_max_cm" || q == "roll_mode") {
+    try {
+      const analysis::Rolls rolls = runRolls(r, config);
+      if (q == "roll_count") v.value = static_cast<double>(rolls.count);
+      if (q == "roll_width_cm" && rolls.count > 0) v.value = rolls.mean_width_cm;
+      if (q == "roll_width_max_cm" && rolls.count > 0) v.value = rolls.max_width_cm;
+      // Without rolls the line's strongest mode is its noise's.
+      if (q == "roll_mode" && rolls.count > 0) v.value = static_cast<double>(rolls.mode_rolls);
+    } catch (const analysis::Error&) {
+      // No field on the line (every cell masked): not measured.
+    }
+    return v;
+  }
   if (q == "peak_flux" || q == "flux_depth_cm" || q == "surface_cm") {
     if (!r.has_flux) return v;
     const analysis::FluxPeak p = analysis::fluxPeak(r.flux);

@@ -10,6 +10,7 @@
 
 #include "analysis/analyze.h"
 #include "analysis/results.h"
+#include "analysis/rolls.h"
 #include "core/config.h"
 
 namespace shakebox::study {
@@ -22,7 +23,8 @@ enum class Measure {
   RiseSpeed,
   Onset,
   RingExcess,
-  WhalePeriod
+  WhalePeriod,
+  Rolls
 };
 
 // One column of results.csv: a quantity a measurement gives.
@@ -67,12 +69,19 @@ std::size_t strobePeriods(const Config& config);
 analysis::AnalysisOptions analysisOptions(const std::set<Measure>& wanted, const Config& config,
                                           const WindowSpec& window, const std::string& pair_path);
 
-// The value of one quantity of one run. `censored` is set for a waiting
-// time not reached within the run (the value is then the run's length).
+// The value of one quantity of one run of `config`. `censored` is set for a
+// waiting time not reached within the run (the value is then the run's
+// length).
 struct Value {
   double value;  // NaN: not measured
   bool censored = false;
 };
-Value quantityValue(const std::string& quantity, const analysis::AnalysisResults& results);
+Value quantityValue(const std::string& quantity, const analysis::AnalysisResults& results,
+                    const Config& config);
+
+// The rolls of a run (analysis/rolls.h) on the line at half the surface
+// height, averaged over the middle fifth of the packing; throws
+// analysis::Error when the run has no velocity field or flux.
+analysis::Rolls runRolls(const analysis::AnalysisResults& results, const Config& config);
 
 }  // namespace shakebox::study

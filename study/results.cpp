@@ -77,7 +77,8 @@ void analyseRun(const StudyPlan& sp, const std::vector<JobOutcome>& outcomes, st
   }
   r.ok = true;
   r.warnings = results.warnings;
-  for (const Quantity& q : quantities) r.values[q.name] = quantityValue(q.name, results);
+  for (const Quantity& q : quantities)
+    r.values[q.name] = quantityValue(q.name, results, job.config);
 }
 
 }  // namespace

@@ -12,6 +12,7 @@ shakebox_test(shakebox_analysis_tests
     test_rise_speed.cpp
     test_force_ring.cpp
     test_ramp.cpp
+    test_rolls.cpp
     test_results_io.cpp
     test_analyze_file.cpp
     test_consistency.cpp

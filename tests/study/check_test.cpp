@@ -7,10 +7,12 @@
 // costs some ten one-core runs.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "../common/command.h"
 
@@ -93,6 +95,55 @@ TEST(StudyCheck, OtherSeedsPassAndALowerFrequencyFailsNamingPeakFlux) {
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("overlap"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(d + "/never"));
+}
+
+// The rolls of real short runs of the same box (one packing, 16 s): at
+// 3.0 Hz the bed rises in the middle and sinks at both walls, two rolls of
+// 10 cm; at 2.6 Hz, below the onset, no flow passes the noise threshold.
+// Runs in the Release pass only, as the ensembles above (StudyCheck.*).
+TEST(StudyCheck, RollsOfRealShortRunsAboveAndBelowTheOnset) {
+  // Its own folder: ctest runs the test above beside it, in check/.
+  const std::string d = testing::outputDir() + "/study/check-rolls";
+  fs::remove_all(d);
+  fs::create_directories(d);
+  const std::string file = d + "/rolls.toml";
+  std::ofstream(file) << "config = \"" << SHAKEBOX_SOURCE_DIR
+                      << "/tests/app/fixtures/small_box.toml\"\nseeds = [1]\n"
+                      << "measure = [\"roll_count\"]\n[window]\nskip_periods = 5\n"
+                      << "[axes]\n\"box.frequency_hz\" = [2.6, 3.0]\n";
+  const auto r = runCommand(study(file, d + "/out"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::ifstream in(d + "/out/results.csv");
+  std::vector<std::vector<std::string>> rows;
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> row(1);
+    for (char ch : line) {
+      if (ch == ',')
+        row.emplace_back();
+      else
+        row.back().push_back(ch);
+    }
+    rows.push_back(row);
+  }
+  ASSERT_EQ(rows.size(), 3u);
+  auto value = [&](std::size_t row, const std::string& column) {
+    const auto& h = rows[0];
+    const auto at = std::find(h.begin(), h.end(), column);
+    EXPECT_NE(at, h.end()) << column;
+    return at == h.end() ? std::string("?") : rows[row][static_cast<std::size_t>(at - h.begin())];
+  };
+  EXPECT_EQ(value(1, "run"), "frequency_hz=2.6@s1");
+  EXPECT_EQ(value(1, "roll_count"), "0");
+  EXPECT_EQ(value(1, "roll_width_cm"), "");
+  EXPECT_EQ(value(1, "roll_mode"), "");
+  EXPECT_EQ(value(2, "run"), "frequency_hz=3.0@s1");
+  EXPECT_EQ(value(2, "roll_count"), "2");
+  EXPECT_EQ(value(2, "roll_width_cm"), "10");
+  EXPECT_EQ(value(2, "roll_mode"), "2");
+  // The wider of the two rolls: the up-flow's centre within a few cm of
+  // the middle.
+  EXPECT_GT(std::stod(value(2, "roll_width_max_cm")), 10.0);
+  EXPECT_LT(std::stod(value(2, "roll_width_max_cm")), 13.0);
 }
 
 }  // namespace
