@@ -75,29 +75,56 @@ std::string StudyPlan::differences(std::size_t case_index) const {
   return out.empty() ? "(the base)" : out;
 }
 
+std::vector<Dimension> dimensions(const StudySpec& spec) {
+  std::vector<Dimension> out;
+  for (std::size_t a = 0; a < spec.axes.size(); ++a) {
+    if (spec.axes[a].linked && !out.empty() && spec.axes[out.back().axes.front()].linked) {
+      out.back().axes.push_back(a);
+      continue;
+    }
+    out.push_back({{a}, spec.axes[a].values.size()});
+  }
+  return out;
+}
+
+Axis plotAxis(const StudySpec& spec, const Dimension& d) {
+  Axis axis = spec.axes[d.axes.front()];
+  if (d.axes.size() > 1) {
+    std::string others;
+    for (std::size_t k = 1; k < d.axes.size(); ++k)
+      others += (others.empty() ? "" : ", ") + spec.axes[d.axes[k]].key;
+    axis.key += " (with " + others + ")";
+  }
+  return axis;
+}
+
 std::vector<Case> makeCases(const StudySpec& spec) {
+  const std::vector<Dimension> dims = dimensions(spec);
   std::vector<Case> cases;
-  std::vector<std::size_t> index(spec.axes.size(), 0);
+  std::vector<std::size_t> point(dims.size(), 0);
   for (;;) {
     Case c;
-    c.value = index;
+    c.point = point;
+    c.value.assign(spec.axes.size(), 0);
+    for (std::size_t d = 0; d < dims.size(); ++d)
+      for (std::size_t a : dims[d].axes) c.value[a] = point[d];
     for (std::size_t a = 0; a < spec.axes.size(); ++a) {
-      const AxisValue& v = spec.axes[a].values[index[a]];
+      const AxisValue& v = spec.axes[a].values[c.value[a]];
       c.settings.push_back(
           {spec.axes[a].key + "=" + v.toml, v.where, fs::path(spec.path).parent_path().string()});
     }
     c.name = label(spec, c, [](const std::string&) { return true; });
     if (c.name.empty()) c.name = "base";
     cases.push_back(std::move(c));
-    // The last axis varies fastest.
-    std::size_t a = spec.axes.size();
-    while (a > 0) {
-      --a;
-      if (++index[a] < spec.axes[a].values.size()) break;
-      index[a] = 0;
-      if (a == 0) return cases;
+    // The last dimension varies fastest.
+    std::size_t d = dims.size();
+    while (d > 0) {
+      --d;
+      if (++point[d] < dims[d].size) break;
+      point[d] = 0;
+      if (d == 0) return cases;
     }
-    if (spec.axes.empty()) return cases;
+    if (dims.empty()) return cases;
   }
 }
 

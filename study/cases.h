@@ -15,8 +15,21 @@ namespace shakebox::study {
 struct Case {
   std::string name;                     // "frequency_hz=2.6,width_cm=40"; "base" without axes
   std::vector<std::size_t> value;       // index into each axis's values
+  std::vector<std::size_t> point;       // index into each dimension (below)
   std::vector<ConfigSetting> settings;  // the axes' settings of this case
 };
+
+// One dimension of the grid of cases: an axis of [axes], or every linked
+// key of [[cases]] together (each table one value). Figures draw
+// dimensions; a linked one is shown by its first key.
+struct Dimension {
+  std::vector<std::size_t> axes;  // indices into spec.axes
+  std::size_t size = 0;           // its values
+};
+std::vector<Dimension> dimensions(const StudySpec& spec);
+// The axis that stands for a dimension in figures: the first key's values,
+// named with the other linked keys ("box.width_cm (with grains.count)").
+Axis plotAxis(const StudySpec& spec, const Dimension& d);
 
 // One wanted run of the study, in plan.wanted's order.
 struct StudyRun {
@@ -38,7 +51,8 @@ struct StudyPlan {
   std::string differences(std::size_t case_index) const;
 };
 
-// Every combination of the axes, the first axis varying slowest.
+// Every combination of the dimensions, the first varying slowest (the
+// linked cases, when there are any, then [axes] in file order).
 std::vector<Case> makeCases(const StudySpec& spec);
 
 // Resolves every case's config for every seed (each checked by

@@ -164,26 +164,35 @@ std::vector<const QuantitySummary*> column(const StudyResults& res, std::size_t 
   return out;
 }
 
-// Case index of a combination of axis value indices.
-std::size_t caseOf(const StudyPlan& sp, const std::vector<std::size_t>& value) {
+// The axes figures draw: one per dimension (a linked [[cases]] group drawn
+// by its first key).
+std::vector<Axis> plotAxes(const StudyPlan& sp) {
+  std::vector<Axis> out;
+  for (const Dimension& d : dimensions(sp.spec)) out.push_back(plotAxis(sp.spec, d));
+  return out;
+}
+
+// Case index of a combination of dimension value indices.
+std::size_t caseOf(const StudyPlan& sp, const std::vector<std::size_t>& point) {
   for (std::size_t c = 0; c < sp.cases.size(); ++c)
-    if (sp.cases[c].value == value) return c;
+    if (sp.cases[c].point == point) return c;
   return 0;
 }
 
 void linePanel(render::Axes& ax, const StudyPlan& sp, const StudyResults& res, std::size_t q,
                const std::vector<std::size_t>& fixed, bool legend) {
-  const Axis& a0 = sp.spec.axes[0];
+  const std::vector<Axis> axes = plotAxes(sp);
+  const Axis& a0 = axes[0];
   const std::vector<double> x = positions(a0);
   const double longest = longestValue(res, q);
   const bool survival = res.cases.front().quantities[q].survival;
-  const std::size_t series = sp.spec.axes.size() > 1 ? sp.spec.axes[1].values.size() : 1;
+  const std::size_t series = axes.size() > 1 ? axes[1].values.size() : 1;
   for (std::size_t s = 0; s < series; ++s) {
     std::vector<std::size_t> cases;
     for (std::size_t i = 0; i < a0.values.size(); ++i) {
       std::vector<std::size_t> value = fixed;
       value[0] = i;
-      if (sp.spec.axes.size() > 1) value[1] = s;
+      if (axes.size() > 1) value[1] = s;
       cases.push_back(caseOf(sp, value));
     }
     const auto qs = column(res, q, cases);
@@ -191,9 +200,8 @@ void linePanel(render::Axes& ax, const StudyPlan& sp, const StudyResults& res, s
     for (const auto* qq : qs) points.push_back(pointOf(*qq, longest));
     addDots(ax, x, qs, s, legend && s == 0);
     const std::string name =
-        sp.spec.axes.size() > 1
-            ? sp.spec.axes[1].key + " = " + sp.spec.axes[1].values[s].label
-            : (survival ? "median, 95 % interval" : "mean, 95 % bootstrap interval");
+        axes.size() > 1 ? axes[1].key + " = " + axes[1].values[s].label
+                        : (survival ? "median, 95 % interval" : "mean, 95 % bootstrap interval");
     addCentre(ax, x, points, legend ? name : "", s);
   }
   ax.x.label = axisLabel(a0);
@@ -210,7 +218,7 @@ void linePanel(render::Axes& ax, const StudyPlan& sp, const StudyResults& res, s
 
 StudyFigure drawOneAxisOrMore(const StudyPlan& sp, const StudyResults& res, std::size_t q,
                               const std::string& dir, StudyFigure out) {
-  const auto& axes = sp.spec.axes;
+  const std::vector<Axis> axes = plotAxes(sp);
   // Panels: every combination of the third and later axes.
   std::vector<std::vector<std::size_t>> panels;
   std::vector<std::size_t> value(axes.size(), 0);
@@ -256,8 +264,9 @@ StudyFigure drawOneAxisOrMore(const StudyPlan& sp, const StudyResults& res, std:
 
 StudyFigure drawHeatMap(const StudyPlan& sp, const StudyResults& res, std::size_t q,
                         const std::string& dir, StudyFigure out) {
-  const Axis& ax0 = sp.spec.axes[0];
-  const Axis& ax1 = sp.spec.axes[1];
+  const std::vector<Axis> axes = plotAxes(sp);
+  const Axis& ax0 = axes[0];
+  const Axis& ax1 = axes[1];
   render::HeatMapData d;
   d.nx = ax0.values.size();
   d.ny = ax1.values.size();
@@ -333,7 +342,7 @@ std::vector<StudyFigure> drawStudy(const StudyPlan& sp, const StudyResults& res,
                                    const std::string& dir) {
   std::filesystem::create_directories(dir);
   std::vector<StudyFigure> out;
-  const std::size_t axes = sp.spec.axes.size();
+  const std::size_t axes = dimensions(sp.spec).size();
   for (std::size_t q = 0; q < res.quantities.size(); ++q) {
     const Quantity& quantity = res.quantities[q];
     const bool survival = res.cases.front().quantities[q].survival;

@@ -137,10 +137,15 @@ void writeStudyReport(const std::string& path, const StudyPlan& sp, const StudyR
      << sp.plan.jobs.size() << " simulation jobs in all.\n\n";
   md << "Axes: ";
   if (sp.spec.axes.empty()) md << "none (an ensemble of one case)";
+  if (sp.spec.linked_cases > 0)
+    md << sp.spec.linked_cases << " linked cases ([[cases]]), each setting its keys together: ";
   for (std::size_t a = 0; a < sp.spec.axes.size(); ++a) {
+    const bool last_linked =
+        sp.spec.axes[a].linked && (a + 1 == sp.spec.axes.size() || !sp.spec.axes[a + 1].linked);
     md << (a ? "; " : "") << "`" << sp.spec.axes[a].key << "` = ";
     for (std::size_t v = 0; v < sp.spec.axes[a].values.size(); ++v)
       md << (v ? ", " : "") << sp.spec.axes[a].values[v].label;
+    if (last_linked && a + 1 < sp.spec.axes.size()) md << ", crossed with [axes]";
   }
   md << ". Seeds: ";
   for (std::size_t s = 0; s < sp.spec.seeds.size(); ++s) md << (s ? ", " : "") << sp.spec.seeds[s];

@@ -17,7 +17,8 @@ namespace fs = std::filesystem;
 namespace {
 
 const std::vector<std::string> kTopKeys = {"name",   "description", "config", "seeds", "measure",
-                                           "window", "base",        "axes",   "beyond"};
+                                           "window", "base",        "cases",  "axes",
+                                           "beyond"};
 const std::vector<std::string> kBeyondKeys = {"question", "headline"};
 const std::vector<std::string> kWindowKeys = {"skip_periods", "average_periods"};
 
@@ -257,6 +258,98 @@ BeyondSpec parseBeyond(const toml::node& node, const std::vector<Measure>& measu
   return b;
 }
 
+// "grains.count = 950, box.width_cm = 60": a [[cases]] table's settings.
+std::string caseText(const StudySpec& spec, std::size_t k) {
+  std::string out;
+  for (const Axis& a : spec.axes)
+    if (a.linked) out += (out.empty() ? "" : ", ") + a.key + " = " + a.values[k].label;
+  return out;
+}
+
+// The same values (20 and 20.0 are the same width).
+bool sameCase(const StudySpec& spec, std::size_t j, std::size_t k) {
+  for (const Axis& a : spec.axes) {
+    if (!a.linked) continue;
+    const AxisValue &x = a.values[j], &y = a.values[k];
+    if (x.numeric && y.numeric ? x.number != y.number : x.label != y.label) return false;
+  }
+  return true;
+}
+
+// [[cases]]: an array of tables, each one case of keys varied together
+// (e.g. the box width and the grain count). Every table names the same keys;
+// they become linked axes that share one index.
+void parseLinkedCases(const toml::node& node, const std::string& path, const std::string& dir,
+                      const std::set<std::string>& base_keys, StudySpec& spec) {
+  const toml::array* tables = node.as_array();
+  if (tables == nullptr || !tables->is_array_of_tables())
+    throw ConfigError(at(path, node) +
+                      ": 'cases' must be an array of tables: write each case as a [[cases]] "
+                      "table of config keys, e.g. [[cases]] \"box.width_cm\" = 120 "
+                      "\"grains.count\" = 1900");
+  if (tables->empty())
+    throw ConfigError(at(path, node) + ": cases = []: write at least one [[cases]] table");
+  spec.cases_where = at(path, *tables->get(0));
+  std::size_t first_axis = spec.axes.size();
+  for (std::size_t k = 0; k < tables->size(); ++k) {
+    const toml::table& table = *tables->get(k)->as_table();
+    const std::string where_case = at(path, table) + " ([[cases]] " + std::to_string(k + 1) +
+                                   " of " + std::to_string(tables->size()) + ")";
+    const std::vector<Leaf> keys = sortedLeaves(table);
+    if (keys.empty())
+      throw ConfigError(where_case +
+                        ": an empty case: name the config keys it sets, e.g. "
+                        "\"box.width_cm\" = 120");
+    std::set<std::string> seen;
+    std::vector<ConfigSetting> settings = spec.base;
+    for (const Leaf& leaf : keys) {
+      const std::string where = at(path, *leaf.node) + " ([[cases]] " + std::to_string(k + 1) +
+                                " of " + std::to_string(tables->size()) + ", " + leaf.key + ")";
+      checkKeyForm(leaf.key, "cases", where);
+      checkSeedKey(leaf.key, where);
+      if (base_keys.count(leaf.key))
+        throw ConfigError(where + ": \"" + leaf.key +
+                          "\" is both in [base] and in [[cases]]: keep it in one of them");
+      if (leaf.node->is_array() || leaf.node->is_table())
+        throw ConfigError(where + ": " + leaf.key + " = " + tomlText(*leaf.node) +
+                          " is not a single value: a case sets one value per key (lists of "
+                          "values go in [axes])");
+      if (!seen.insert(leaf.key).second)
+        throw ConfigError(where + ": \"" + leaf.key + "\" is set twice in this case");
+      auto axis = std::find_if(spec.axes.begin() + static_cast<std::ptrdiff_t>(first_axis),
+                               spec.axes.end(), [&](const Axis& a) { return a.key == leaf.key; });
+      if (axis == spec.axes.end()) {
+        if (k > 0)
+          throw ConfigError(
+              where + ": \"" + leaf.key + "\" is not in the first case (" + spec.cases_where +
+              "): every [[cases]] table sets the same keys, here " + caseText(spec, 0));
+        Axis a;
+        a.key = leaf.key;
+        a.where = where;
+        a.linked = true;
+        spec.axes.push_back(std::move(a));
+        axis = spec.axes.end() - 1;
+      }
+      AxisValue value = axisValue(*leaf.node, where);
+      settings.push_back({leaf.key + "=" + value.toml, where, dir});
+      axis->values.push_back(std::move(value));
+    }
+    // The case's values together on the base: a position checked against
+    // the case's own width.
+    (void)parseConfigSettings(spec.config_text, spec.config_path, settings);
+    for (std::size_t a = first_axis; a < spec.axes.size(); ++a)
+      if (!seen.count(spec.axes[a].key))
+        throw ConfigError(where_case + ": this case does not set \"" + spec.axes[a].key +
+                          "\", which the first case (" + spec.cases_where +
+                          ") does: every [[cases]] table sets the same keys");
+    for (std::size_t j = 0; j < k; ++j)
+      if (sameCase(spec, j, k))
+        throw ConfigError(where_case + ": the same case as [[cases]] " + std::to_string(j + 1) +
+                          " (" + caseText(spec, j) + "): each case is listed once");
+  }
+  spec.linked_cases = tables->size();
+}
+
 }  // namespace
 
 bool Axis::numeric() const {
@@ -285,7 +378,8 @@ StudySpec parseStudySpec(const std::string& text, const std::string& path) {
                         "mean '" +
                         closestName(k, kTopKeys) +
                         "'? (allowed: name, description, config, seeds, measure, [window], "
-                        "[base], [axes], [beyond]; config keys go under [base] or [axes])");
+                        "[base], [[cases]], [axes], [beyond]; config keys go under [base], "
+                        "[[cases]] or [axes])");
   }
   auto text_of = [&](const char* key) -> std::string {
     const toml::node* n = root.get(key);
@@ -348,6 +442,9 @@ StudySpec parseStudySpec(const std::string& text, const std::string& path) {
       base_keys.insert(leaf.key);
     }
   }
+  // The base alone, so that its mistakes are named before any case's.
+  (void)parseConfigSettings(spec.config_text, spec.config_path, spec.base);
+  if (const toml::node* c = root.get("cases")) parseLinkedCases(*c, path, dir, base_keys, spec);
   if (const toml::node* a = root.get("axes")) {
     const toml::table* t = a->as_table();
     if (t == nullptr) throw ConfigError(at(path, *a) + ": 'axes' must be a table ([axes])");
@@ -360,7 +457,10 @@ StudySpec parseStudySpec(const std::string& text, const std::string& path) {
                           "\" is both in [base] and in [axes]: keep it in one of them");
       for (const Axis& other : spec.axes)
         if (other.key == leaf.key)
-          throw ConfigError(where + ": the axis \"" + leaf.key + "\" is given twice");
+          throw ConfigError(other.linked
+                                ? where + ": \"" + leaf.key + "\" is both in [[cases]] (" +
+                                      other.where + ") and in [axes]: keep it in one of them"
+                                : where + ": the axis \"" + leaf.key + "\" is given twice");
       const toml::array* values = leaf.node->as_array();
       if (values == nullptr)
         throw ConfigError(where + ": [axes] \"" + leaf.key + "\" = " + tomlText(*leaf.node) +
@@ -384,17 +484,16 @@ StudySpec parseStudySpec(const std::string& text, const std::string& path) {
         AxisValue value = axisValue(v, vwhere);
         if (!seen.insert(value.label).second)
           throw ConfigError(vwhere + ": the value " + value.label + " is listed twice");
-        // The value's type and range, alone on the defaults: a clear message
+        // The value's type and range, alone on the base: a clear message
         // here rather than in the first case that uses it.
-        const std::string spec_text = leaf.key + "=" + value.toml;
-        (void)parseConfigSettings(spec.config_text, spec.config_path, {{spec_text, vwhere, dir}});
+        std::vector<ConfigSetting> settings = spec.base;
+        settings.push_back({leaf.key + "=" + value.toml, vwhere, dir});
+        (void)parseConfigSettings(spec.config_text, spec.config_path, settings);
         axis.values.push_back(std::move(value));
       }
       spec.axes.push_back(std::move(axis));
     }
   }
-  // The base alone, so that its mistakes are named before any case's.
-  (void)parseConfigSettings(spec.config_text, spec.config_path, spec.base);
   return spec;
 }
 

@@ -1,6 +1,8 @@
 #pragma once
 // The study file (docs/studies.md): a base configuration, a grid of axes
-// (every combination of their values is a case), the packing seeds of every
+// (every combination of their values is a case) and linked cases ([[cases]]:
+// keys varied together, each table one point of the grid's first dimension),
+// the packing seeds of every
 // case, and the measurements each run gets. Every config key is checked by
 // the run config's own machinery (core/config.h), named with the study
 // file's line.
@@ -25,6 +27,9 @@ struct Axis {
   std::string key;  // "box.frequency_hz"
   std::vector<AxisValue> values;
   std::string where;
+  // A key of [[cases]]: values[k] is the k-th table's, and the linked keys
+  // vary together (one dimension of the grid), not as a product.
+  bool linked = false;
   bool numeric() const;  // every value is a number
 };
 
@@ -46,7 +51,11 @@ struct StudySpec {
   std::string config_path;  // `config`: a run config the base starts from ("" = defaults)
   std::string config_text;
   std::vector<ConfigSetting> base;  // [base], in file order
-  std::vector<Axis> axes;           // [axes], in file order
+  // The keys of [[cases]] (linked, in the first table's order), then
+  // [axes] in file order.
+  std::vector<Axis> axes;
+  std::size_t linked_cases = 0;  // tables in [[cases]] (0: none)
+  std::string cases_where;       // the line of the first [[cases]]
   std::vector<std::uint64_t> seeds;
   std::vector<Measure> measures;  // in the order written
   WindowSpec window;

@@ -4,6 +4,7 @@
 shakebox_test(study_tests
   SOURCES
     beyond_test.cpp
+    cases_test.cpp
     check_test.cpp
     cli_test.cpp
     plan_test.cpp
