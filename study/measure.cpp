@@ -26,9 +26,8 @@ bool strobeBased(Measure m) {
          m == Measure::RingExcess || m == Measure::Rolls;
 }
 
-// Until box.sides lands every box has walls.
-bool isPeriodic(const Config&) {
-  return false;
+bool isPeriodic(const Config& c) {
+  return c.box.sides == Sides::Periodic;
 }
 
 }  // namespace
