@@ -78,22 +78,32 @@ dies)
   # subshell), so that its children are the ranks.
   "${mpirun[@]}" 3 "$shakebox" study "$dir/study.toml" -o "$out" >"$dir/dies1.log" 2>&1 &
   launcher=$!
-  # A run shaking past a checkpoint (the first is saved as shaking starts,
-  # then every 0.2 s of wall time): its worker is the victim.
-  checkpoint=""
-  for _ in $(seq 1200); do
-    for c in "$out"/cache/frequency_hz=*.partial.checkpoint; do  # a run, not a packing
-      [ -f "$c" ] && checkpoint=$c && break
-    done
-    [ -n "$checkpoint" ] && break
-    sleep 0.05
+  # A run shaking past a checkpoint later than the first (saved as shaking
+  # starts; then one every 0.05 s of wall time, each a new file renamed into
+  # place): the worker that holds its trajectory open is the victim. Looked
+  # for without pause: on an idle machine a run of this study shakes for
+  # well under a second.
+  checkpoint="" victim="" first_inode=""
+  for _ in $(seq 3000); do
+    if [ -z "$victim" ]; then
+      for c in "$out"/cache/frequency_hz=*.partial.checkpoint; do  # a run, not a packing
+        [ -f "$c" ] || continue
+        for p in $(pgrep -P "$launcher"); do
+          ls -l "/proc/$p/fd" 2>/dev/null | grep -qF "${c%.checkpoint}" && checkpoint=$c victim=$p
+        done
+        [ -n "$victim" ] && first_inode=$(stat -c %i "$c" 2>/dev/null) && break
+      done
+    elif ! ls -l "/proc/$victim/fd" 2>/dev/null | grep -qF "${checkpoint%.checkpoint}"; then
+      checkpoint="" victim=""  # that run ended first: look for the next
+    elif [ "$(stat -c %i "$checkpoint" 2>/dev/null)" != "$first_inode" ]; then
+      break  # a later checkpoint is in place
+    fi
+    sleep 0.01
   done
-  sleep 0.5
+  if [ -n "$victim" ] && [ "$(stat -c %i "$checkpoint" 2>/dev/null)" = "$first_inode" ]; then
+    victim=""  # never past its first checkpoint
+  fi
   partial=${checkpoint%.checkpoint}
-  victim=""
-  for p in $(pgrep -P "$launcher"); do
-    ls -l "/proc/$p/fd" 2>/dev/null | grep -qF "$partial" && victim=$p
-  done
   if [ -z "$checkpoint" ] || [ -z "$victim" ]; then
     fail "found no worker shaking a run past its checkpoint to kill (${checkpoint:-no checkpoint})"
     kill "$launcher"
