@@ -8,6 +8,7 @@ add_library(shakebox_study STATIC
   cases.cpp
   draw.cpp
   measure.cpp
+  number_text.cpp
   plan.cpp
   plan_text.cpp
   report.cpp

@@ -4,6 +4,7 @@
 #include <limits>
 #include <sstream>
 
+#include "study/number_text.h"
 #include "study/report.h"
 
 namespace shakebox::study {
@@ -13,14 +14,6 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr std::size_t kListedPairs = 12;
 
-std::string num(double v, int digits = 3) {
-  if (std::isnan(v)) return "–";
-  if (std::isinf(v)) return v > 0 ? "∞" : "−∞";
-  char text[40];
-  std::snprintf(text, sizeof text, "%.*g", digits, v);
-  return text;
-}
-
 std::string withUnit(const std::string& text, const std::string& unit) {
   return unit == "1" ? text : text + " " + unit;
 }
@@ -29,8 +22,8 @@ std::string intervalText(const BeyondRow& r, const std::string& unit) {
   if (std::isnan(r.low) || std::isnan(r.high)) return "–";
   if (std::isinf(r.low)) return "beyond every run";
   std::string text = "[";
-  text.append(num(r.low)).append(", ");
-  text.append(std::isinf(r.high) ? std::string("> every run") : num(r.high)).append("]");
+  text.append(reportNumber(r.low)).append(", ");
+  text.append(std::isinf(r.high) ? std::string("> every run") : reportNumber(r.high)).append("]");
   return withUnit(text, unit);
 }
 
@@ -208,7 +201,7 @@ std::string beyondSection(const StudyPlan& sp, const StudyResults& res) {
     md << "| " << c.name << " |";
     for (std::size_t a = 0; a < sp.spec.axes.size(); ++a)
       md << " " << sp.spec.axes[a].values[c.value[a]].label << " |";
-    const std::string value = r.estimated ? withUnit(num(r.value), quantity.unit)
+    const std::string value = r.estimated ? withUnit(reportNumber(r.value), quantity.unit)
                               : survival && r.n > 0
                                   ? std::string("not reached (half or more did not rise)")
                                   : std::string("–");

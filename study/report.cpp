@@ -11,19 +11,12 @@
 
 #include "shakebox/version.h"
 #include "study/beyond.h"
+#include "study/number_text.h"
 #include "study/write.h"
 
 namespace shakebox::study {
 
 namespace {
-
-std::string num(double v, int digits = 3) {
-  if (std::isnan(v)) return "–";
-  if (std::isinf(v)) return v > 0 ? "∞" : "−∞";
-  char text[40];
-  std::snprintf(text, sizeof text, "%.*g", digits, v);
-  return text;
-}
 
 std::string cell(const std::string& text) {
   std::string out;
@@ -42,8 +35,8 @@ std::string cpuModel() {
 std::string interval(double lo, double hi, const std::string& unit) {
   if (std::isnan(lo) || std::isnan(hi)) return "–";
   if (std::isinf(lo) && std::isinf(hi)) return "beyond every run";
-  const std::string high = std::isinf(hi) ? "> every run" : num(hi);
-  const std::string low = std::isinf(lo) ? "> every run" : num(lo);
+  const std::string high = std::isinf(hi) ? "> every run" : reportNumber(hi);
+  const std::string low = std::isinf(lo) ? "> every run" : reportNumber(lo);
   return "[" + low + ", " + high + "]" + (unit == "1" ? "" : " " + unit);
 }
 
@@ -72,19 +65,20 @@ void quantityTable(std::ostringstream& md, const StudyPlan& sp, const StudyResul
       md << " " << cell(sp.spec.axes[a].values[c.value[a]].label) << " |";
     if (survival) {
       md << " " << s.km.n << " | " << s.km.events << "/" << s.km.n << " = "
-         << num(s.km.event_fraction, 2) << " " << interval(s.risen_ci.low, s.risen_ci.high, "1")
-         << " | "
+         << reportNumber(s.km.event_fraction, 2) << " "
+         << interval(s.risen_ci.low, s.risen_ci.high, "1") << " | "
          << (s.km.n == 0    ? std::string("–")
-             : s.km.reached ? num(s.km.median) + " s"
+             : s.km.reached ? reportNumber(s.km.median) + " s"
                             : "not reached (half or more did not rise)")
          << " | " << interval(s.km.ci_low, s.km.ci_high, "s") << " | "
          << (s.km.censored > 0 ? std::string("not defined (censored runs)")
-             : s.summary.n > 0 ? num(s.summary.mean) + " ± " + num(s.summary.sem, 2) + " s"
-                               : std::string("–"))
+             : s.summary.n > 0
+                 ? reportNumber(s.summary.mean) + " ± " + reportNumber(s.summary.sem, 2) + " s"
+                 : std::string("–"))
          << " |\n";
     } else {
-      md << " " << s.summary.n << " | " << num(s.summary.mean) << " | " << num(s.summary.sd, 2)
-         << " | " << num(s.summary.sem, 2) << " | "
+      md << " " << s.summary.n << " | " << reportNumber(s.summary.mean) << " | "
+         << reportNumber(s.summary.sd, 2) << " | " << reportNumber(s.summary.sem, 2) << " | "
          << interval(s.summary.ci_low, s.summary.ci_high, quantity.unit) << " |\n";
     }
     few += (survival ? s.km.n : s.summary.n) < kFewRuns;
@@ -103,16 +97,17 @@ std::string describeSummary(const QuantitySummary& q) {
   if (q.survival) {
     std::string t = std::to_string(q.km.events) + "/" + std::to_string(q.km.n) + " rose";
     if (q.km.reached)
-      t += ", median " + num(q.km.median) + " s " + interval(q.km.ci_low, q.km.ci_high, "s");
+      t += ", median " + reportNumber(q.km.median) + " s " +
+           interval(q.km.ci_low, q.km.ci_high, "s");
     else if (q.km.n > 0)
       t += ", median not reached";
     return t;
   }
   if (q.summary.n == 0) return "not measured";
-  if (q.summary.n == 1) return num(q.summary.mean) + " (n = 1: one run)";
-  return num(q.summary.mean) + " ± " + num(q.summary.sem, 2) +
-         " (n = " + std::to_string(q.summary.n) + ", sd " + num(q.summary.sd, 2) + ", 95 % " +
-         interval(q.summary.ci_low, q.summary.ci_high, q.quantity.unit) + ")";
+  if (q.summary.n == 1) return reportNumber(q.summary.mean) + " (n = 1: one run)";
+  return reportNumber(q.summary.mean) + " ± " + reportNumber(q.summary.sem, 2) +
+         " (n = " + std::to_string(q.summary.n) + ", sd " + reportNumber(q.summary.sd, 2) +
+         ", 95 % " + interval(q.summary.ci_low, q.summary.ci_high, q.quantity.unit) + ")";
 }
 
 void writeStudyReport(const std::string& path, const StudyPlan& sp, const StudyResults& res,
@@ -188,13 +183,13 @@ void writeStudyReport(const std::string& path, const StudyPlan& sp, const StudyR
   md << "\n";
   for (const RunRecord& r : res.runs) {
     md << "| " << cell(r.name) << " | " << r.seed << " | " << (r.ok ? "ok" : "FAILED") << " | "
-       << (r.cached ? std::string("cached") : num(r.wall_s) + " s") << " |";
+       << (r.cached ? std::string("cached") : reportNumber(r.wall_s) + " s") << " |";
     for (const Quantity& q : res.quantities) {
       const auto it = r.values.find(q.name);
       if (it == r.values.end() || std::isnan(it->second.value))
         md << " – |";
       else
-        md << " " << (it->second.censored ? "> " : "") << num(it->second.value, 4) << " |";
+        md << " " << (it->second.censored ? "> " : "") << reportNumber(it->second.value, 4) << " |";
     }
     md << "\n";
   }
@@ -213,8 +208,8 @@ void writeStudyReport(const std::string& path, const StudyPlan& sp, const StudyR
      << "- " << cpuModel() << ", " << std::thread::hardware_concurrency() << " hardware threads, "
      << u.sysname << " " << u.release << "\n"
      << "- " << ctx.workers << " runs in parallel, one thread each; simulating "
-     << num(ctx.simulate_wall_s) << " s, analysing " << num(res.analysis_s) << " s, in all "
-     << num(ctx.total_wall_s) << " s\n"
+     << reportNumber(ctx.simulate_wall_s) << " s, analysing " << reportNumber(res.analysis_s)
+     << " s, in all " << reportNumber(ctx.total_wall_s) << " s\n"
      << "- made by: `" << ctx.command << "`\n\n"
      << "## The study file\n\n```toml\n"
      << sp.spec.text << (sp.spec.text.empty() || sp.spec.text.back() == '\n' ? "" : "\n")

@@ -12,6 +12,7 @@
 
 #include "../common/command.h"
 #include "study/spec.h"
+#include "tests/study/spec_errors.h"
 
 namespace shakebox::study {
 namespace {
@@ -34,14 +35,7 @@ headline = "rise_speed_cm_per_s"
 )";
 
 void expectError(const std::string& text, std::initializer_list<const char*> parts) {
-  try {
-    makeStudyPlan(parseStudySpec(text, kPath), "/tmp/studies/out");
-    ADD_FAILURE() << "accepted:\n" << text;
-  } catch (const ConfigError& e) {
-    const std::string m = e.what();
-    for (const char* p : parts)
-      EXPECT_NE(m.find(p), std::string::npos) << "'" << p << "' not in: " << m;
-  }
+  expectStudyError(text, kPath, parts);
 }
 
 TEST(BeyondSpec, IsReadWhenGivenAndAbsentOtherwise) {

@@ -9,6 +9,7 @@
 
 #include "study/cases.h"
 #include "study/spec.h"
+#include "tests/study/spec_errors.h"
 
 namespace shakebox::study {
 namespace {
@@ -36,14 +37,7 @@ const std::string kAxes = R"([axes]
 )";
 
 void expectError(const std::string& text, std::initializer_list<const char*> parts) {
-  try {
-    makeStudyPlan(parseStudySpec(text, kPath), "/tmp/studies/out");
-    ADD_FAILURE() << "accepted:\n" << text;
-  } catch (const ConfigError& e) {
-    const std::string m = e.what();
-    for (const char* p : parts)
-      EXPECT_NE(m.find(p), std::string::npos) << "'" << p << "' not in: " << m;
-  }
+  expectStudyError(text, kPath, parts);
 }
 
 TEST(LinkedCases, VaryTogetherAndCrossTheAxes) {

@@ -9,6 +9,7 @@
 
 #include "study/cases.h"
 #include "study/spec.h"
+#include "tests/study/spec_errors.h"
 
 namespace shakebox::study {
 namespace {
@@ -32,16 +33,8 @@ const std::string kAxes = R"([axes]
 "box.width_cm" = [20, 24]
 )";
 
-// The error of parsing and planning `text`, which must contain every one of `parts`.
 void expectError(const std::string& text, std::initializer_list<const char*> parts) {
-  try {
-    makeStudyPlan(parseStudySpec(text, kPath), "/tmp/studies/out");
-    ADD_FAILURE() << "accepted:\n" << text;
-  } catch (const ConfigError& e) {
-    const std::string m = e.what();
-    for (const char* p : parts)
-      EXPECT_NE(m.find(p), std::string::npos) << "'" << p << "' not in: " << m;
-  }
+  expectStudyError(text, kPath, parts);
 }
 
 TEST(StudySpec, TheIssuesExampleParses) {
