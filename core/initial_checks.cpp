@@ -15,10 +15,6 @@ namespace shakebox {
 
 namespace {
 
-constexpr std::int32_t kGrain = static_cast<std::int32_t>(traj::Species::Grain);
-constexpr std::int32_t kIntruder = static_cast<std::int32_t>(traj::Species::Intruder);
-constexpr std::int32_t kWall = static_cast<std::int32_t>(traj::Species::Wall);
-
 std::string fmt(double v) {
   std::ostringstream s;
   s.precision(10);
@@ -165,13 +161,13 @@ Census countParticles(const System& s) {
   Census c;
   for (std::size_t p = 0; p < s.size(); ++p) {
     const double r = s.radius_cm[p];
-    if (s.species[p] == kGrain) {
+    if (s.species[p] == traj::kGrainCode) {
       ++c.grains;
       c.grain_r_min = std::min(c.grain_r_min, r);
       c.grain_r_max = std::max(c.grain_r_max, r);
-    } else if (s.species[p] == kIntruder) {
+    } else if (s.species[p] == traj::kIntruderCode) {
       c.intruders.push_back(p);
-    } else if (s.species[p] == kWall) {
+    } else if (s.species[p] == traj::kWallCode) {
       ++c.walls;
       c.wall_r_min = std::min(c.wall_r_min, r);
       c.wall_r_max = std::max(c.wall_r_max, r);

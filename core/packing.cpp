@@ -101,10 +101,6 @@ System repeatSideBySide(const System& box, int copies, double box_width_cm) {
 
 namespace {
 
-constexpr std::int32_t kGrain = static_cast<std::int32_t>(traj::Species::Grain);
-constexpr std::int32_t kIntruder = static_cast<std::int32_t>(traj::Species::Intruder);
-constexpr std::int32_t kWall = static_cast<std::int32_t>(traj::Species::Wall);
-
 std::string fmt(double v) {
   std::ostringstream s;
   s.precision(6);
@@ -134,7 +130,7 @@ void assignMasses(System& s, const Config& c) {
   for (std::size_t p = 0; p < n; ++p) {
     const double m = grainMass_g(s.radius_cm[p], c.grains);
     s.mass_g[p] = m;
-    const bool wall = s.species[p] == kWall;
+    const bool wall = s.species[p] == traj::kWallCode;
     const bool infinite = wall && c.box.wall_mass == WallMass::Infinite;
     s.inv_mass_per_g[p] = infinite ? 0.0 : 1.0 / m;
     // Walls do not turn; their inertia is never used.
@@ -148,7 +144,7 @@ std::vector<std::size_t> partition(System& s) {
   std::vector<std::size_t> order(s.size());
   for (std::size_t p = 0; p < order.size(); ++p) order[p] = p;
   std::stable_partition(order.begin(), order.end(),
-                        [&](std::size_t p) { return s.species[p] != kWall; });
+                        [&](std::size_t p) { return s.species[p] != traj::kWallCode; });
   auto apply = [&](auto& v) {
     auto copy = v;
     for (std::size_t k = 0; k < order.size(); ++k) v[k] = copy[order[k]];
@@ -161,8 +157,8 @@ std::vector<std::size_t> partition(System& s) {
   apply(s.omega_rad_per_s);
   apply(s.radius_cm);
   apply(s.species);
-  s.dynamic = static_cast<std::size_t>(
-      std::count_if(s.species.begin(), s.species.end(), [](std::int32_t k) { return k != kWall; }));
+  s.dynamic = static_cast<std::size_t>(std::count_if(
+      s.species.begin(), s.species.end(), [](std::int32_t k) { return k != traj::kWallCode; }));
   return order;
 }
 
@@ -181,7 +177,7 @@ void addPeriodicFloor(System& s, double width, double r) {
   const auto n = static_cast<std::size_t>(std::max(1.0, count));
   for (std::size_t k = 0; k < n; ++k)
     addParticle(s, (static_cast<double>(k) + 0.5) * width / static_cast<double>(n), -r, 0, 0, 0, r,
-                kWall);
+                traj::kWallCode);
 }
 
 void addWalls(System& s, double width, double height, double r) {
@@ -200,11 +196,11 @@ void addWalls(System& s, double width, double height, double r) {
   const auto floor_gaps = static_cast<std::size_t>(floor_count - 1.0);
   for (std::size_t k = 0; k <= floor_gaps; ++k)
     addParticle(s, -r + span * static_cast<double>(k) / static_cast<double>(floor_gaps), -r, 0, 0,
-                0, r, kWall);
+                0, r, traj::kWallCode);
   const auto side = static_cast<std::size_t>(side_count);
   for (std::size_t k = 1; k <= side; ++k) {
-    addParticle(s, -r, -r + spacing * static_cast<double>(k), 0, 0, 0, r, kWall);
-    addParticle(s, width + r, -r + spacing * static_cast<double>(k), 0, 0, 0, r, kWall);
+    addParticle(s, -r, -r + spacing * static_cast<double>(k), 0, 0, 0, r, traj::kWallCode);
+    addParticle(s, width + r, -r + spacing * static_cast<double>(k), 0, 0, 0, r, traj::kWallCode);
   }
 }
 
@@ -216,7 +212,7 @@ void setContainerFromWalls(System& s, const Config& c, double height) {
   box.periodic = c.box.sides == Sides::Periodic;
   double xmin = INFINITY, xmax = -INFINITY, ymin = INFINITY, ymax = -INFINITY, rmax = 0;
   for (std::size_t p = 0; p < s.size(); ++p) {
-    if (s.species[p] != kWall) continue;
+    if (s.species[p] != traj::kWallCode) continue;
     box.present = true;
     xmin = std::min(xmin, s.x_cm[p]);
     xmax = std::max(xmax, s.x_cm[p]);
@@ -247,7 +243,7 @@ void checkPeriod(const System& s, const Config& c) {
   if (!s.container.periodic) return;
   double first = 0.0, second = 0.0, wall = 0.0;
   for (std::size_t p = 0; p < s.size(); ++p) {
-    if (s.species[p] == kWall) {
+    if (s.species[p] == traj::kWallCode) {
       wall = std::max(wall, s.radius_cm[p]);
       continue;
     }
@@ -391,7 +387,7 @@ System buildSystem(const Config& c, const files::InputOptions& options) {
         throw ConfigError("intruder at (" + fmt(big_x) + ", " + fmt(big_y) + ") cm with radius " +
                           fmt(big_r) + " cm does not fit in the box (width " + fmt(c.box.width_cm) +
                           " cm, floor at y = 0)");
-      addParticle(s, big_x, big_y, 0, 0, 0, big_r, kIntruder);
+      addParticle(s, big_x, big_y, 0, 0, 0, big_r, traj::kIntruderCode);
     }
     // Grains on a lattice of spacing 2 r_max + gap, rows from the floor up;
     // each grain jittered sideways within its slack to break the symmetry.
@@ -409,7 +405,7 @@ System buildSystem(const Config& c, const files::InputOptions& options) {
         if (big_r > 0.0 && std::hypot(x - big_x, y - big_y) < big_r + r_max + gap) continue;
         const double r = rng.uniform(c.grains.radius_min_cm, c.grains.radius_max_cm);
         const double slack = r_max - r + 0.5 * gap;
-        addParticle(s, x + rng.uniform(-slack, slack), y, 0, 0, 0, r, kGrain);
+        addParticle(s, x + rng.uniform(-slack, slack), y, 0, 0, 0, r, traj::kGrainCode);
         ++placed;
       }
     }
@@ -473,7 +469,7 @@ void checkMasses(const System& s, const traj::Reader& reader, const std::string&
   bool same_order = true;
   for (std::size_t p = 0; p < s.size() && same_order; ++p) same_order = s.radius_cm[p] == radius[p];
   for (std::size_t p = 0; same_order && p < s.size(); ++p) {
-    if (s.species[p] == kWall) continue;
+    if (s.species[p] == traj::kWallCode) continue;
     if (std::fabs(s.mass_g[p] - file_mass[p]) > 1e-9 * file_mass[p])
       throw ConfigError("--from " + path + ": particle " + std::to_string(p) + " has mass " +
                         fmt(file_mass[p]) + " g in the file but " + fmt(s.mass_g[p]) +
@@ -496,7 +492,7 @@ System systemFromTrajectory(const std::string& path, const Config& c,
   const auto& radius = reader->radius_cm();
   const auto& species = reader->species();
   bool walls = false;
-  for (auto k : species) walls = walls || k == kWall;
+  for (auto k : species) walls = walls || k == traj::kWallCode;
   if (walls && c.box.walls && std::isfinite(width) && std::fabs(width - c.box.width_cm) > 1e-9)
     throw ConfigError("--from " + path + ": the packing was made in a box " + fmt(width) +
                       " cm wide but box.width_cm = " + fmt(c.box.width_cm) +
@@ -514,7 +510,7 @@ System systemFromTrajectory(const std::string& path, const Config& c,
   }
   System s;
   for (std::size_t p = 0; p < radius.size(); ++p) {
-    if (species[p] < kGrain || species[p] > kWall)
+    if (species[p] < traj::kGrainCode || species[p] > traj::kWallCode)
       throw ConfigError("--from " + path + ": particle " + std::to_string(p) +
                         " has unknown species " + std::to_string(species[p]));
     addParticle(s, f.at.x_cm[p], f.at.y_cm[p], f.vel[2 * p], f.vel[2 * p + 1], f.omega[p],
@@ -540,7 +536,7 @@ void checkTimeStep(const System& s, const Config& c) {
   // particles, and the lightest one against the lightest wall particle.
   double m1 = INFINITY, m2 = INFINITY, wall_inv = -1.0;
   for (std::size_t p = 0; p < s.size(); ++p) {
-    if (s.species[p] == kWall) {
+    if (s.species[p] == traj::kWallCode) {
       wall_inv = std::max(wall_inv, s.inv_mass_per_g[p]);
       continue;
     }

@@ -53,6 +53,10 @@
 namespace shakebox::traj {
 
 enum class Species : std::int32_t { Grain = 0, Intruder = 1, Wall = 2 };
+// The codes as stored in /particles/all/species, for code comparing them.
+inline constexpr std::int32_t kGrainCode = static_cast<std::int32_t>(Species::Grain);
+inline constexpr std::int32_t kIntruderCode = static_cast<std::int32_t>(Species::Intruder);
+inline constexpr std::int32_t kWallCode = static_cast<std::int32_t>(Species::Wall);
 
 namespace path {
 inline constexpr const char* kParticles = "/particles/all";
