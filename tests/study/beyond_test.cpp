@@ -229,10 +229,14 @@ TEST(BeyondStudies, SizeRatioAndLongRisePlanWhatTheySay) {
   EXPECT_EQ(ratio.spec.beyond.headline, "waiting_s");
   const StudyPlan rise = makeStudyPlan(loadStudySpec(dir + "/long-rise.toml"), "/tmp/s");
   EXPECT_GE(rise.spec.seeds.size(), 5u);
+  bool floor_start = false;  // claim 8's non-riser: the intruder on the floor
   for (const Job& j : rise.plan.jobs)
     if (j.kind == Job::Kind::Run) {
       EXPECT_GE(j.config.run.duration_s, 600.0) << j.name;
+      floor_start =
+          floor_start || j.config.intruder.y_cm.value_or(0.0) == j.config.intruder.radius_cm;
     }
+  EXPECT_TRUE(floor_start);
   EXPECT_TRUE(rise.spec.beyond.present());
 }
 
