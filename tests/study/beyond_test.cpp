@@ -229,14 +229,22 @@ TEST(BeyondStudies, SizeRatioAndLongRisePlanWhatTheySay) {
   EXPECT_EQ(ratio.spec.beyond.headline, "waiting_s");
   const StudyPlan rise = makeStudyPlan(loadStudySpec(dir + "/long-rise.toml"), "/tmp/s");
   EXPECT_GE(rise.spec.seeds.size(), 5u);
-  bool floor_start = false;  // claim 8's non-riser: the intruder on the floor
-  for (const Job& j : rise.plan.jobs)
-    if (j.kind == Job::Kind::Run) {
+  // The paper profile's non-risers run 600 s: claim 8's floor start, below
+  // the onset and the 80 cm box at 3.2 Hz.
+  std::size_t long_runs = 0;
+  for (const Job& j : rise.plan.jobs) {
+    if (j.kind != Job::Kind::Run) continue;
+    const IntruderConfig& in = j.config.intruder;
+    const bool floor_start = in.y_cm.value_or(0.0) == in.radius_cm;
+    const bool below_onset = j.config.box.frequency_hz < 2.7;
+    const bool wide = j.config.box.width_cm > 60.0;
+    if (floor_start || below_onset || wide) {
       EXPECT_GE(j.config.run.duration_s, 600.0) << j.name;
-      floor_start =
-          floor_start || j.config.intruder.y_cm.value_or(0.0) == j.config.intruder.radius_cm;
+      ++long_runs;
     }
-  EXPECT_TRUE(floor_start);
+  }
+  // Floor start 5 + below the onset 2 x 5 + wide 5.
+  EXPECT_EQ(long_runs, 4 * rise.spec.seeds.size());
   EXPECT_TRUE(rise.spec.beyond.present());
 }
 
