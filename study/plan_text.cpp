@@ -1,8 +1,11 @@
 #include "study/plan_text.h"
 
+#include <algorithm>
 #include <cstdarg>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
+#include <thread>
 
 #include "study/cases.h"
 #include "study/pool.h"
@@ -12,20 +15,6 @@ namespace shakebox::study {
 namespace fs = std::filesystem;
 
 namespace {
-
-double speedEstimate(const Plan& plan, std::string& how) {
-  if (const double measured = measuredSpeed(plan.cache_dir); measured > 0) {
-    how = "the median of this cache's earlier jobs";
-    return measured;
-  }
-  for (const Job& j : plan.jobs)
-    if (!fs::exists(j.trajectory)) {
-      how = "measured now: 1 s of " + j.name + "'s box on one thread";
-      return calibrateSpeed(j.config, 1.0);
-    }
-  how = "nothing to run";
-  return 0.0;
-}
 
 std::string line(const char* format, ...) __attribute__((format(printf, 1, 2)));
 std::string line(const char* format, ...) {
@@ -37,11 +26,41 @@ std::string line(const char* format, ...) {
   return text;
 }
 
+double speedEstimate(const Plan& plan, int workers, std::string& how) {
+  if (const double measured = measuredSpeed(plan.cache_dir); measured > 0) {
+    how = "the median of this cache's earlier jobs";
+    return measured;
+  }
+  for (const Job& j : plan.jobs)
+    if (!fs::exists(j.trajectory)) {
+      double load = 0.0;
+      if (getloadavg(&load, 1) != 1) load = 0.0;
+      const int cores = std::max(1u, std::thread::hardware_concurrency());
+      const double share = loadShareRatio(load, cores, workers);
+      how = "measured now: 1 s of " + j.name + "'s box on one thread" +
+            line(", load %.1f on %d core(s)", load, cores) +
+            (share < 1.0 ? line(", x %.2f for %d job(s) beside that load", share, workers)
+                         : std::string()) +
+            "; a load that grows later lengthens it";
+      return calibrateSpeed(j.config, 1.0) * share;
+    }
+  how = "nothing to run";
+  return 0.0;
+}
+
 }  // namespace
+
+double loadShareRatio(double load, int cores, int jobs) {
+  const double c = std::max(1, cores);
+  const double l = std::max(0.0, load);
+  const double sampled = std::min(1.0, c / (l + 1.0));
+  const double running = std::min(1.0, c / (l + std::max(1, jobs)));
+  return running / sampled;
+}
 
 std::string planText(const Plan& plan, int workers) {
   std::string how;
-  const double speed = speedEstimate(plan, how);
+  const double speed = speedEstimate(plan, workers, how);
   std::size_t cached = 0, runs = 0, width = 20;
   double cost = 0.0;
   for (const Job& j : plan.jobs) width = std::max(width, j.name.size());

@@ -8,6 +8,7 @@
 
 #include "core/config.h"
 #include "study/plan.h"
+#include "study/plan_text.h"
 #include "study/pool.h"
 
 namespace shakebox::study {
@@ -183,6 +184,16 @@ TEST(Planner, CostsAndTheScheduleEstimate) {
   // One worker: everything in turn. Two: the packing, then both runs side by side.
   EXPECT_NEAR(estimatedWallTime(plan, 1, speed), 7.0 * unit / speed, 1e-9 * unit / speed);
   EXPECT_NEAR(estimatedWallTime(plan, 2, speed), 5.0 * unit / speed, 1e-9 * unit / speed);
+}
+
+// The one-thread speed sample scaled to the jobs that will share the cores
+// with the load the machine had when it was taken.
+TEST(Estimate, ScalesTheSampleByTheCoresLeftBesideTheLoad) {
+  EXPECT_DOUBLE_EQ(loadShareRatio(0.0, 2, 2), 1.0);   // idle, one core per job
+  EXPECT_DOUBLE_EQ(loadShareRatio(0.0, 2, 4), 0.5);   // four jobs on two cores
+  EXPECT_DOUBLE_EQ(loadShareRatio(2.0, 2, 2), 0.75);  // sampled at 2/3, run at 1/2
+  EXPECT_DOUBLE_EQ(loadShareRatio(10.0, 2, 1), 1.0);  // one job: as slow as sampled
+  EXPECT_DOUBLE_EQ(loadShareRatio(-1.0, 0, 0), 1.0);  // nonsense in, no scaling
 }
 
 }  // namespace
