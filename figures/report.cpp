@@ -128,8 +128,8 @@ void writeReport(const std::string& path, const Study& study,
     }
   }
 
-  md << "## Runs\n\n| run | seed | f (Hz) | R₁ (cm) | W (cm) | simulated | largest overlap (of R) "
-        "| status |\n|---|---|---|---|---|---|---|---|\n";
+  md << "## Runs\n\n| run | seed | f (Hz) | R₁ (cm) | W (cm) | wall time of this call "
+        "| largest overlap (of R) | status |\n|---|---|---|---|---|---|---|---|\n";
   for (const RunResult& r : study.runs)
     md << "| " << r.recipe << " | " << r.seed << " | " << num(r.frequency_hz) << " | "
        << num(r.intruder_radius_cm) << " | " << num(r.width_cm) << " | "

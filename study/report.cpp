@@ -176,7 +176,7 @@ void writeStudyReport(const std::string& path, const StudyPlan& sp, const StudyR
     md << "\n";
   }
 
-  md << "## Runs\n\n| run | seed | status | simulated |";
+  md << "## Runs\n\n| run | seed | status | wall time of this call |";
   for (const Quantity& q : res.quantities) md << " " << q.name << " |";
   md << "\n|---|---|---|---|";
   for (std::size_t q = 0; q < res.quantities.size(); ++q) md << "---|";
