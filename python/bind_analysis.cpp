@@ -143,6 +143,8 @@ py::dict fluxDict(const FluxProfile& f) {
   d["periods"] = f.periods;
   d["box_width_cm"] = f.box_width_cm;
   d["centre_half_width_cm"] = f.centre_half_width_cm;
+  d["bands_by_flow"] = f.bands_by_flow;  // periodic x: centre = rising columns, walls = sinking
+  d["flow_column_cm"] = f.flow_column_cm;
   d["surface"] = surfaceDict(f.surface);
   d["include_intruder"] = f.include_intruder;
   return d;

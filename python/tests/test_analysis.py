@@ -38,6 +38,19 @@ def test_flux_is_the_clis(cli_trajectory, cli_analysis):
     assert f["periods"] == 4
 
 
+def test_flux_says_how_its_bands_were_drawn(cli_trajectory, small_toml, tmp_path):
+    walls = shakebox.analysis.flux(cli_trajectory, **WINDOW)
+    assert walls["bands_by_flow"] is False and walls["centre_half_width_cm"] > 0.0
+    periodic = tmp_path / "periodic.h5"
+    cli("run", small_toml, "-o", periodic, "-q", "--set", "box.sides=periodic")
+    f = shakebox.analysis.flux(periodic, **WINDOW)
+    assert f["bands_by_flow"] is True and f["flow_column_cm"] > 0.0
+    out = tmp_path / "periodic_analysis.h5"
+    cli("analyze", periodic, "-o", out, "--from-period", 1, "--periods", 4, "-q")
+    ref = shakebox.analysis.read(out)["flux"]
+    assert ref["bands_by_flow"] is True and ref["flow_column_cm"] == f["flow_column_cm"]
+
+
 def test_intruder_and_force_ring(cli_trajectory, cli_analysis):
     h = shakebox.analysis.intruder(cli_trajectory, **WINDOW)
     ref = cli_analysis["intruder"]
