@@ -183,7 +183,9 @@ Interval wilsonInterval(std::size_t k, std::size_t n, double level) {
   const double denominator = 1.0 + z * z / nn;
   const double centre = (p + z * z / (2.0 * nn)) / denominator;
   const double half = z * std::sqrt(p * (1.0 - p) / nn + z * z / (4.0 * nn * nn)) / denominator;
-  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+  // At k = 0 and k = n the bound is 0 or 1 exactly; the sum above leaves
+  // rounding (2.8e-17 for 0 of 5) that a report would print.
+  return {k == 0 ? 0.0 : std::max(0.0, centre - half), k == n ? 1.0 : std::min(1.0, centre + half)};
 }
 
 double fisherFewerEvents(std::size_t a_events, std::size_t a_n, std::size_t b_events,

@@ -201,6 +201,12 @@ TEST(Wilson, IntervalOfAHandFraction) {
   const Interval none = wilsonInterval(0, 8);
   EXPECT_EQ(none.low, 0.0);
   EXPECT_NEAR(none.high, 0.32441, 1e-5);
+  // The bounds at none and all are 0 and 1 exactly, whatever n.
+  for (std::size_t n = 1; n <= 40; ++n) {
+    EXPECT_EQ(wilsonInterval(0, n).low, 0.0) << n;
+    EXPECT_EQ(wilsonInterval(n, n).high, 1.0) << n;
+  }
+  EXPECT_NEAR(wilsonInterval(0, 5).high, 0.43449, 1e-5);
 }
 
 TEST(Fisher, OneSidedProbabilityOfAHandTable) {
