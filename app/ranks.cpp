@@ -119,7 +119,7 @@ class RankLog {
     who_ << name(t) << '\t' << (o.ok ? "ok" : "failed") << '\t' << rank << '\t' << r.host << '\t'
          << wall << '\n';
     who_.flush();
-    if (o.ok) study::recordSpeed(plan_.cache_dir, o, workers_);
+    if (o.ok) study::recordSpeed(plan_.cache_dir, plan_.jobs[pt_.job[t]].trajectory, o, workers_);
     char text_in[160];
     std::snprintf(text_in, sizeof text_in, " in %.1f s on rank %d (%s)", o.wall_s, rank,
                   r.host.c_str());

@@ -56,12 +56,26 @@ double measuredSpeed(const std::string& cache_dir) {
   return rates[rates.size() / 2];
 }
 
-void recordSpeed(const std::string& cache_dir, const JobOutcome& r, int workers) {
-  if (r.particle_steps <= 0 || r.wall_s < 0.5) return;
+void recordSpeed(const std::string& cache_dir, const std::string& trajectory, const JobOutcome& r,
+                 int workers) {
+  if (r.particle_steps <= 0) return;  // (measuredSpeed leaves out the jobs too short to tell)
   std::ofstream out(cache_dir + "/speed.tsv", std::ios::app);
   char line[96];
-  std::snprintf(line, sizeof line, "%.6g %.4g %d\n", r.particle_steps, r.wall_s, workers);
-  out << line;
+  std::snprintf(line, sizeof line, "%.6g %.4g %d\t", r.particle_steps, r.wall_s, workers);
+  out << line << std::filesystem::path(trajectory).filename().string() << '\n';
+}
+
+std::map<std::string, double> recordedWallTimes(const std::string& cache_dir) {
+  std::ifstream in(cache_dir + "/speed.tsv");
+  std::map<std::string, double> wall_s_of;
+  double particle_steps = 0.0, wall_s = 0.0;
+  for (std::string line; std::getline(in, line);) {
+    const std::size_t tab = line.find('\t');
+    if (tab == std::string::npos || tab + 1 >= line.size()) continue;  // older lines: no name
+    if (std::sscanf(line.c_str(), "%lf %lf", &particle_steps, &wall_s) == 2)
+      wall_s_of[line.substr(tab + 1)] = wall_s;
+  }
+  return wall_s_of;
 }
 
 double calibrateSpeed(const Config& config, double seconds) {
@@ -277,7 +291,7 @@ class Pool {
         std::atomic<double>& fraction = fraction_[pick];
         result = runJob(plan_, pick, [&fraction](double f) { fraction.store(f); });
         lock.lock();
-        recordSpeed(result);
+        recordSpeed(pick, result);
       }
       outcome_[pick] = result;
       state_[pick] = State::Done;
@@ -297,8 +311,8 @@ class Pool {
   }
 
   // Under the mutex: one line per simulated job, for --plan's estimates.
-  void recordSpeed(const JobOutcome& r) {
-    study::recordSpeed(plan_.cache_dir, r, options_.workers);
+  void recordSpeed(std::size_t k, const JobOutcome& r) {
+    study::recordSpeed(plan_.cache_dir, plan_.jobs[k].trajectory, r, options_.workers);
   }
 
   const Plan& plan_;

@@ -7,6 +7,7 @@
 // pool) takes the same Plan and returns the same outcomes.
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -54,8 +55,15 @@ std::vector<JobOutcome> runPlan(const Plan& plan, const PoolOptions& options);
 std::vector<double> chainCost(const Plan& plan);
 
 // Appends the job's speed to cache_dir/speed.tsv (what measuredSpeed reads)
-// when it simulated for long enough to tell; `workers`: jobs running at once.
-void recordSpeed(const std::string& cache_dir, const JobOutcome& outcome, int workers);
+// when it simulated anything; `workers`: jobs running at once;
+// `trajectory`: the job's cache file, whose name the line ends with.
+void recordSpeed(const std::string& cache_dir, const std::string& trajectory,
+                 const JobOutcome& outcome, int workers);
+
+// The wall time each cache file's simulation took when it was simulated
+// (the last line of cache_dir/speed.tsv naming it), by file name: what a
+// report says of a run that a later call found cached.
+std::map<std::string, double> recordedWallTimes(const std::string& cache_dir);
 
 // Measured speed of this machine: particle-steps per second of one worker,
 // from the jobs this cache has run (cache_dir/speed.tsv, written by

@@ -176,14 +176,17 @@ void writeStudyReport(const std::string& path, const StudyPlan& sp, const StudyR
     md << "\n";
   }
 
-  md << "## Runs\n\n| run | seed | status | wall time of this call |";
+  md << "## Runs\n\n| run | seed | status | wall time of its simulation |";
   for (const Quantity& q : res.quantities) md << " " << q.name << " |";
   md << "\n|---|---|---|---|";
   for (std::size_t q = 0; q < res.quantities.size(); ++q) md << "---|";
   md << "\n";
   for (const RunRecord& r : res.runs) {
     md << "| " << cell(r.name) << " | " << r.seed << " | " << (r.ok ? "ok" : "FAILED") << " | "
-       << (r.cached ? std::string("cached") : reportNumber(r.wall_s) + " s") << " |";
+       << (!r.cached         ? reportNumber(r.wall_s) + " s"
+           : r.wall_recorded ? reportNumber(r.wall_s) + " s (cached: an earlier call)"
+                             : std::string("cached"))
+       << " |";
     for (const Quantity& q : res.quantities) {
       const auto it = r.values.find(q.name);
       if (it == r.values.end() || std::isnan(it->second.value))

@@ -24,7 +24,9 @@ struct RunRecord {
   std::string trajectory;
   bool ok = false;  // simulated and analysed
   bool cached = false;
-  double wall_s = 0.0;                  // simulation time of this call (0 when cached)
+  double wall_s =
+      0.0;  // wall time of its simulation: this call's, or an earlier call's when cached
+  bool wall_recorded = false;           // cached: wall_s is the earlier call's (cache/speed.tsv)
   std::string failure;                  // why not ok
   std::vector<std::string> warnings;    // the analysis's
   std::map<std::string, Value> values;  // quantity name -> value

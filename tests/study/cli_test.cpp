@@ -191,6 +191,13 @@ TEST(StudyCommand, TwoByTwoCasesTimesTwoSeedsWritesEveryFileAndRedrawsFromTheCac
   EXPECT_EQ(fs::last_write_time(out + "/analysis/frequency_hz=2.8,radius_cm=2.0@s1.h5"),
             analysis_time);
   EXPECT_EQ(readCsv(out + "/summary.csv"), summary);
+  // Its report still says how long each run's simulation took.
+  const std::string again = readFile(out + "/report.md");
+  std::size_t recorded = 0;
+  const std::string earlier = " s (cached: an earlier call) |";
+  for (std::size_t at = 0; (at = again.find(earlier, at)) != std::string::npos; ++at) ++recorded;
+  EXPECT_EQ(recorded, readCsv(out + "/results.csv").size() - 1) << again;
+  EXPECT_EQ(again.find("| cached |"), std::string::npos) << again;
   RecordProperty("first_call_s", std::to_string(first_s));
   RecordProperty("cached_call_s", std::to_string(second_s));
   std::printf("first call %.2f s, cached call %.2f s\n", first_s, second_s);
