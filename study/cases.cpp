@@ -87,7 +87,43 @@ std::vector<Dimension> dimensions(const StudySpec& spec) {
   return out;
 }
 
+namespace {
+
+bool repeatsAValue(const Axis& a) {
+  for (std::size_t i = 0; i < a.values.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (a.values[i].label == a.values[j].label) return true;
+  return false;
+}
+
+bool variesAcrossTables(const Axis& a) {
+  for (const AxisValue& v : a.values)
+    if (v.label != a.values.front().label) return true;
+  return false;
+}
+
+// One place per linked table, labelled with the values of its varying keys.
+Axis perTableAxis(const StudySpec& spec, const Dimension& d) {
+  Axis axis = spec.axes[d.axes.front()];
+  std::vector<std::size_t> varying;
+  for (std::size_t k : d.axes)
+    if (variesAcrossTables(spec.axes[k])) varying.push_back(k);
+  axis.key.clear();
+  for (std::size_t k : varying) axis.key += (axis.key.empty() ? "" : " / ") + spec.axes[k].key;
+  for (std::size_t i = 0; i < axis.values.size(); ++i) {
+    AxisValue& v = axis.values[i];
+    v.label.clear();
+    for (std::size_t k : varying)
+      v.label += (v.label.empty() ? "" : " / ") + spec.axes[k].values[i].label;
+    v.numeric = false;
+  }
+  return axis;
+}
+
+}  // namespace
+
 Axis plotAxis(const StudySpec& spec, const Dimension& d) {
+  if (d.axes.size() > 1 && repeatsAValue(spec.axes[d.axes.front()])) return perTableAxis(spec, d);
   Axis axis = spec.axes[d.axes.front()];
   if (d.axes.size() > 1) {
     std::string others;

@@ -29,6 +29,10 @@ struct Dimension {
 std::vector<Dimension> dimensions(const StudySpec& spec);
 // The axis that stands for a dimension in figures: the first key's values,
 // named with the other linked keys ("box.width_cm (with grains.count)").
+// Where the first key repeats a value across linked tables (cases that
+// share a frequency but differ in radius), its values would fall on one
+// another: the axis is then categorical, one place per table, labelled with
+// the values of the keys that vary ("2.6 / 4.0 / 60"), named by those keys.
 Axis plotAxis(const StudySpec& spec, const Dimension& d);
 
 // One wanted run of the study, in plan.wanted's order.

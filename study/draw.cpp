@@ -164,6 +164,15 @@ std::vector<const QuantitySummary*> column(const StudyResults& res, std::size_t 
   return out;
 }
 
+// Pixels a categorical axis needs for its tick labels side by side (about
+// 6 px a character and a gap); 0 for a numeric one.
+int tickRowWidth(const Axis& a) {
+  if (a.numeric()) return 0;
+  std::size_t longest = 0;
+  for (const AxisValue& v : a.values) longest = std::max(longest, v.label.size());
+  return static_cast<int>(a.values.size() * (6 * longest + 24));
+}
+
 // The axes figures draw: one per dimension (a linked [[cases]] group drawn
 // by its first key).
 std::vector<Axis> plotAxes(const StudyPlan& sp) {
@@ -257,7 +266,8 @@ StudyFigure drawOneAxisOrMore(const StudyPlan& sp, const StudyResults& res, std:
     ax.title = title;
   }
   fig.title = out.title;
-  save(fig, 420 + 380 * cols, 120 + 380 * rows, dir + "/" + out.file, out.title);
+  save(fig, std::max(420 + 380 * cols, 160 + cols * tickRowWidth(axes[0])), 120 + 380 * rows,
+       dir + "/" + out.file, out.title);
   out.drawn = true;
   return out;
 }

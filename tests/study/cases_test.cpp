@@ -81,6 +81,26 @@ TEST(LinkedCases, VaryTogetherAndCrossTheAxes) {
   EXPECT_EQ(plotAxis(s, dims[1]).key, "box.frequency_hz");
 }
 
+// Linked tables that share the first key's value get one place each on the
+// figures' axis, labelled with the keys that vary.
+TEST(LinkedCases, ARepeatedFirstValueGivesEachTableItsPlace) {
+  const StudySpec s = parseStudySpec(kHead +
+                                         "[[cases]]\n\"box.frequency_hz\" = 2.8\n"
+                                         "\"intruder.radius_cm\" = 2.0\n\"grains.count\" = 120\n"
+                                         "[[cases]]\n\"box.frequency_hz\" = 2.8\n"
+                                         "\"intruder.radius_cm\" = 3.0\n\"grains.count\" = 120\n"
+                                         "[[cases]]\n\"box.frequency_hz\" = 3.2\n"
+                                         "\"intruder.radius_cm\" = 2.0\n\"grains.count\" = 120\n",
+                                     kPath);
+  const Axis a = plotAxis(s, dimensions(s).front());
+  EXPECT_EQ(a.key, "box.frequency_hz / intruder.radius_cm");  // grains.count: the same in all
+  ASSERT_EQ(a.values.size(), 3u);
+  EXPECT_EQ(a.values[0].label, "2.8 / 2.0");
+  EXPECT_EQ(a.values[1].label, "2.8 / 3.0");
+  EXPECT_EQ(a.values[2].label, "3.2 / 2.0");
+  EXPECT_FALSE(a.numeric());
+}
+
 TEST(LinkedCases, AloneAndInSubTables) {
   const StudyPlan p = makeStudyPlan(
       parseStudySpec(kHead +
