@@ -128,13 +128,15 @@ void writeReport(const std::string& path, const Study& study,
     }
   }
 
-  md << "## Runs\n\n| run | seed | f (Hz) | R₁ (cm) | W (cm) | wall time of this call "
+  md << "## Runs\n\n| run | seed | f (Hz) | R₁ (cm) | W (cm) | wall time of its simulation "
         "| largest overlap (of R) | status |\n|---|---|---|---|---|---|---|---|\n";
   for (const RunResult& r : study.runs)
     md << "| " << r.recipe << " | " << r.seed << " | " << num(r.frequency_hz) << " | "
        << num(r.intruder_radius_cm) << " | " << num(r.width_cm) << " | "
-       << (r.cached ? std::string("cached") : num(r.wall_s) + " s") << " | "
-       << (r.cached ? std::string("-") : num(r.max_overlap_ratio, 2)) << " | "
+       << (!r.cached         ? num(r.wall_s) + " s"
+           : r.wall_recorded ? num(r.wall_s) + " s (cached: an earlier call)"
+                             : std::string("cached"))
+       << " | " << (r.cached ? std::string("-") : num(r.max_overlap_ratio, 2)) << " | "
        << (r.ok ? std::string("ok") : cell("FAILED: " + r.failure)) << " |\n";
   bool any_warning = false;
   for (const RunResult& r : study.runs)

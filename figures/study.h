@@ -15,11 +15,13 @@ struct RunResult {
   std::string recipe;
   std::string comment;  // the recipe's description
   std::uint64_t seed = 0;
-  std::string trajectory;          // the run's trajectory (cache)
-  std::string packing;             // the trajectory of the packing it started from
-  bool ok = false;                 // simulated and analysed
-  std::string failure;             // why not
-  double wall_s = 0.0;             // simulation time of this call (0 when cached)
+  std::string trajectory;  // the run's trajectory (cache)
+  std::string packing;     // the trajectory of the packing it started from
+  bool ok = false;         // simulated and analysed
+  std::string failure;     // why not
+  double wall_s =
+      0.0;  // wall time of its simulation: this call's, or an earlier call's when cached
+  bool wall_recorded = false;      // cached: wall_s is the earlier call's (cache/speed.tsv)
   double max_overlap_ratio = 0.0;  // largest ξ / min(R) while shaking (0 when cached)
   bool cached = false;
   double frequency_hz = 0.0;        // at t = 0

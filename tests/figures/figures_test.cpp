@@ -20,6 +20,7 @@
 #include "figures/claims.h"
 #include "figures/draw.h"
 #include "figures/plan.h"
+#include "figures/report.h"
 #include "figures/study.h"
 #include "render/image_compare.h"
 #include "render/png_io.h"
@@ -68,6 +69,29 @@ TEST(FigureRegression, ClaimsAreEvaluatedOnTheFixtures) {
     EXPECT_EQ(c.why.find("runs missing"), std::string::npos)
         << "claim " << c.number << ": " << c.why;
   }
+}
+
+// A run a later call found cached keeps the wall time its simulation took
+// (cache/speed.tsv) in the report's runs table; one without a record says
+// only that it was cached.
+TEST(FiguresReport, KeepsACachedRunsEarlierWallTime) {
+  Study study = loadStudy(kFigures + "/fixtures/analysis", loadProfile(kFigures, "fixture"));
+  ASSERT_GE(study.runs.size(), 2u);
+  study.runs[0].cached = study.runs[0].wall_recorded = true;
+  study.runs[0].wall_s = 12.5;
+  study.runs[1].cached = true;
+  ReportContext context;
+  context.figures_dir = kFigures;
+  context.command = "shakebox figures (test)";
+  const std::string path = testing::outputDir() + "/report-cached.md";
+  writeReport(path, study, {}, context);
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string md = text.str();
+  EXPECT_NE(md.find("| wall time of its simulation |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| 12.5 s (cached: an earlier call) |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| cached |"), std::string::npos) << md;
 }
 
 // The smallest scenario of the pipeline, run for real: a few periods of a
