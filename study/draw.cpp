@@ -99,9 +99,10 @@ void categorical(render::Axis& axis, const Axis& a) {
 }
 
 // The centre line with its intervals over `cases` (indices into res.cases),
-// at the x positions given.
+// at the x positions given; `joined` false: the points alone, for cases side
+// by side that are no sequence (linked tables on a categorical axis).
 void addCentre(render::Axes& ax, const std::vector<double>& x, const std::vector<Point>& points,
-               const std::string& name, std::size_t color) {
+               const std::string& name, std::size_t color, bool joined) {
   std::vector<double> y, up, down;
   bool any = false;
   for (const Point& p : points) {
@@ -122,6 +123,7 @@ void addCentre(render::Axes& ax, const std::vector<double>& x, const std::vector
   s.color = render::seriesColor(color);
   s.dash = render::Dash::none();
   s.line_width_px = 1.5;
+  s.line = joined;
 }
 
 // Every realisation as a faint dot; censored ones as triangles at their length.
@@ -211,7 +213,7 @@ void linePanel(render::Axes& ax, const StudyPlan& sp, const StudyResults& res, s
     const std::string name =
         axes.size() > 1 ? axes[1].key + " = " + axes[1].values[s].label
                         : (survival ? "median, 95 % interval" : "mean, 95 % bootstrap interval");
-    addCentre(ax, x, points, legend ? name : "", s);
+    addCentre(ax, x, points, legend ? name : "", s, a0.numeric() || !a0.linked);
   }
   ax.x.label = axisLabel(a0);
   categorical(ax.x, a0);
@@ -330,7 +332,7 @@ StudyFigure drawEnsemble(const StudyPlan& sp, const StudyResults& res, std::size
   const auto qs = column(res, q, {0});
   addDots(ax, {0.0}, qs, 0, true);
   addCentre(ax, {0.0}, {pointOf(*qs[0], longestValue(res, q))},
-            qs[0]->survival ? "median, 95 % interval" : "mean, 95 % bootstrap interval", 0);
+            qs[0]->survival ? "median, 95 % interval" : "mean, 95 % bootstrap interval", 0, true);
   ax.x.ticks = {0.0};
   ax.x.tick_texts = {sp.cases[0].name};
   ax.x.min = -1.0;
