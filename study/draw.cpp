@@ -42,9 +42,13 @@ Point pointOf(const QuantitySummary& q, double longest_run) {
     p.censored = q.km.censored;
     p.n = q.km.n;
     p.centre = q.km.median;
-    // An interval end beyond every run is drawn to the longest run.
-    p.low = std::isinf(q.km.ci_low) ? longest_run : q.km.ci_low;
-    p.high = std::isinf(q.km.ci_high) ? longest_run : q.km.ci_high;
+    // An interval end beyond every run is drawn to the longest run of the
+    // case (its cases may run for different times), else of the study.
+    double longest_here = 0.0;
+    for (double v : q.values) longest_here = std::max(longest_here, v);
+    const double beyond = longest_here > 0.0 ? longest_here : longest_run;
+    p.low = std::isinf(q.km.ci_low) ? beyond : q.km.ci_low;
+    p.high = std::isinf(q.km.ci_high) ? beyond : q.km.ci_high;
   } else {
     p.centre = q.summary.mean;
     p.low = q.summary.ci_low;
