@@ -46,7 +46,7 @@ Study analysePlan(const Plan& plan, const std::vector<study::JobOutcome>& outcom
   Study study;
   study.profile = plan.profile;
   fs::create_directories(analysis_dir);
-  const std::map<std::string, double> earlier_wall_s = study::recordedWallTimes(plan.cache_dir);
+  const study::RecordedWallTimes earlier(plan.cache_dir);
   // Per wanted run, not per job: two recipes that come out the same (the
   // width scan in a profile that fixes the width) share one simulation.
   for (std::size_t w = 0; w < plan.wanted.size(); ++w) {
@@ -62,11 +62,7 @@ Study analysePlan(const Plan& plan, const std::vector<study::JobOutcome>& outcom
     r.packing = plan.jobs[job.packing_job].trajectory;
     r.wall_s = outcomes[k].wall_s;
     r.cached = outcomes[k].cached;
-    if (r.cached) {
-      const auto it = earlier_wall_s.find(fs::path(r.trajectory).filename().string());
-      r.wall_recorded = it != earlier_wall_s.end();
-      if (r.wall_recorded) r.wall_s = it->second;
-    }
+    r.wall_recorded = r.cached && earlier.find(r.trajectory, r.wall_s);
     r.max_overlap_ratio = outcomes[k].max_overlap_ratio;
     describeRun(r, job.config);
     if (!outcomes[k].ok) {

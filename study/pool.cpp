@@ -65,17 +65,22 @@ void recordSpeed(const std::string& cache_dir, const std::string& trajectory, co
   out << line << std::filesystem::path(trajectory).filename().string() << '\n';
 }
 
-std::map<std::string, double> recordedWallTimes(const std::string& cache_dir) {
+RecordedWallTimes::RecordedWallTimes(const std::string& cache_dir) {
   std::ifstream in(cache_dir + "/speed.tsv");
-  std::map<std::string, double> wall_s_of;
   double particle_steps = 0.0, wall_s = 0.0;
   for (std::string line; std::getline(in, line);) {
     const std::size_t tab = line.find('\t');
     if (tab == std::string::npos || tab + 1 >= line.size()) continue;  // older lines: no name
     if (std::sscanf(line.c_str(), "%lf %lf", &particle_steps, &wall_s) == 2)
-      wall_s_of[line.substr(tab + 1)] = wall_s;
+      by_file_[line.substr(tab + 1)] = wall_s;
   }
-  return wall_s_of;
+}
+
+bool RecordedWallTimes::find(const std::string& trajectory, double& wall_s) const {
+  const auto it = by_file_.find(std::filesystem::path(trajectory).filename().string());
+  if (it == by_file_.end()) return false;
+  wall_s = it->second;
+  return true;
 }
 
 double calibrateSpeed(const Config& config, double seconds) {

@@ -61,9 +61,17 @@ void recordSpeed(const std::string& cache_dir, const std::string& trajectory,
                  const JobOutcome& outcome, int workers);
 
 // The wall time each cache file's simulation took when it was simulated
-// (the last line of cache_dir/speed.tsv naming it), by file name: what a
-// report says of a run that a later call found cached.
-std::map<std::string, double> recordedWallTimes(const std::string& cache_dir);
+// (the last line of cache_dir/speed.tsv naming it): what a report says of a
+// run that a later call found cached.
+class RecordedWallTimes {
+ public:
+  explicit RecordedWallTimes(const std::string& cache_dir);
+  // False when no line names the trajectory's file (wall_s unchanged).
+  bool find(const std::string& trajectory, double& wall_s) const;
+
+ private:
+  std::map<std::string, double> by_file_;
+};
 
 // Measured speed of this machine: particle-steps per second of one worker,
 // from the jobs this cache has run (cache_dir/speed.tsv, written by

@@ -155,7 +155,7 @@ StudyResults collectResults(const StudyPlan& sp, const std::vector<JobOutcome>& 
   res.quantities = studyQuantities(sp);
   fs::create_directories(dir);
   std::vector<std::size_t> todo;
-  const std::map<std::string, double> earlier_wall_s = recordedWallTimes(sp.plan.cache_dir);
+  const RecordedWallTimes earlier(sp.plan.cache_dir);
   for (std::size_t k = 0; k < sp.runs.size(); ++k) {
     if (sp.runs[k].pair) continue;
     const std::size_t j = static_cast<std::size_t>(sp.plan.job_of_wanted[k]);
@@ -167,11 +167,7 @@ StudyResults collectResults(const StudyPlan& sp, const std::vector<JobOutcome>& 
     r.trajectory = sp.plan.jobs[j].trajectory;
     r.cached = outcomes[j].cached;
     r.wall_s = outcomes[j].wall_s;
-    if (r.cached) {
-      const auto it = earlier_wall_s.find(fs::path(r.trajectory).filename().string());
-      r.wall_recorded = it != earlier_wall_s.end();
-      if (r.wall_recorded) r.wall_s = it->second;
-    }
+    r.wall_recorded = r.cached && earlier.find(r.trajectory, r.wall_s);
     if (!outcomes[j].ok) r.failure = outcomes[j].failure;
     res.runs.push_back(std::move(r));
     if (outcomes[j].ok) todo.push_back(res.runs.size() - 1);
