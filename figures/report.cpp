@@ -11,6 +11,7 @@
 #include "figures/ensemble.h"
 #include "figures/stress_ring.h"
 #include "shakebox/version.h"
+#include "study/number_text.h"
 
 namespace shakebox::figures {
 
@@ -133,10 +134,8 @@ void writeReport(const std::string& path, const Study& study,
   for (const RunResult& r : study.runs)
     md << "| " << r.recipe << " | " << r.seed << " | " << num(r.frequency_hz) << " | "
        << num(r.intruder_radius_cm) << " | " << num(r.width_cm) << " | "
-       << (!r.cached         ? num(r.wall_s) + " s"
-           : r.wall_recorded ? num(r.wall_s) + " s (cached: an earlier call)"
-                             : std::string("cached"))
-       << " | " << (r.cached ? std::string("-") : num(r.max_overlap_ratio, 2)) << " | "
+       << study::wallTimeText(r.wall_s, r.cached, r.wall_recorded) << " | "
+       << (r.cached ? std::string("-") : num(r.max_overlap_ratio, 2)) << " | "
        << (r.ok ? std::string("ok") : cell("FAILED: " + r.failure)) << " |\n";
   bool any_warning = false;
   for (const RunResult& r : study.runs)

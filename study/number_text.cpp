@@ -13,4 +13,9 @@ std::string reportNumber(double v, int digits) {
   return text;
 }
 
+std::string wallTimeText(double wall_s, bool cached, bool recorded) {
+  if (!cached) return reportNumber(wall_s) + " s";
+  return recorded ? reportNumber(wall_s) + " s (cached: an earlier call)" : "cached";
+}
+
 }  // namespace shakebox::study

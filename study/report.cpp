@@ -183,10 +183,7 @@ void writeStudyReport(const std::string& path, const StudyPlan& sp, const StudyR
   md << "\n";
   for (const RunRecord& r : res.runs) {
     md << "| " << cell(r.name) << " | " << r.seed << " | " << (r.ok ? "ok" : "FAILED") << " | "
-       << (!r.cached         ? reportNumber(r.wall_s) + " s"
-           : r.wall_recorded ? reportNumber(r.wall_s) + " s (cached: an earlier call)"
-                             : std::string("cached"))
-       << " |";
+       << wallTimeText(r.wall_s, r.cached, r.wall_recorded) << " |";
     for (const Quantity& q : res.quantities) {
       const auto it = r.values.find(q.name);
       if (it == r.values.end() || std::isnan(it->second.value))
